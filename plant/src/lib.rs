@@ -1,0 +1,16 @@
+//! Models of natural mechanical systems and their simulation.
+//!
+//! - [`NaturalSystem`] / [`OutputMap`]: `M(q) qdd + C(q, qd) qd + g(q) = tau` and `y = h(q)`.
+//! - [`tendon`]: the planar tendon ("agonistic") positioner of [Y97], stiff and elastic.
+//! - [`chain`]: serial chains of revolute and prismatic joints, the [TA81] arm, URDF loading.
+//! - [`motor`]: the DC motor of [Y97] 3.3.
+//! - [`sim`]: fixed-step RK4 and adaptive Dormand-Prince 5(4) with events.
+//!
+//! Conventions are those of `shared/MODELS.md`; SI units throughout.
+#![deny(missing_docs)]
+
+pub mod error;
+pub mod system;
+
+pub use error::{PlantError, Result};
+pub use system::{NaturalSystem, OutputMap, Terms};

@@ -1,0 +1,222 @@
+//! The natural-system and output-map traits every model implements.
+//!
+//! A natural mechanical system is
+//!
+//! ```text
+//! M(q) qdd + C(q, qd) qd + g(q) = tau                     [K87 (1)], [TA81 (3)-(4)]
+//! ```
+//!
+//! with `M` symmetric positive definite, `C` in Christoffel form
+//! `C_ij = sum_k 1/2 (dM_ij/dq_k + dM_ik/dq_j - dM_jk/dq_i) qd_k` (the choice that
+//! makes `Mdot - 2C` skew-symmetric) and `g = dV/dq` (MODELS.md section 1).
+//!
+//! Methods write into caller-owned outputs so that sweeps allocate nothing per
+//! sample; [`Terms`] bundles the four outputs for one state.
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::error::{check_vec, PlantError, Result};
+
+/// `M(q) qdd + C(q, qd) qd + g(q) = tau`: a natural mechanical system (MODELS.md 1).
+///
+/// Every method checks the lengths and finiteness of its inputs and that `q` lies
+/// in the model's workspace, and returns [`PlantError`] rather than panicking.
+/// Output buffers must already have the right shape (`nq x nq` or `nq`);
+/// [`Terms::new`] and [`NaturalSystem::eval`] make them.
+pub trait NaturalSystem: std::fmt::Debug + Send + Sync {
+    /// Number of generalized coordinates.
+    fn nq(&self) -> usize;
+
+    /// Checks that `q` has length `nq`, is finite and lies in the workspace.
+    ///
+    /// # Errors
+    /// [`PlantError::DimensionMismatch`], [`PlantError::NonFinite`],
+    /// [`PlantError::OutsideWorkspace`].
+    fn check_configuration(&self, q: &[f64]) -> Result<()>;
+
+    /// The mass matrix `M(q)` (symmetric positive definite).
+    ///
+    /// # Errors
+    /// As [`NaturalSystem::check_configuration`], or a wrongly shaped output.
+    fn mass_matrix(&self, q: &[f64], m: &mut DMatrix<f64>) -> Result<()>;
+
+    /// The Coriolis/centrifugal matrix `C(q, qd)` in Christoffel form.
+    ///
+    /// # Errors
+    /// As [`NaturalSystem::check_state`].
+    fn coriolis_matrix(&self, q: &[f64], qd: &[f64], c: &mut DMatrix<f64>) -> Result<()>;
+
+    /// The gravity (potential-force) vector `g(q) = dV/dq`.
+    ///
+    /// # Errors
+    /// As [`NaturalSystem::check_configuration`].
+    fn gravity(&self, q: &[f64], g: &mut DVector<f64>) -> Result<()>;
+
+    /// The exact time derivative `Mdot = sum_k dM/dq_k qd_k` (not a finite difference).
+    ///
+    /// # Errors
+    /// As [`NaturalSystem::check_state`].
+    fn mass_matrix_dot(&self, q: &[f64], qd: &[f64], mdot: &mut DMatrix<f64>) -> Result<()>;
+
+    /// Inverse dynamics `tau = M qdd + C qd + g`, computed by the model's own
+    /// recursion (not from the three matrices), so that the two can check each other.
+    ///
+    /// # Errors
+    /// As [`NaturalSystem::check_state`], or a wrong `qdd` length.
+    fn inverse_dynamics(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        tau: &mut DVector<f64>,
+    ) -> Result<()>;
+
+    /// The potential energy `V(q)` whose gradient is `g(q)`.
+    ///
+    /// # Errors
+    /// As [`NaturalSystem::check_configuration`].
+    fn potential_energy(&self, q: &[f64]) -> Result<f64>;
+
+    /// The kinetic energy computed directly from the bodies' velocities (not from
+    /// `M`), so that `1/2 qd^T M qd` can be checked against it.
+    ///
+    /// # Errors
+    /// As [`NaturalSystem::check_state`].
+    fn kinetic_energy(&self, q: &[f64], qd: &[f64]) -> Result<f64>;
+
+    /// Checks a whole state: `q` as in [`NaturalSystem::check_configuration`] and
+    /// `qd` of length `nq`, finite.
+    ///
+    /// # Errors
+    /// As [`NaturalSystem::check_configuration`].
+    fn check_state(&self, q: &[f64], qd: &[f64]) -> Result<()> {
+        self.check_configuration(q)?;
+        check_vec("qd", qd, self.nq())
+    }
+
+    /// Forward dynamics `qdd = M^-1 (tau - C qd - g)` by a Cholesky solve.
+    ///
+    /// # Errors
+    /// As [`NaturalSystem::check_state`]; [`PlantError::Numerical`] if `M` is not
+    /// positive definite at `q`.
+    fn forward_dynamics(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        qdd: &mut DVector<f64>,
+    ) -> Result<()> {
+        let n = self.nq();
+        check_vec("tau", tau, n)?;
+        let mut terms = Terms::new(n);
+        self.mass_matrix(q, &mut terms.m)?;
+        self.coriolis_matrix(q, qd, &mut terms.c)?;
+        self.gravity(q, &mut terms.g)?;
+        let qdv = DVector::from_column_slice(qd);
+        let rhs = DVector::from_column_slice(tau) - &terms.c * qdv - &terms.g;
+        let chol = terms.m.cholesky().ok_or_else(|| PlantError::Numerical {
+            what: "forward dynamics".into(),
+            reason: "mass matrix is not positive definite".into(),
+        })?;
+        check_out_vec("qdd", qdd, n)?;
+        qdd.copy_from(&chol.solve(&rhs));
+        Ok(())
+    }
+
+    /// `M`, `C`, `g` and `Mdot` at one state, into preallocated [`Terms`].
+    ///
+    /// # Errors
+    /// As [`NaturalSystem::check_state`].
+    fn terms(&self, q: &[f64], qd: &[f64], out: &mut Terms) -> Result<()> {
+        self.mass_matrix(q, &mut out.m)?;
+        self.coriolis_matrix(q, qd, &mut out.c)?;
+        self.gravity(q, &mut out.g)?;
+        self.mass_matrix_dot(q, qd, &mut out.mdot)
+    }
+
+    /// `M`, `C`, `g` and `Mdot` at one state, freshly allocated.
+    ///
+    /// # Errors
+    /// As [`NaturalSystem::check_state`].
+    fn eval(&self, q: &[f64], qd: &[f64]) -> Result<Terms> {
+        let mut t = Terms::new(self.nq());
+        self.terms(q, qd, &mut t)?;
+        Ok(t)
+    }
+}
+
+/// An output map `y = h(q)` with Jacobian `J(q) = dh/dq` and `Jdot qd` (MODELS.md 1).
+pub trait OutputMap: std::fmt::Debug + Send + Sync {
+    /// Number of outputs.
+    fn ny(&self) -> usize;
+
+    /// Number of generalized coordinates the map takes.
+    fn nq_out(&self) -> usize;
+
+    /// `y = h(q)`.
+    ///
+    /// # Errors
+    /// Wrong length or non-finite `q`, or a wrongly shaped output.
+    fn output(&self, q: &[f64], y: &mut DVector<f64>) -> Result<()>;
+
+    /// `J(q) = dh/dq` (`ny x nq`).
+    ///
+    /// # Errors
+    /// As [`OutputMap::output`].
+    fn jacobian(&self, q: &[f64], j: &mut DMatrix<f64>) -> Result<()>;
+
+    /// `Jdot(q, qd) qd`, the velocity-product part of `ydd = J qdd + Jdot qd`.
+    ///
+    /// # Errors
+    /// As [`OutputMap::output`].
+    fn jacobian_dot_qd(&self, q: &[f64], qd: &[f64], out: &mut DVector<f64>) -> Result<()>;
+}
+
+/// `M`, `C`, `g` and `Mdot` of a natural system at one state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Terms {
+    /// Mass matrix `M(q)`.
+    pub m: DMatrix<f64>,
+    /// Coriolis matrix `C(q, qd)` (Christoffel form).
+    pub c: DMatrix<f64>,
+    /// Gravity vector `g(q)`.
+    pub g: DVector<f64>,
+    /// `Mdot(q, qd)`.
+    pub mdot: DMatrix<f64>,
+}
+
+impl Terms {
+    /// Zeroed buffers for a system with `nq` coordinates.
+    pub fn new(nq: usize) -> Self {
+        Self {
+            m: DMatrix::zeros(nq, nq),
+            c: DMatrix::zeros(nq, nq),
+            g: DVector::zeros(nq),
+            mdot: DMatrix::zeros(nq, nq),
+        }
+    }
+}
+
+/// Checks that an output matrix buffer is `rows x cols`.
+pub(crate) fn check_out_mat(what: &str, m: &DMatrix<f64>, rows: usize, cols: usize) -> Result<()> {
+    if m.nrows() != rows || m.ncols() != cols {
+        return Err(PlantError::DimensionMismatch {
+            what: format!("{what} (output buffer, {rows}x{cols} expected)"),
+            expected: rows * cols,
+            got: m.nrows() * m.ncols(),
+        });
+    }
+    Ok(())
+}
+
+/// Checks that an output vector buffer has length `n`.
+pub(crate) fn check_out_vec(what: &str, v: &DVector<f64>, n: usize) -> Result<()> {
+    if v.len() != n {
+        return Err(PlantError::DimensionMismatch {
+            what: format!("{what} (output buffer)"),
+            expected: n,
+            got: v.len(),
+        });
+    }
+    Ok(())
+}
