@@ -8,9 +8,17 @@
 //!
 //! Conventions are those of `shared/MODELS.md`; SI units throughout.
 #![deny(missing_docs)]
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
+)]
 
 pub mod error;
+pub mod motor;
 pub mod system;
+pub mod tendon;
 
 pub use error::{PlantError, Result};
+pub use motor::DcMotor;
 pub use system::{NaturalSystem, OutputMap, Terms};
+pub use tendon::{ElasticTendonPositioner, StiffTendonPositioner, TendonGeometry, TendonParams};

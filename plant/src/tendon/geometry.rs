@@ -1,0 +1,303 @@
+//! Passage points, the structure matrix `W(q)` and the workspace of a planar tendon rig.
+
+use nalgebra::{DMatrix, Vector2};
+
+use crate::error::{check_finite, check_vec, PlantError, Result};
+
+/// Smallest distance (m) a workpiece may come to a passage point or to the
+/// workspace boundary before a state is refused: below it `b_i = d_i / l_i` is
+/// numerically meaningless.
+pub const MIN_TENDON_LENGTH: f64 = 1e-9;
+
+/// The fixed passage points `P_i` of a planar tendon positioner and the derived
+/// workspace (MODELS.md 2).
+///
+/// Tendon `i` runs from the workpiece at `q` through `P_i`. With `d_i = P_i - q`,
+/// `l_i = |d_i|` and `b_i = d_i / l_i`, the structure matrix is
+/// `W(q) = [b_1 ... b_nt]` and a tension `f_i >= 0` pulls with force `f_i b_i`.
+///
+/// The workspace is the set of `q` at which the `b_i` positively span the plane,
+/// so that any force can be made with non-negative tensions: the interior of the
+/// convex hull of the passage points. For the thesis rig it is `|x| + |y| < a`.
+///
+/// # References
+/// [Y97] ch. 2, eqs. (2.2)-(2.5); MODELS.md 2 (signs of this sheet, not the thesis's `B(q)`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TendonGeometry {
+    passage: Vec<Vector2<f64>>,
+    /// Convex hull vertices, counter-clockwise.
+    hull: Vec<Vector2<f64>>,
+}
+
+impl TendonGeometry {
+    /// A rig from its passage points, in the order the tendons are numbered.
+    ///
+    /// # Errors
+    /// [`PlantError::TooFewTendons`] for fewer than 3 points,
+    /// [`PlantError::NonFinite`] for NaN or infinite coordinates, and
+    /// [`PlantError::NoWorkspace`] when two points coincide or all points are
+    /// collinear (their convex hull has no interior).
+    pub fn new(passage_points: &[[f64; 2]]) -> Result<Self> {
+        if passage_points.len() < 3 {
+            return Err(PlantError::TooFewTendons {
+                got: passage_points.len(),
+            });
+        }
+        for (i, p) in passage_points.iter().enumerate() {
+            check_finite(&format!("passage point {}", i + 1), p)?;
+        }
+        let passage: Vec<Vector2<f64>> = passage_points
+            .iter()
+            .map(|p| Vector2::new(p[0], p[1]))
+            .collect();
+        let scale = passage
+            .iter()
+            .map(|p| p.norm())
+            .fold(0.0, f64::max)
+            .max(1.0);
+        for i in 0..passage.len() {
+            for j in 0..i {
+                if (passage[i] - passage[j]).norm() <= 1e-12 * scale {
+                    return Err(PlantError::NoWorkspace {
+                        reason: format!("passage points {} and {} coincide", j + 1, i + 1),
+                    });
+                }
+            }
+        }
+        let hull = convex_hull(&passage);
+        let area = polygon_area(&hull);
+        let diameter = hull_diameter(&hull);
+        if hull.len() < 3 || area <= 1e-12 * diameter * diameter {
+            return Err(PlantError::NoWorkspace {
+                reason:
+                    "all passage points are collinear, so no point is pulled in every direction"
+                        .into(),
+            });
+        }
+        Ok(Self { passage, hull })
+    }
+
+    /// The thesis rig's square `P = (-a,0), (0,-a), (a,0), (0,a)` [Y97 (2.2)-(2.5)].
+    ///
+    /// # Errors
+    /// [`PlantError::NonPositive`] unless `a > 0` and finite.
+    pub fn square(a: f64) -> Result<Self> {
+        crate::error::check_positive("a (passage point distance)", a)?;
+        Ok(Self::square_unchecked(a))
+    }
+
+    /// The square rig for an `a` already known to be positive and finite.
+    pub(crate) fn square_unchecked(a: f64) -> Self {
+        let passage = vec![
+            Vector2::new(-a, 0.0),
+            Vector2::new(0.0, -a),
+            Vector2::new(a, 0.0),
+            Vector2::new(0.0, a),
+        ];
+        let hull = convex_hull(&passage);
+        Self { passage, hull }
+    }
+
+    /// Number of tendons `n_t`.
+    pub fn n_tendons(&self) -> usize {
+        self.passage.len()
+    }
+
+    /// The passage points, in tendon order.
+    pub fn passage_points(&self) -> &[Vector2<f64>] {
+        &self.passage
+    }
+
+    /// Signed distance (m) from `q` to the workspace boundary, positive inside.
+    ///
+    /// # Errors
+    /// Wrong length or non-finite `q`.
+    pub fn workspace_margin(&self, q: &[f64]) -> Result<f64> {
+        check_vec("q", q, 2)?;
+        Ok(self.margin_unchecked(Vector2::new(q[0], q[1])))
+    }
+
+    /// Whether `q` lies strictly inside the workspace (and off every passage point).
+    pub fn contains(&self, q: &[f64]) -> bool {
+        self.check_configuration(q).is_ok()
+    }
+
+    fn margin_unchecked(&self, q: Vector2<f64>) -> f64 {
+        let n = self.hull.len();
+        let mut margin = f64::INFINITY;
+        for k in 0..n {
+            let a = self.hull[k];
+            let b = self.hull[(k + 1) % n];
+            let e = b - a;
+            // Inward normal of a counter-clockwise edge is (-e_y, e_x).
+            let nrm = Vector2::new(-e.y, e.x) / e.norm();
+            margin = margin.min(nrm.dot(&(q - a)));
+        }
+        margin
+    }
+
+    /// Checks that `q` has length 2, is finite, lies strictly inside the
+    /// workspace and is not on a passage point.
+    ///
+    /// # Errors
+    /// [`PlantError::DimensionMismatch`], [`PlantError::NonFinite`],
+    /// [`PlantError::OutsideWorkspace`].
+    pub fn check_configuration(&self, q: &[f64]) -> Result<()> {
+        check_vec("q", q, 2)?;
+        let qv = Vector2::new(q[0], q[1]);
+        let margin = self.margin_unchecked(qv);
+        if margin <= MIN_TENDON_LENGTH {
+            return Err(PlantError::OutsideWorkspace {
+                q: q.to_vec(),
+                reason: format!(
+                    "{:.3e} m outside the convex hull of the passage points",
+                    -margin
+                ),
+            });
+        }
+        for (i, p) in self.passage.iter().enumerate() {
+            if (p - qv).norm() <= MIN_TENDON_LENGTH {
+                return Err(PlantError::OutsideWorkspace {
+                    q: q.to_vec(),
+                    reason: format!("on passage point {}", i + 1),
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Tendon lengths `l_i = |P_i - q|` and unit directions `b_i`, without checks.
+    pub(crate) fn directions(
+        &self,
+        q: Vector2<f64>,
+        lengths: &mut [f64],
+        dirs: &mut [Vector2<f64>],
+    ) {
+        for (i, p) in self.passage.iter().enumerate() {
+            let d = p - q;
+            let l = d.norm();
+            lengths[i] = l;
+            dirs[i] = d / l;
+        }
+    }
+
+    /// The structure matrix `W(q) = [b_1 ... b_nt]` (2 x n_t).
+    ///
+    /// # Errors
+    /// As [`TendonGeometry::check_configuration`].
+    pub fn structure_matrix(&self, q: &[f64]) -> Result<DMatrix<f64>> {
+        self.check_configuration(q)?;
+        let qv = Vector2::new(q[0], q[1]);
+        let mut w = DMatrix::zeros(2, self.n_tendons());
+        for (i, p) in self.passage.iter().enumerate() {
+            let b = (p - qv).normalize();
+            w[(0, i)] = b.x;
+            w[(1, i)] = b.y;
+        }
+        Ok(w)
+    }
+
+    /// `Wdot(q, qd)`, columns `bdot_i = -(I - b_i b_i^T) qd / l_i` (MODELS.md 2).
+    ///
+    /// # Errors
+    /// As [`TendonGeometry::check_configuration`], or a wrong `qd`.
+    pub fn structure_matrix_dot(&self, q: &[f64], qd: &[f64]) -> Result<DMatrix<f64>> {
+        self.check_configuration(q)?;
+        check_vec("qd", qd, 2)?;
+        let qv = Vector2::new(q[0], q[1]);
+        let qdv = Vector2::new(qd[0], qd[1]);
+        let mut w = DMatrix::zeros(2, self.n_tendons());
+        for (i, p) in self.passage.iter().enumerate() {
+            let d = p - qv;
+            let l = d.norm();
+            let b = d / l;
+            let bd = -(qdv - b * b.dot(&qdv)) / l;
+            w[(0, i)] = bd.x;
+            w[(1, i)] = bd.y;
+        }
+        Ok(w)
+    }
+
+    /// Tendon lengths `l_i(q)`.
+    ///
+    /// # Errors
+    /// As [`TendonGeometry::check_configuration`].
+    pub fn lengths(&self, q: &[f64]) -> Result<Vec<f64>> {
+        self.check_configuration(q)?;
+        let qv = Vector2::new(q[0], q[1]);
+        Ok(self.passage.iter().map(|p| (p - qv).norm()).collect())
+    }
+
+    /// Corners of the workspace polygon (convex hull of the passage points), counter-clockwise.
+    pub fn workspace_polygon(&self) -> &[Vector2<f64>] {
+        &self.hull
+    }
+}
+
+/// Andrew's monotone chain: convex hull, counter-clockwise, collinear points dropped.
+fn convex_hull(points: &[Vector2<f64>]) -> Vec<Vector2<f64>> {
+    let mut p: Vec<Vector2<f64>> = points.to_vec();
+    p.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    let cross = |o: Vector2<f64>, a: Vector2<f64>, b: Vector2<f64>| {
+        (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x)
+    };
+    let mut hull: Vec<Vector2<f64>> = Vec::with_capacity(2 * p.len());
+    for &pt in &p {
+        while hull.len() >= 2 && cross(hull[hull.len() - 2], hull[hull.len() - 1], pt) <= 0.0 {
+            hull.pop();
+        }
+        hull.push(pt);
+    }
+    let lower = hull.len() + 1;
+    for &pt in p.iter().rev().skip(1) {
+        while hull.len() >= lower && cross(hull[hull.len() - 2], hull[hull.len() - 1], pt) <= 0.0 {
+            hull.pop();
+        }
+        hull.push(pt);
+    }
+    hull.pop();
+    hull
+}
+
+fn polygon_area(poly: &[Vector2<f64>]) -> f64 {
+    let n = poly.len();
+    (0..n)
+        .map(|k| {
+            let a = poly[k];
+            let b = poly[(k + 1) % n];
+            a.x * b.y - b.x * a.y
+        })
+        .sum::<f64>()
+        / 2.0
+}
+
+fn hull_diameter(poly: &[Vector2<f64>]) -> f64 {
+    let mut d: f64 = 0.0;
+    for a in poly {
+        for b in poly {
+            d = d.max((a - b).norm());
+        }
+    }
+    d
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn thesis_square_workspace_is_the_diamond() {
+        // [Y97] (2.2)-(2.5): reachable region |x| + |y| < a.
+        let g = TendonGeometry::square(0.08).unwrap();
+        let m = g.workspace_margin(&[0.0, 0.0]).unwrap();
+        assert!((m - 0.08 / 2f64.sqrt()).abs() < 1e-15);
+        assert!(g.contains(&[0.03, 0.04]));
+        assert!(!g.contains(&[0.05, 0.04]));
+    }
+
+    #[test]
+    fn collinear_points_have_no_workspace() {
+        let e = TendonGeometry::new(&[[0.0, 0.0], [1.0, 1.0], [2.0, 2.0]]).unwrap_err();
+        assert!(matches!(e, PlantError::NoWorkspace { .. }));
+    }
+}

@@ -1,0 +1,308 @@
+//! The stiff (inextensible) planar tendon positioner [Y97 2.1].
+
+use nalgebra::{DMatrix, DVector, Vector2};
+
+use super::geometry::TendonGeometry;
+use super::TendonParams;
+use crate::error::{check_vec, Result};
+use crate::system::{check_out_mat, check_out_vec, NaturalSystem, OutputMap};
+
+/// The planar tendon positioner with inextensible tendons, a 2-DOF natural system
+///
+/// ```text
+/// M(q) qdd + C(q, qd) qd = r W(q) T
+/// M(q) = m r^2 I_2 + J W W^T,   C(q, qd) = J W Wdot^T,   g = 0
+/// ```
+///
+/// obtained by eliminating the tensions from `m qdd = W f` and
+/// `J thetadd_i = T_i - r f_i` with the constraint `l_i(q) = l_i0 - r theta_i`.
+/// The equation is the thesis's, multiplied through by `r^2`: `M` has units of
+/// kg m^2 and the kinetic energy of the rig is `qd^T M qd / (2 r^2)`; the
+/// generalized force that [`NaturalSystem::inverse_dynamics`] returns is `r W T`
+/// (N m). `C` is the Christoffel form (checked in the tests), and the rig is
+/// horizontal so `g = 0`.
+///
+/// # References
+/// [Y97] eq. (2.16); MODELS.md 2.1.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StiffTendonPositioner {
+    /// Passage points and workspace.
+    pub geometry: TendonGeometry,
+    /// Physical parameters.
+    pub params: TendonParams,
+}
+
+impl StiffTendonPositioner {
+    /// A stiff rig; the parameters are checked.
+    ///
+    /// # Errors
+    /// [`crate::PlantError::NonPositive`] for a non-positive mass, radius or
+    /// rotor inertia, [`crate::PlantError::Negative`] for negative friction.
+    pub fn new(geometry: TendonGeometry, params: TendonParams) -> Result<Self> {
+        params.check()?;
+        Ok(Self { geometry, params })
+    }
+
+    /// The thesis rig of [Y97] 5.1: a = 0.08 m, m = 0.01 kg, r = 0.01 m, J = 1e-6 kg m^2.
+    pub fn thesis_rig() -> Self {
+        Self {
+            geometry: super::thesis_geometry(),
+            params: TendonParams::thesis(),
+        }
+    }
+
+    /// Number of tendons (and motors).
+    pub fn n_tendons(&self) -> usize {
+        self.geometry.n_tendons()
+    }
+
+    fn dirs(&self, q: &[f64]) -> (Vec<f64>, Vec<Vector2<f64>>) {
+        let n = self.n_tendons();
+        let mut l = vec![0.0; n];
+        let mut b = vec![Vector2::zeros(); n];
+        self.geometry
+            .directions(Vector2::new(q[0], q[1]), &mut l, &mut b);
+        (l, b)
+    }
+
+    /// Pulley accelerations `thetadd_i = (b_i^T qdd + bdot_i^T qd) / r`, from
+    /// `l_i = l_i0 - r theta_i` differentiated twice (MODELS.md 2.1).
+    ///
+    /// # Errors
+    /// As [`NaturalSystem::check_state`], or a wrong `qdd`.
+    pub fn pulley_accelerations(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> Result<Vec<f64>> {
+        self.check_state(q, qd)?;
+        check_vec("qdd", qdd, 2)?;
+        let (l, b) = self.dirs(q);
+        let qdv = Vector2::new(qd[0], qd[1]);
+        let qddv = Vector2::new(qdd[0], qdd[1]);
+        let r = self.params.pulley_radius;
+        Ok((0..self.n_tendons())
+            .map(|i| {
+                let bd = -(qdv - b[i] * b[i].dot(&qdv)) / l[i];
+                (b[i].dot(&qddv) + bd.dot(&qdv)) / r
+            })
+            .collect())
+    }
+
+    /// Pulley speeds `thetad_i = b_i^T qd / r` (winding positive).
+    ///
+    /// # Errors
+    /// As [`NaturalSystem::check_state`].
+    pub fn pulley_speeds(&self, q: &[f64], qd: &[f64]) -> Result<Vec<f64>> {
+        self.check_state(q, qd)?;
+        let (_, b) = self.dirs(q);
+        let qdv = Vector2::new(qd[0], qd[1]);
+        let r = self.params.pulley_radius;
+        Ok(b.iter().map(|bi| bi.dot(&qdv) / r).collect())
+    }
+
+    /// Pulley Coulomb friction torques `alpha r sign(ldot_i)` (zero without
+    /// friction). They act on the pulleys in the winding direction when the
+    /// tendon pays out, opposing the pulley's rotation [Y97 5.1].
+    ///
+    /// # Errors
+    /// As [`NaturalSystem::check_state`].
+    pub fn friction_torques(&self, q: &[f64], qd: &[f64]) -> Result<Vec<f64>> {
+        let speeds = self.pulley_speeds(q, qd)?;
+        let r = self.params.pulley_radius;
+        let alpha = self.params.coulomb_friction;
+        // ldot_i = -r thetad_i.
+        Ok(speeds.iter().map(|&w| alpha * r * sign(-r * w)).collect())
+    }
+
+    /// Tensions `f_i = (T_i + tau_fric,i - J thetadd_i) / r` that the motors'
+    /// equations imply at a motion (MODELS.md 2.1). A tendon is taut only while
+    /// its tension is positive.
+    ///
+    /// # Errors
+    /// As [`StiffTendonPositioner::pulley_accelerations`], or a wrong `torques` length.
+    pub fn tensions(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        torques: &[f64],
+    ) -> Result<Vec<f64>> {
+        check_vec("T (motor torques)", torques, self.n_tendons())?;
+        let thdd = self.pulley_accelerations(q, qd, qdd)?;
+        let fric = self.friction_torques(q, qd)?;
+        let p = &self.params;
+        Ok((0..self.n_tendons())
+            .map(|i| (torques[i] + fric[i] - p.rotor_inertia * thdd[i]) / p.pulley_radius)
+            .collect())
+    }
+
+    /// The generalized force `r W(q) (T + tau_fric)` that motor torques produce.
+    ///
+    /// # Errors
+    /// As [`NaturalSystem::check_state`], or a wrong `torques` length.
+    pub fn generalized_force(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        torques: &[f64],
+    ) -> Result<DVector<f64>> {
+        check_vec("T (motor torques)", torques, self.n_tendons())?;
+        let fric = self.friction_torques(q, qd)?;
+        let (_, b) = self.dirs(q);
+        let r = self.params.pulley_radius;
+        let mut w = Vector2::zeros();
+        for i in 0..self.n_tendons() {
+            w += b[i] * (r * (torques[i] + fric[i]));
+        }
+        Ok(DVector::from_column_slice(w.as_slice()))
+    }
+
+    /// Workpiece acceleration under motor torques `T`:
+    /// `qdd = M^-1 (r W (T + tau_fric) - C qd)`.
+    ///
+    /// # Errors
+    /// As [`StiffTendonPositioner::generalized_force`].
+    pub fn acceleration(&self, q: &[f64], qd: &[f64], torques: &[f64]) -> Result<DVector<f64>> {
+        let w = self.generalized_force(q, qd, torques)?;
+        let mut qdd = DVector::zeros(2);
+        self.forward_dynamics(q, qd, w.as_slice(), &mut qdd)?;
+        Ok(qdd)
+    }
+}
+
+pub(crate) fn sign(x: f64) -> f64 {
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
+impl NaturalSystem for StiffTendonPositioner {
+    fn nq(&self) -> usize {
+        2
+    }
+
+    fn check_configuration(&self, q: &[f64]) -> Result<()> {
+        self.geometry.check_configuration(q)
+    }
+
+    fn mass_matrix(&self, q: &[f64], m: &mut DMatrix<f64>) -> Result<()> {
+        self.check_configuration(q)?;
+        check_out_mat("M", m, 2, 2)?;
+        let (_, b) = self.dirs(q);
+        let p = &self.params;
+        let d = p.mass * p.pulley_radius * p.pulley_radius;
+        let mut acc = nalgebra::Matrix2::identity() * d;
+        for bi in &b {
+            acc += bi * bi.transpose() * p.rotor_inertia;
+        }
+        m.copy_from(&acc);
+        Ok(())
+    }
+
+    fn coriolis_matrix(&self, q: &[f64], qd: &[f64], c: &mut DMatrix<f64>) -> Result<()> {
+        self.check_state(q, qd)?;
+        check_out_mat("C", c, 2, 2)?;
+        let (l, b) = self.dirs(q);
+        let qdv = Vector2::new(qd[0], qd[1]);
+        let mut acc = nalgebra::Matrix2::zeros();
+        for i in 0..b.len() {
+            let bd = -(qdv - b[i] * b[i].dot(&qdv)) / l[i];
+            acc += b[i] * bd.transpose();
+        }
+        c.copy_from(&(acc * self.params.rotor_inertia));
+        Ok(())
+    }
+
+    fn gravity(&self, q: &[f64], g: &mut DVector<f64>) -> Result<()> {
+        self.check_configuration(q)?;
+        check_out_vec("g", g, 2)?;
+        g.fill(0.0);
+        Ok(())
+    }
+
+    fn mass_matrix_dot(&self, q: &[f64], qd: &[f64], mdot: &mut DMatrix<f64>) -> Result<()> {
+        self.check_state(q, qd)?;
+        check_out_mat("Mdot", mdot, 2, 2)?;
+        let (l, b) = self.dirs(q);
+        let qdv = Vector2::new(qd[0], qd[1]);
+        let mut acc = nalgebra::Matrix2::zeros();
+        for i in 0..b.len() {
+            let bd = -(qdv - b[i] * b[i].dot(&qdv)) / l[i];
+            acc += bd * b[i].transpose() + b[i] * bd.transpose();
+        }
+        mdot.copy_from(&(acc * self.params.rotor_inertia));
+        Ok(())
+    }
+
+    /// `w = r (m r qdd) + r W (J thetadd)`: the workpiece's inertial force and
+    /// each rotor's, mapped through its tendon (MODELS.md 2.1, multiplied by `r^2`).
+    fn inverse_dynamics(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        tau: &mut DVector<f64>,
+    ) -> Result<()> {
+        check_out_vec("tau", tau, 2)?;
+        let thdd = self.pulley_accelerations(q, qd, qdd)?;
+        let (_, b) = self.dirs(q);
+        let p = &self.params;
+        let r = p.pulley_radius;
+        let mut w = Vector2::new(qdd[0], qdd[1]) * (p.mass * r * r);
+        for i in 0..b.len() {
+            w += b[i] * (r * p.rotor_inertia * thdd[i]);
+        }
+        tau.copy_from_slice(w.as_slice());
+        Ok(())
+    }
+
+    fn potential_energy(&self, q: &[f64]) -> Result<f64> {
+        self.check_configuration(q)?;
+        Ok(0.0)
+    }
+
+    /// `r^2 (1/2 m |qd|^2 + sum_i 1/2 J thetad_i^2)`: workpiece and rotors, in the
+    /// `r^2`-scaled units of this model's `M`.
+    fn kinetic_energy(&self, q: &[f64], qd: &[f64]) -> Result<f64> {
+        let w = self.pulley_speeds(q, qd)?;
+        let p = &self.params;
+        let r2 = p.pulley_radius * p.pulley_radius;
+        let work = 0.5 * p.mass * (qd[0] * qd[0] + qd[1] * qd[1]);
+        let rotors: f64 = w.iter().map(|wi| 0.5 * p.rotor_inertia * wi * wi).sum();
+        Ok(r2 * (work + rotors))
+    }
+}
+
+/// The identity output map `h(q) = q` of the workpiece position.
+impl OutputMap for StiffTendonPositioner {
+    fn ny(&self) -> usize {
+        2
+    }
+
+    fn nq_out(&self) -> usize {
+        2
+    }
+
+    fn output(&self, q: &[f64], y: &mut DVector<f64>) -> Result<()> {
+        check_vec("q", q, 2)?;
+        check_out_vec("h", y, 2)?;
+        y.copy_from_slice(q);
+        Ok(())
+    }
+
+    fn jacobian(&self, q: &[f64], j: &mut DMatrix<f64>) -> Result<()> {
+        check_vec("q", q, 2)?;
+        check_out_mat("J", j, 2, 2)?;
+        j.fill_with_identity();
+        Ok(())
+    }
+
+    fn jacobian_dot_qd(&self, q: &[f64], qd: &[f64], out: &mut DVector<f64>) -> Result<()> {
+        check_vec("q", q, 2)?;
+        check_vec("qd", qd, 2)?;
+        check_out_vec("Jdot qd", out, 2)?;
+        out.fill(0.0);
+        Ok(())
+    }
+}
