@@ -1,1 +1,26 @@
-//! agon-synth.
+//! Controller synthesis for natural mechanical systems.
+//!
+//! - [`pd_gains`], [`scale_gains`]: PD gains from `(wn, zeta)` and `M(q0)` scaling [Y97 (3.17)].
+//! - [`computed_torque`], [`pd_plus`]: the control laws of [Y97] 3.1.1 / [K87].
+//! - [`bias_allocation`]: the thesis's closed-form allocation [Y97 (3.6)].
+//! - [`Trajectory`]: reference trajectories.
+//! - [`design`]: the TOML design-file format.
+#![deny(missing_docs)]
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
+)]
+
+pub mod bias_allocation;
+pub mod design;
+pub mod error;
+pub mod gains;
+pub mod laws;
+pub mod trajectory;
+
+pub use bias_allocation::{bias_allocation, BiasAllocation, BoundViolation};
+pub use design::{Design, DesignError, PlantModel};
+pub use error::{Result, SynthError};
+pub use gains::{pd_gains, scale_gains, PdGains, ScaledGains};
+pub use laws::{computed_torque, mass_matrix_at, pd_plus, LawWorkspace};
+pub use trajectory::{ReferencePoint, Trajectory};

@@ -1,0 +1,829 @@
+//! The TOML design-file format: the plant, the motor, the controller, the
+//! reference and the simulation of one design.
+//!
+//! Every table rejects unknown keys; type errors and non-physical values name
+//! the file, the key and its line. See the README for a complete example; the
+//! thesis rig is `designs/thesis-rig.toml` and [`Design::thesis_rig`].
+
+use std::path::{Path, PathBuf};
+
+use agon_plant::{
+    DcMotor, ElasticTendonPositioner, PlantError, StiffTendonPositioner, TendonGeometry,
+    TendonParams,
+};
+use serde::Deserialize;
+use thiserror::Error;
+
+use crate::gains::{pd_gains, PdGains};
+use crate::trajectory::Trajectory;
+
+/// A design file that could not be used: the file, the key, its line and why.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[error("{file}{}: {key}: {message}", line.map(|l| format!(":{l}")).unwrap_or_default())]
+pub struct DesignError {
+    /// The design file (or `<built-in>`).
+    pub file: String,
+    /// 1-based line of the offending key, when known.
+    pub line: Option<usize>,
+    /// Dotted key path, e.g. `plant.mass`.
+    pub key: String,
+    /// What is wrong and what was expected.
+    pub message: String,
+}
+
+/// `[plant]`: a preset, optionally with parameters overridden, or explicit parameters.
+#[derive(Debug, Clone, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PlantSpec {
+    /// Base preset: `thesis-rig`, `thesis-rig-elastic`.
+    pub preset: Option<String>,
+    /// `tendon-stiff` or `tendon-elastic` (implied by the preset).
+    pub kind: Option<String>,
+    /// Passage points `[[x, y], ...]` (m), at least 3, enclosing the workspace.
+    pub passage_points: Option<Vec<[f64; 2]>>,
+    /// Workpiece mass (kg).
+    pub mass: Option<f64>,
+    /// Pulley radius (m).
+    pub pulley_radius: Option<f64>,
+    /// Rotor inertia (kg m^2).
+    pub rotor_inertia: Option<f64>,
+    /// Coulomb friction at each pulley rim (N).
+    pub coulomb_friction: Option<f64>,
+    /// Elastic tendons: stiffness k (N/m).
+    pub tendon_stiffness: Option<f64>,
+    /// Elastic tendons: damping while taut (N s/m).
+    pub tendon_damping: Option<f64>,
+    /// Elastic tendons: tensions (N) at the initial state, at rest; the free
+    /// lengths are chosen so that `e_i = f_i / k` there (MODELS.md 2.2).
+    pub pretension: Option<Vec<f64>>,
+}
+
+/// `[motor]`: DC motor constants (MODELS.md 2.4).
+#[derive(Debug, Clone, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct MotorSpec {
+    /// Armature resistance (ohm).
+    pub resistance: Option<f64>,
+    /// Torque constant (N m/A).
+    pub torque_constant: Option<f64>,
+    /// Back-EMF constant (V s/rad).
+    pub back_emf_constant: Option<f64>,
+    /// Supply voltage limit (V).
+    pub voltage_limit: Option<f64>,
+}
+
+/// `[controller]`.
+#[derive(Debug, Clone, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerSpec {
+    /// `computed-torque` or `pd-plus`.
+    pub law: Option<String>,
+    /// Natural frequency (rad/s) of the error dynamics.
+    pub wn: Option<f64>,
+    /// Damping ratio.
+    pub zeta: Option<f64>,
+    /// Position gain (1/s^2), instead of `wn`/`zeta`.
+    pub kp: Option<f64>,
+    /// Velocity gain (1/s), instead of `wn`/`zeta`.
+    pub kv: Option<f64>,
+    /// Torque allocation: `bias` (the thesis's closed form [Y97 (3.6)]).
+    pub allocation: Option<String>,
+    /// Bias torque N (N m) of the `bias` allocation.
+    pub bias_torque: Option<f64>,
+    /// Smallest torque a motor may give (N m): tendons must stay taut.
+    pub torque_min: Option<f64>,
+    /// Largest torque a motor may give (N m).
+    pub torque_max: Option<f64>,
+}
+
+/// `[trajectory]`.
+#[derive(Debug, Clone, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct TrajectorySpec {
+    /// `circle` or `set-point`.
+    pub kind: Option<String>,
+    /// Circle centre (m).
+    pub center: Option<[f64; 2]>,
+    /// Circle radius (m).
+    pub radius: Option<f64>,
+    /// Angular rate (rad/s).
+    pub omega: Option<f64>,
+    /// Phase at t = 0 (rad).
+    pub phase: Option<f64>,
+    /// Set-point target.
+    pub target: Option<Vec<f64>>,
+}
+
+/// `[initial]`: the initial state of the plant.
+#[derive(Debug, Clone, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct InitialSpec {
+    /// Initial position (defaults to the reference at t = 0).
+    pub q: Option<Vec<f64>>,
+    /// Initial velocity (defaults to rest).
+    pub qd: Option<Vec<f64>>,
+}
+
+/// `[simulation]`.
+#[derive(Debug, Clone, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationSpec {
+    /// Simulated time (s).
+    pub duration: Option<f64>,
+    /// `rk4` or `dopri5`.
+    pub method: Option<String>,
+    /// RK4 step (s).
+    pub step: Option<f64>,
+    /// Output sample interval (s).
+    pub output_step: Option<f64>,
+    /// DOPRI5 relative tolerance.
+    pub rtol: Option<f64>,
+    /// DOPRI5 absolute tolerance.
+    pub atol: Option<f64>,
+}
+
+/// The raw contents of a design file.
+#[derive(Debug, Clone, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct DesignFile {
+    /// Short name, used in report titles.
+    pub name: Option<String>,
+    /// One-paragraph description.
+    pub description: Option<String>,
+    /// `[plant]`.
+    #[serde(default)]
+    pub plant: PlantSpec,
+    /// `[motor]`.
+    #[serde(default)]
+    pub motor: MotorSpec,
+    /// `[controller]`.
+    #[serde(default)]
+    pub controller: ControllerSpec,
+    /// `[trajectory]`.
+    #[serde(default)]
+    pub trajectory: TrajectorySpec,
+    /// `[initial]`.
+    #[serde(default)]
+    pub initial: InitialSpec,
+    /// `[simulation]`.
+    #[serde(default)]
+    pub simulation: SimulationSpec,
+}
+
+/// The plant a design describes.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum PlantModel {
+    /// Inextensible tendons (MODELS.md 2.1).
+    TendonStiff(StiffTendonPositioner),
+    /// Elastic tendons with slack (MODELS.md 2.2).
+    TendonElastic(ElasticTendonPositioner),
+}
+
+/// Control law of a design.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LawKind {
+    /// [`crate::computed_torque`].
+    ComputedTorque,
+    /// [`crate::pd_plus`] with `K = M(q0) k`.
+    PdPlus,
+}
+
+/// Torque allocation of a design.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
+pub enum AllocationKind {
+    /// [`crate::bias_allocation`] with the bias torque N (N m) for every motor.
+    Bias {
+        /// N (N m).
+        bias_torque: f64,
+    },
+}
+
+/// A checked controller.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ControllerDesign {
+    /// The law.
+    pub law: LawKind,
+    /// Its gains.
+    pub gains: PdGains,
+    /// The allocation.
+    pub allocation: AllocationKind,
+    /// Torque bounds `[T_min, T_max]` (N m) the allocation must respect.
+    pub torque_bounds: [f64; 2],
+}
+
+/// Integrator of a design's simulation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum IntegratorKind {
+    /// Fixed-step RK4 with step `h` (s).
+    Rk4 {
+        /// Step (s).
+        step: f64,
+    },
+    /// Adaptive Dormand-Prince 5(4).
+    Dopri5 {
+        /// Relative tolerance.
+        rtol: f64,
+        /// Absolute tolerance.
+        atol: f64,
+    },
+}
+
+/// A checked simulation setup.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SimulationDesign {
+    /// Simulated time (s).
+    pub duration: f64,
+    /// Output sample interval (s).
+    pub output_step: f64,
+    /// Integrator.
+    pub integrator: IntegratorKind,
+}
+
+/// A checked design: every value validated for shape, finiteness and physical sense.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Design {
+    /// Where it came from (a path or `<built-in>`).
+    pub source: String,
+    /// Name.
+    pub name: String,
+    /// Description.
+    pub description: String,
+    /// The plant.
+    pub plant: PlantModel,
+    /// The motors (one per tendon).
+    pub motor: DcMotor,
+    /// The controller.
+    pub controller: ControllerDesign,
+    /// The reference.
+    pub trajectory: Trajectory,
+    /// Initial position.
+    pub q0: Vec<f64>,
+    /// Initial velocity.
+    pub qd0: Vec<f64>,
+    /// Simulation.
+    pub simulation: SimulationDesign,
+    /// The raw file, for reference in reports.
+    pub raw: DesignFile,
+    /// Directory that relative paths in the file are resolved against.
+    pub base_dir: PathBuf,
+}
+
+/// The built-in default design: `designs/thesis-rig.toml`, compiled in.
+pub const THESIS_RIG_TOML: &str = include_str!("../../designs/thesis-rig.toml");
+
+impl Design {
+    /// The built-in default: the thesis rig, stiff tendons, computed torque with
+    /// the thesis's gains tracking the 4 cm circle at 5 rad/s (EXPERIMENTS.md Y1).
+    ///
+    /// # Errors
+    /// Never in practice (the file is tested); a [`DesignError`] if it were broken.
+    pub fn thesis_rig() -> Result<Self, DesignError> {
+        Self::from_toml_str(THESIS_RIG_TOML, "<built-in thesis-rig>", Path::new("."))
+    }
+
+    /// Reads and checks a design file.
+    ///
+    /// # Errors
+    /// A [`DesignError`] naming the file, key, line and what was expected.
+    pub fn from_file(path: &Path) -> Result<Self, DesignError> {
+        let text = std::fs::read_to_string(path).map_err(|e| DesignError {
+            file: path.display().to_string(),
+            line: None,
+            key: "(file)".into(),
+            message: format!("cannot read: {e}"),
+        })?;
+        let base = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+        Self::from_toml_str(&text, &path.display().to_string(), &base)
+    }
+
+    /// Parses and checks design-file text; `file` names it in errors.
+    ///
+    /// # Errors
+    /// A [`DesignError`] naming the file, key, line and what was expected.
+    pub fn from_toml_str(text: &str, file: &str, base_dir: &Path) -> Result<Self, DesignError> {
+        let raw: DesignFile = toml::from_str(text).map_err(|e| {
+            let line = e.span().map(|s| line_of(text, s.start));
+            DesignError {
+                file: file.to_string(),
+                line,
+                key: key_at(text, e.span().map(|s| s.start)),
+                message: e.message().trim().to_string(),
+            }
+        })?;
+        let ctx = Ctx { text, file };
+        build(raw, &ctx, base_dir)
+    }
+
+    /// Number of motors (tendons).
+    pub fn n_motors(&self) -> usize {
+        match &self.plant {
+            PlantModel::TendonStiff(p) => p.n_tendons(),
+            PlantModel::TendonElastic(p) => p.n_tendons(),
+        }
+    }
+}
+
+struct Ctx<'a> {
+    text: &'a str,
+    file: &'a str,
+}
+
+impl Ctx<'_> {
+    fn err(&self, table: &str, key: &str, message: impl Into<String>) -> DesignError {
+        DesignError {
+            file: self.file.to_string(),
+            line: find_key_line(self.text, table, key),
+            key: if table.is_empty() {
+                key.to_string()
+            } else {
+                format!("{table}.{key}")
+            },
+            message: message.into(),
+        }
+    }
+
+    fn plant_err(&self, key: &str, e: PlantError) -> DesignError {
+        self.err("plant", key, e.to_string())
+    }
+}
+
+fn line_of(text: &str, byte: usize) -> usize {
+    text[..byte.min(text.len())].matches('\n').count() + 1
+}
+
+/// The dotted key at a byte offset, from the table header above it and the key on its line.
+fn key_at(text: &str, byte: Option<usize>) -> String {
+    let Some(byte) = byte else {
+        return "(file)".into();
+    };
+    let line_no = line_of(text, byte);
+    let mut table = String::new();
+    let mut key = String::new();
+    for (i, line) in text.lines().enumerate() {
+        let t = line.trim();
+        if t.starts_with('[') {
+            table = t.trim_matches(|c| c == '[' || c == ']').trim().to_string();
+        }
+        if i + 1 == line_no {
+            if let Some((k, _)) = t.split_once('=') {
+                key = k.trim().to_string();
+            }
+            break;
+        }
+    }
+    match (table.is_empty(), key.is_empty()) {
+        (true, true) => "(file)".into(),
+        (true, false) => key,
+        (false, true) => table,
+        (false, false) => format!("{table}.{key}"),
+    }
+}
+
+/// Line of `key = ...` inside `[table]` (or at the top level for an empty table).
+fn find_key_line(text: &str, table: &str, key: &str) -> Option<usize> {
+    let mut current = String::new();
+    let mut header_line = None;
+    for (i, line) in text.lines().enumerate() {
+        let t = line.trim();
+        if t.starts_with('[') {
+            current = t.trim_matches(|c| c == '[' || c == ']').trim().to_string();
+            if current == table {
+                header_line = Some(i + 1);
+            }
+            continue;
+        }
+        if current == table {
+            if let Some((k, _)) = t.split_once('=') {
+                if k.trim() == key {
+                    return Some(i + 1);
+                }
+            }
+        }
+    }
+    header_line
+}
+
+fn build(raw: DesignFile, ctx: &Ctx<'_>, base_dir: &Path) -> Result<Design, DesignError> {
+    let plant = build_plant(&raw, ctx)?;
+    let motor = build_motor(&raw.motor, ctx)?;
+    let controller = build_controller(&raw.controller, ctx)?;
+    let trajectory = build_trajectory(&raw.trajectory, ctx)?;
+    let nq = 2;
+    let r0 = trajectory.at(0.0);
+    let q0 = match &raw.initial.q {
+        Some(q) => checked_vec(ctx, "initial", "q", q, nq)?,
+        None => r0.q.clone(),
+    };
+    let qd0 = match &raw.initial.qd {
+        Some(v) => checked_vec(ctx, "initial", "qd", v, nq)?,
+        None => vec![0.0; nq],
+    };
+    let geometry = match &plant {
+        PlantModel::TendonStiff(p) => &p.geometry,
+        PlantModel::TendonElastic(p) => &p.geometry,
+    };
+    geometry
+        .check_configuration(&q0)
+        .map_err(|e| ctx.err("initial", "q", e.to_string()))?;
+    // Elastic rigs are built at rest in equilibrium at q0 with the pretension.
+    let plant = match plant {
+        PlantModel::TendonElastic(p) => {
+            PlantModel::TendonElastic(elastic_at(&raw.plant, p, &q0, ctx)?)
+        }
+        other => other,
+    };
+    let simulation = build_simulation(&raw.simulation, ctx)?;
+    Ok(Design {
+        source: ctx.file.to_string(),
+        name: raw.name.clone().unwrap_or_else(|| "design".into()),
+        description: raw.description.clone().unwrap_or_default(),
+        plant,
+        motor,
+        controller,
+        trajectory,
+        q0,
+        qd0,
+        simulation,
+        raw,
+        base_dir: base_dir.to_path_buf(),
+    })
+}
+
+fn checked_vec(
+    ctx: &Ctx<'_>,
+    table: &str,
+    key: &str,
+    v: &[f64],
+    n: usize,
+) -> Result<Vec<f64>, DesignError> {
+    if v.len() != n {
+        return Err(ctx.err(table, key, format!("expected {n} numbers, got {}", v.len())));
+    }
+    if let Some(x) = v.iter().find(|x| !x.is_finite()) {
+        return Err(ctx.err(table, key, format!("expected finite numbers, got {x}")));
+    }
+    Ok(v.to_vec())
+}
+
+fn positive(ctx: &Ctx<'_>, table: &str, key: &str, v: f64) -> Result<f64, DesignError> {
+    if !v.is_finite() || v <= 0.0 {
+        return Err(ctx.err(table, key, format!("expected a finite number > 0, got {v}")));
+    }
+    Ok(v)
+}
+
+fn build_plant(raw: &DesignFile, ctx: &Ctx<'_>) -> Result<PlantModel, DesignError> {
+    let p = &raw.plant;
+    let preset_kind =
+        match p.preset.as_deref() {
+            None => None,
+            Some("thesis-rig") => Some("tendon-stiff"),
+            Some("thesis-rig-elastic") => Some("tendon-elastic"),
+            Some(other) => return Err(ctx.err(
+                "plant",
+                "preset",
+                format!(
+                    "unknown preset \"{other}\": expected \"thesis-rig\" or \"thesis-rig-elastic\""
+                ),
+            )),
+        };
+    let kind = match (p.kind.as_deref(), preset_kind) {
+        (Some(k), Some(pk)) if k != pk => {
+            return Err(ctx.err(
+                "plant",
+                "kind",
+                format!(
+                    "preset \"{}\" is a {pk} plant, not \"{k}\"",
+                    p.preset.as_deref().unwrap_or("")
+                ),
+            ))
+        }
+        (Some(k), _) => k,
+        (None, Some(pk)) => pk,
+        (None, None) => {
+            return Err(ctx.err(
+                "plant",
+                "kind",
+                "missing: expected kind = \"tendon-stiff\" or \"tendon-elastic\", or a preset",
+            ))
+        }
+    };
+    let base = TendonParams::thesis();
+    let from_preset = p.preset.is_some();
+    let param = |key: &str, v: Option<f64>, default: f64| -> Result<f64, DesignError> {
+        match v {
+            Some(x) => Ok(x),
+            None if from_preset => Ok(default),
+            None => Err(ctx.err("plant", key, "missing: expected a number (SI units)")),
+        }
+    };
+    let params = TendonParams {
+        mass: param("mass", p.mass, base.mass)?,
+        pulley_radius: param("pulley_radius", p.pulley_radius, base.pulley_radius)?,
+        rotor_inertia: param("rotor_inertia", p.rotor_inertia, base.rotor_inertia)?,
+        coulomb_friction: p.coulomb_friction.unwrap_or(0.0),
+    };
+    for (key, v, nonneg) in [
+        ("mass", params.mass, false),
+        ("pulley_radius", params.pulley_radius, false),
+        ("rotor_inertia", params.rotor_inertia, false),
+        ("coulomb_friction", params.coulomb_friction, true),
+    ] {
+        if !v.is_finite() || v < 0.0 || (!nonneg && v == 0.0) {
+            let want = if nonneg { ">= 0" } else { "> 0" };
+            return Err(ctx.err(
+                "plant",
+                key,
+                format!("expected a finite number {want}, got {v}"),
+            ));
+        }
+    }
+    let geometry = match &p.passage_points {
+        Some(points) => {
+            TendonGeometry::new(points).map_err(|e| ctx.plant_err("passage_points", e))?
+        }
+        None if from_preset => TendonGeometry::square(agon_plant::tendon::THESIS_A)
+            .map_err(|e| ctx.plant_err("passage_points", e))?,
+        None => {
+            return Err(ctx.err(
+                "plant",
+                "passage_points",
+                "missing: expected [[x, y], ...] with at least 3 points (m)",
+            ))
+        }
+    };
+    match kind {
+        "tendon-stiff" => {
+            for (key, present) in [
+                ("tendon_stiffness", p.tendon_stiffness.is_some()),
+                ("tendon_damping", p.tendon_damping.is_some()),
+                ("pretension", p.pretension.is_some()),
+            ] {
+                if present {
+                    return Err(ctx.err(
+                        "plant",
+                        key,
+                        "only for kind = \"tendon-elastic\" (stiff tendons do not stretch)",
+                    ));
+                }
+            }
+            StiffTendonPositioner::new(geometry, params)
+                .map(PlantModel::TendonStiff)
+                .map_err(|e| ctx.plant_err("mass", e))
+        }
+        "tendon-elastic" => {
+            let k = param(
+                "tendon_stiffness",
+                p.tendon_stiffness,
+                agon_plant::tendon::THESIS_STIFFNESS,
+            )?;
+            positive(ctx, "plant", "tendon_stiffness", k)?;
+            let c = p.tendon_damping.unwrap_or(0.0);
+            if !c.is_finite() || c < 0.0 {
+                return Err(ctx.err(
+                    "plant",
+                    "tendon_damping",
+                    format!("expected a finite number >= 0, got {c}"),
+                ));
+            }
+            // Free lengths are set from q0 and the pretension once q0 is known;
+            // start from the preset's.
+            let n = geometry.n_tendons();
+            let l0 = vec![1.0; n];
+            ElasticTendonPositioner::new(geometry, params, k, c, l0)
+                .map(PlantModel::TendonElastic)
+                .map_err(|e| ctx.plant_err("tendon_stiffness", e))
+        }
+        other => Err(ctx.err(
+            "plant",
+            "kind",
+            format!("unknown kind \"{other}\": expected \"tendon-stiff\" or \"tendon-elastic\""),
+        )),
+    }
+}
+
+fn elastic_at(
+    spec: &PlantSpec,
+    p: ElasticTendonPositioner,
+    q0: &[f64],
+    ctx: &Ctx<'_>,
+) -> Result<ElasticTendonPositioner, DesignError> {
+    let n = p.n_tendons();
+    let pretension = match &spec.pretension {
+        Some(f) => checked_vec(ctx, "plant", "pretension", f, n)?,
+        None if spec.preset.is_some() => vec![0.05 / p.params.pulley_radius; n],
+        None => {
+            return Err(ctx.err(
+                "plant",
+                "pretension",
+                format!("missing: expected {n} tensions (N) that balance at the initial position"),
+            ))
+        }
+    };
+    ElasticTendonPositioner::with_pretension(
+        p.geometry.clone(),
+        p.params,
+        p.stiffness,
+        p.damping,
+        q0,
+        &pretension,
+    )
+    .map_err(|e| ctx.plant_err("pretension", e))
+}
+
+fn build_motor(m: &MotorSpec, ctx: &Ctx<'_>) -> Result<DcMotor, DesignError> {
+    let base = DcMotor::clifton_jdth_2250();
+    let r = positive(
+        ctx,
+        "motor",
+        "resistance",
+        m.resistance.unwrap_or(base.resistance),
+    )?;
+    let kt = positive(
+        ctx,
+        "motor",
+        "torque_constant",
+        m.torque_constant.unwrap_or(base.torque_constant),
+    )?;
+    let ke = positive(
+        ctx,
+        "motor",
+        "back_emf_constant",
+        m.back_emf_constant.unwrap_or(base.back_emf_constant),
+    )?;
+    let u = positive(
+        ctx,
+        "motor",
+        "voltage_limit",
+        m.voltage_limit.unwrap_or(base.voltage_limit),
+    )?;
+    DcMotor::new(r, kt, ke, u).map_err(|e| ctx.err("motor", "resistance", e.to_string()))
+}
+
+fn build_controller(c: &ControllerSpec, ctx: &Ctx<'_>) -> Result<ControllerDesign, DesignError> {
+    let law = match c.law.as_deref().unwrap_or("computed-torque") {
+        "computed-torque" => LawKind::ComputedTorque,
+        "pd-plus" => LawKind::PdPlus,
+        other => {
+            return Err(ctx.err(
+                "controller",
+                "law",
+                format!("unknown law \"{other}\": expected \"computed-torque\" or \"pd-plus\""),
+            ))
+        }
+    };
+    let gains = match (c.wn, c.zeta, c.kp, c.kv) {
+        (Some(wn), Some(zeta), None, None) => {
+            positive(ctx, "controller", "wn", wn)?;
+            positive(ctx, "controller", "zeta", zeta)?;
+            pd_gains(wn, zeta).map_err(|e| ctx.err("controller", "wn", e.to_string()))?
+        }
+        (None, None, Some(kp), Some(kv)) => {
+            positive(ctx, "controller", "kp", kp)?;
+            positive(ctx, "controller", "kv", kv)?;
+            let wn = kp.sqrt();
+            PdGains {
+                kp,
+                kv,
+                wn,
+                zeta: kv / (2.0 * wn),
+            }
+        }
+        (None, None, None, None) => {
+            pd_gains(125.6, 0.707).map_err(|e| ctx.err("controller", "wn", e.to_string()))?
+        }
+        _ => {
+            return Err(ctx.err(
+                "controller",
+                if c.kp.is_some() || c.kv.is_some() {
+                    "kp"
+                } else {
+                    "wn"
+                },
+                "expected either both wn and zeta, or both kp and kv",
+            ))
+        }
+    };
+    let allocation = match c.allocation.as_deref().unwrap_or("bias") {
+        "bias" => {
+            let n = c.bias_torque.unwrap_or(0.055);
+            if !n.is_finite() || n < 0.0 {
+                return Err(ctx.err(
+                    "controller",
+                    "bias_torque",
+                    format!("expected a finite number >= 0 (N m), got {n}"),
+                ));
+            }
+            AllocationKind::Bias { bias_torque: n }
+        }
+        other => {
+            return Err(ctx.err(
+                "controller",
+                "allocation",
+                format!("unknown allocation \"{other}\": expected \"bias\""),
+            ))
+        }
+    };
+    let t_min = c.torque_min.unwrap_or(0.0);
+    let t_max = c.torque_max.unwrap_or(f64::INFINITY);
+    if !t_min.is_finite() || t_min < 0.0 {
+        return Err(ctx.err(
+            "controller",
+            "torque_min",
+            format!("expected a finite number >= 0 (N m; tendons only pull), got {t_min}"),
+        ));
+    }
+    if t_max.is_nan() || t_max <= t_min {
+        return Err(ctx.err(
+            "controller",
+            "torque_max",
+            format!("expected a number > torque_min = {t_min}, got {t_max}"),
+        ));
+    }
+    Ok(ControllerDesign {
+        law,
+        gains,
+        allocation,
+        torque_bounds: [t_min, t_max],
+    })
+}
+
+fn build_trajectory(t: &TrajectorySpec, ctx: &Ctx<'_>) -> Result<Trajectory, DesignError> {
+    match t.kind.as_deref().unwrap_or("circle") {
+        "circle" => {
+            let center = t.center.unwrap_or([0.0, 0.0]);
+            checked_vec(ctx, "trajectory", "center", &center, 2)?;
+            let radius = positive(ctx, "trajectory", "radius", t.radius.unwrap_or(0.04))?;
+            let omega = t.omega.unwrap_or(5.0);
+            let phase = t.phase.unwrap_or(0.0);
+            checked_vec(ctx, "trajectory", "omega", &[omega], 1)?;
+            checked_vec(ctx, "trajectory", "phase", &[phase], 1)?;
+            Trajectory::circle(center, radius, omega, phase)
+                .map_err(|e| ctx.err("trajectory", "radius", e.to_string()))
+        }
+        "set-point" => {
+            let target = t
+                .target
+                .as_ref()
+                .ok_or_else(|| ctx.err("trajectory", "target", "missing: expected [x, y] (m)"))?;
+            let q = checked_vec(ctx, "trajectory", "target", target, 2)?;
+            Ok(Trajectory::SetPoint { q })
+        }
+        other => Err(ctx.err(
+            "trajectory",
+            "kind",
+            format!("unknown kind \"{other}\": expected \"circle\" or \"set-point\""),
+        )),
+    }
+}
+
+fn build_simulation(s: &SimulationSpec, ctx: &Ctx<'_>) -> Result<SimulationDesign, DesignError> {
+    let duration = positive(ctx, "simulation", "duration", s.duration.unwrap_or(1.26))?;
+    let output_step = positive(
+        ctx,
+        "simulation",
+        "output_step",
+        s.output_step.unwrap_or(1e-3),
+    )?;
+    if output_step > duration {
+        return Err(ctx.err(
+            "simulation",
+            "output_step",
+            format!("expected at most duration = {duration} s, got {output_step}"),
+        ));
+    }
+    let integrator = match s.method.as_deref().unwrap_or("rk4") {
+        "rk4" => {
+            let step = positive(ctx, "simulation", "step", s.step.unwrap_or(1e-4))?;
+            let ratio = output_step / step;
+            if step > output_step || (ratio - ratio.round()).abs() > 1e-9 * ratio {
+                return Err(ctx.err(
+                    "simulation",
+                    "step",
+                    format!(
+                        "expected a step that divides output_step = {output_step} s, got {step}"
+                    ),
+                ));
+            }
+            IntegratorKind::Rk4 { step }
+        }
+        "dopri5" => IntegratorKind::Dopri5 {
+            rtol: positive(ctx, "simulation", "rtol", s.rtol.unwrap_or(1e-8))?,
+            atol: positive(ctx, "simulation", "atol", s.atol.unwrap_or(1e-10))?,
+        },
+        other => {
+            return Err(ctx.err(
+                "simulation",
+                "method",
+                format!("unknown method \"{other}\": expected \"rk4\" or \"dopri5\""),
+            ))
+        }
+    };
+    Ok(SimulationDesign {
+        duration,
+        output_step,
+        integrator,
+    })
+}

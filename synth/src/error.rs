@@ -1,0 +1,77 @@
+//! The one error type of `agon-synth`: malformed input to a synthesis routine.
+
+use agon_plant::PlantError;
+use thiserror::Error;
+
+/// Malformed input to a synthesis routine or a control law.
+///
+/// Well-posed problems without a good answer (a wrench outside the feasible set,
+/// a singular configuration the law must refuse) are outcomes, not errors.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum SynthError {
+    /// The model rejected a state or parameter.
+    #[error(transparent)]
+    Plant(#[from] PlantError),
+    /// A vector or matrix had the wrong shape.
+    #[error("{what}: expected {expected}, got {got}")]
+    DimensionMismatch {
+        /// Which argument.
+        what: String,
+        /// The expected length or shape.
+        expected: String,
+        /// The given length or shape.
+        got: String,
+    },
+    /// A value was NaN or infinite.
+    #[error("{what}: value {value} is not finite")]
+    NonFinite {
+        /// Which argument.
+        what: String,
+        /// The value.
+        value: f64,
+    },
+    /// A parameter was outside its admissible range.
+    #[error("{what}: expected {expected}, got {got}")]
+    OutOfRange {
+        /// Which parameter.
+        what: String,
+        /// The admissible range, in words.
+        expected: String,
+        /// The given value.
+        got: f64,
+    },
+}
+
+/// Shorthand for results in this crate.
+pub type Result<T, E = SynthError> = std::result::Result<T, E>;
+
+/// Checks that `v` has length `n` and only finite entries.
+pub(crate) fn check_len(what: &str, v: &[f64], n: usize) -> Result<()> {
+    if v.len() != n {
+        return Err(SynthError::DimensionMismatch {
+            what: what.to_string(),
+            expected: format!("length {n}"),
+            got: format!("length {}", v.len()),
+        });
+    }
+    match v.iter().find(|x| !x.is_finite()) {
+        Some(&value) => Err(SynthError::NonFinite {
+            what: what.to_string(),
+            value,
+        }),
+        None => Ok(()),
+    }
+}
+
+/// Checks `lo < value < hi` style ranges: finite and strictly positive.
+pub(crate) fn check_positive(what: &str, value: f64) -> Result<()> {
+    if !value.is_finite() || value <= 0.0 {
+        return Err(SynthError::OutOfRange {
+            what: what.to_string(),
+            expected: "a finite number > 0".into(),
+            got: value,
+        });
+    }
+    Ok(())
+}

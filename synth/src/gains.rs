@@ -1,0 +1,69 @@
+//! PD gains from a natural frequency and damping ratio, and their `M(q0)` scaling.
+
+use nalgebra::DMatrix;
+use serde::Serialize;
+
+use crate::error::{check_positive, Result};
+
+/// Scalar PD gains of the error dynamics `edd + k_v edot + k_p e = 0`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PdGains {
+    /// Position gain `k_p = wn^2` (1/s^2).
+    pub kp: f64,
+    /// Velocity gain `k_v = 2 zeta wn` (1/s).
+    pub kv: f64,
+    /// Natural frequency `wn` (rad/s) the gains place.
+    pub wn: f64,
+    /// Damping ratio `zeta`.
+    pub zeta: f64,
+}
+
+/// `k_p = wn^2`, `k_v = 2 zeta wn`: the gains that give each error coordinate the
+/// characteristic polynomial `s^2 + 2 zeta wn s + wn^2`.
+///
+/// The thesis's wn = 125.6 rad/s (20 Hz), zeta = 0.707 give k_v = 177.6 and
+/// k_p = 15775.36 [Y97 3.1.1, EXPERIMENTS.md Y1].
+///
+/// # Errors
+/// [`crate::SynthError::OutOfRange`] unless `wn > 0` and `zeta > 0` are finite.
+///
+/// # Examples
+/// ```
+/// let g = agon_synth::pd_gains(125.6, 0.707).unwrap();
+/// assert!((g.kp - 15775.36).abs() < 1e-9);
+/// assert!((g.kv - 177.5984).abs() < 1e-9);
+/// ```
+///
+/// # References
+/// [Y97] 3.1.1, eq. (3.3) error dynamics; EXPERIMENTS.md Y1.
+pub fn pd_gains(wn: f64, zeta: f64) -> Result<PdGains> {
+    check_positive("wn (natural frequency, rad/s)", wn)?;
+    check_positive("zeta (damping ratio)", zeta)?;
+    Ok(PdGains {
+        kp: wn * wn,
+        kv: 2.0 * zeta * wn,
+        wn,
+        zeta,
+    })
+}
+
+/// Matrix gains `K_p = M(q0) k_p`, `K_v = M(q0) k_v` for the PD+ law, which
+/// make the linearization at `q0` match the computed-torque error dynamics.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScaledGains {
+    /// `K_p = M(q0) k_p`.
+    pub kp: DMatrix<f64>,
+    /// `K_v = M(q0) k_v`.
+    pub kv: DMatrix<f64>,
+}
+
+/// `K = M(q0) k` [Y97 (3.17)].
+///
+/// # References
+/// [Y97] eq. (3.17).
+pub fn scale_gains(gains: &PdGains, m_q0: &DMatrix<f64>) -> ScaledGains {
+    ScaledGains {
+        kp: m_q0 * gains.kp,
+        kv: m_q0 * gains.kv,
+    }
+}
