@@ -476,19 +476,20 @@ fn positive(ctx: &Ctx<'_>, table: &str, key: &str, v: f64) -> Result<f64, Design
 
 fn build_plant(raw: &DesignFile, ctx: &Ctx<'_>) -> Result<PlantModel, DesignError> {
     let p = &raw.plant;
-    let preset_kind =
-        match p.preset.as_deref() {
-            None => None,
-            Some("thesis-rig") => Some("tendon-stiff"),
-            Some("thesis-rig-elastic") => Some("tendon-elastic"),
-            Some(other) => return Err(ctx.err(
+    let preset_kind = match p.preset.as_deref() {
+        None => None,
+        Some("thesis-rig") => Some("tendon-stiff"),
+        Some("thesis-rig-elastic") => Some("tendon-elastic"),
+        Some(other) => {
+            return Err(ctx.err(
                 "plant",
                 "preset",
                 format!(
                     "unknown preset \"{other}\": expected \"thesis-rig\" or \"thesis-rig-elastic\""
                 ),
-            )),
-        };
+            ))
+        }
+    };
     let kind = match (p.kind.as_deref(), preset_kind) {
         (Some(k), Some(pk)) if k != pk => {
             return Err(ctx.err(

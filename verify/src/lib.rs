@@ -1,1 +1,14 @@
-//! agon-verify.
+//! Property checks of models and closed loops, with counterexamples.
+//!
+//! - [`identity_residuals`]: the natural-system identities of MODELS.md 1 at one state.
+#![deny(missing_docs)]
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
+)]
+
+pub mod error;
+pub mod identities;
+
+pub use error::{Result, VerifyError};
+pub use identities::{identity_residuals, IdentityResiduals, IdentityWorkspace};
