@@ -1,1 +1,72 @@
-fn main() {}
+//! `agon`: design, verify and report controllers for natural mechanical systems.
+//!
+//! A thin front end: it parses arguments, loads design files, calls the library
+//! crates and maps outcomes to exit codes (0 = all checked holds, 1 = a property
+//! fails, 2 = bad input or internal error).
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+mod commands;
+
+/// Exit code for bad input or an internal error.
+const EXIT_BAD_INPUT: u8 = 2;
+
+#[derive(Debug, Parser)]
+#[command(name = "agon", version, about = "Design, verify and report controllers for robot arms and tendon-driven positioners")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Inspect models.
+    Plant {
+        #[command(subcommand)]
+        command: PlantCommand,
+    },
+    /// Run a design (default: the built-in thesis rig) and write a report folder.
+    Report(commands::report::ReportArgs),
+}
+
+#[derive(Debug, Subcommand)]
+enum PlantCommand {
+    /// Print M, C, g, Mdot, h and J of a model at one state.
+    Eval(commands::plant_eval::EvalArgs),
+}
+
+/// An outcome of a command: success, or a failed property (exit 1).
+#[derive(Debug)]
+pub enum Outcome {
+    /// Everything checked holds.
+    Ok,
+    /// A property fails; the counterexample was printed.
+    PropertyFails,
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let code = if e.use_stderr() { EXIT_BAD_INPUT } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    let result = match cli.command {
+        Command::Plant {
+            command: PlantCommand::Eval(args),
+        } => commands::plant_eval::run(&args),
+        Command::Report(args) => commands::report::run(&args),
+    };
+    match result {
+        Ok(Outcome::Ok) => ExitCode::SUCCESS,
+        Ok(Outcome::PropertyFails) => ExitCode::from(1),
+        Err(e) => {
+            eprintln!("agon: error: {e:#}");
+            ExitCode::from(EXIT_BAD_INPUT)
+        }
+    }
+}

@@ -16,6 +16,7 @@ pub mod design;
 pub mod error;
 pub mod gains;
 pub mod laws;
+pub mod models;
 pub mod trajectory;
 
 pub use bias_allocation::{bias_allocation, BiasAllocation, BoundViolation};
@@ -23,4 +24,5 @@ pub use design::{Design, DesignError, PlantModel};
 pub use error::{Result, SynthError};
 pub use gains::{pd_gains, scale_gains, PdGains, ScaledGains};
 pub use laws::{computed_torque, mass_matrix_at, pd_plus, LawWorkspace};
+pub use models::{load_model, LoadedModel};
 pub use trajectory::{ReferencePoint, Trajectory};

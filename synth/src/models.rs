@@ -1,0 +1,69 @@
+//! Resolving a model argument (`--model`): a preset name, a URDF file or a design file.
+
+use std::path::Path;
+
+use agon_plant::{ElasticTendonPositioner, NaturalSystem, OutputMap, StiffTendonPositioner};
+
+use crate::design::{Design, DesignError, PlantModel};
+
+/// A model with its output map, as `agon plant eval` shows it.
+#[derive(Debug)]
+pub struct LoadedModel {
+    /// Display name (preset name or file path).
+    pub name: String,
+    /// The dynamics.
+    pub system: Box<dyn NaturalSystem>,
+    /// The output map `y = h(q)`.
+    pub output: Box<dyn OutputMap>,
+}
+
+/// The preset names `--model` accepts.
+pub const PRESETS: &[&str] = &["thesis-rig", "thesis-rig-elastic"];
+
+/// Loads `arg`: a preset from [`PRESETS`], a `*.toml` design file (its plant), or
+/// a `*.urdf` file.
+///
+/// # Errors
+/// A [`DesignError`] naming the argument and what was expected.
+pub fn load_model(arg: &str) -> Result<LoadedModel, DesignError> {
+    match arg {
+        "thesis-rig" => Ok(LoadedModel {
+            name: arg.into(),
+            system: Box::new(StiffTendonPositioner::thesis_rig()),
+            output: Box::new(StiffTendonPositioner::thesis_rig()),
+        }),
+        "thesis-rig-elastic" => Ok(LoadedModel {
+            name: arg.into(),
+            system: Box::new(ElasticTendonPositioner::thesis_rig()),
+            output: Box::new(ElasticTendonPositioner::thesis_rig()),
+        }),
+        _ if arg.ends_with(".toml") => {
+            let design = Design::from_file(Path::new(arg))?;
+            Ok(from_plant(arg, design.plant))
+        }
+        _ => Err(DesignError {
+            file: "--model".into(),
+            line: None,
+            key: "model".into(),
+            message: format!(
+                "unknown model \"{arg}\": expected one of {} or a path ending in .urdf or .toml",
+                PRESETS.join(", ")
+            ),
+        }),
+    }
+}
+
+fn from_plant(name: &str, plant: PlantModel) -> LoadedModel {
+    match plant {
+        PlantModel::TendonStiff(p) => LoadedModel {
+            name: name.into(),
+            system: Box::new(p.clone()),
+            output: Box::new(p),
+        },
+        PlantModel::TendonElastic(p) => LoadedModel {
+            name: name.into(),
+            system: Box::new(p.clone()),
+            output: Box::new(p),
+        },
+    }
+}
