@@ -12,6 +12,7 @@
 )]
 
 pub mod bias_allocation;
+pub mod closed_loop;
 pub mod design;
 pub mod error;
 pub mod gains;
@@ -20,6 +21,7 @@ pub mod models;
 pub mod trajectory;
 
 pub use bias_allocation::{bias_allocation, BiasAllocation, BoundViolation};
+pub use closed_loop::{run_stiff_design, ClosedLoopRun, LoopSample, RunEnd};
 pub use design::{Design, DesignError, PlantModel};
 pub use error::{Result, SynthError};
 pub use gains::{pd_gains, scale_gains, PdGains, ScaledGains};

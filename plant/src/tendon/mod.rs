@@ -5,10 +5,12 @@
 //! - [`StiffTendonPositioner`]: inextensible tendons, a 2-DOF natural system [Y97 2.1].
 //! - [`ElasticTendonPositioner`]: elastic tendons with slack, `2 + n_t` DOF [Y97 2.2].
 
+mod dynamics;
 mod elastic;
 mod geometry;
 mod stiff;
 
+pub use dynamics::{ElasticTendonDynamics, StiffTendonDynamics, LEFT_WORKSPACE};
 pub use elastic::ElasticTendonPositioner;
 pub use geometry::{TendonGeometry, MIN_TENDON_LENGTH};
 pub use stiff::StiffTendonPositioner;
