@@ -138,6 +138,7 @@ const MIN_PIXELS: u32 = 64;
 const MAX_PIXELS: u32 = 16_384;
 const MARGIN: u32 = 12;
 const X_LABEL_AREA: u32 = 45;
+const X_TICKS_AREA: u32 = 25;
 const Y_LABEL_AREA: u32 = 75;
 const TITLE_SIZE: u32 = 22;
 const PANEL_TITLE_SIZE: u32 = 16;
@@ -368,17 +369,23 @@ impl LinePlot {
             Some(r) => checked_range(r, "y range")?,
             None => pad_range(bounds.y),
         };
+        // Without an x description the label area only needs room for tick labels.
+        let x_label_area = if show_x_label && !self.x_label.is_empty() {
+            X_LABEL_AREA
+        } else {
+            X_TICKS_AREA
+        };
         if self.equal_aspect {
             let (w, h) = area.dim_in_pixel();
             let pw = f64::from(w.saturating_sub(2 * MARGIN + Y_LABEL_AREA).max(1));
-            let ph = f64::from(h.saturating_sub(2 * MARGIN + X_LABEL_AREA).max(1));
+            let ph = f64::from(h.saturating_sub(2 * MARGIN + x_label_area).max(1));
             (xr, yr) = equalize(xr, yr, pw, ph);
         }
 
         let mut chart = ChartBuilder::on(&area)
             .margin(MARGIN)
             .margin_right(MARGIN + 8)
-            .x_label_area_size(X_LABEL_AREA)
+            .x_label_area_size(x_label_area)
             .y_label_area_size(Y_LABEL_AREA)
             .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)
             .map_err(|e| ReportError::plot(what, e))?;
@@ -388,8 +395,12 @@ impl LinePlot {
         } else {
             ""
         };
+        let x_fmt = tick_formatter(xr);
+        let y_fmt = tick_formatter(yr);
         chart
             .configure_mesh()
+            .x_label_formatter(&x_fmt)
+            .y_label_formatter(&y_fmt)
             .x_desc(x_desc)
             .y_desc(self.y_label.as_str())
             .label_style((FONT_FAMILY, TICK_SIZE))
