@@ -810,6 +810,10 @@ where
     check_size(size)?;
     ensure_fonts()?;
     let tmp = temp_sibling(path, "png")?;
+    if let Some(dir) = tmp.parent() {
+        // The encoder's own error would only say "plotting failed"; name the directory.
+        std::fs::metadata(dir).map_err(|e| ReportError::io(dir, e))?;
+    }
     let result = (|| {
         let root = BitMapBackend::new(&tmp, size).into_drawing_area();
         root.fill(&WHITE)

@@ -145,6 +145,17 @@ fn constant_and_partly_non_finite_data_plot() {
 }
 
 #[test]
+fn missing_directory_is_an_io_error() {
+    let path = out_dir("missing").join("no such dir").join("p.png");
+    let err = LinePlot::new("")
+        .series(Series::new("", vec![0.0, 1.0], vec![0.0, 1.0]))
+        .size(100, 100)
+        .write_png(&path)
+        .unwrap_err();
+    assert!(matches!(err, ReportError::Io { .. }), "{err:?}");
+}
+
+#[test]
 fn bad_size_and_range_are_invalid_input() {
     let s = || Series::new("", vec![0.0, 1.0], vec![0.0, 1.0]);
     let err = LinePlot::new("")
