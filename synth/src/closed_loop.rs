@@ -179,6 +179,8 @@ pub struct ClosedLoopRun {
     pub voltage_limit: f64,
     /// Right-hand-side evaluations.
     pub rhs_evals: usize,
+    /// Radius of the reference circle (m), when the reference is one.
+    pub circle_radius: Option<f64>,
 }
 
 /// Simulates a stiff-tendon design: its law and allocation on its plant, from its
@@ -245,6 +247,10 @@ pub fn run_stiff_design(design: &Design) -> Result<ClosedLoopRun> {
         torque_bounds: c.torque_bounds,
         voltage_limit: design.motor.voltage_limit,
         rhs_evals: traj.stats.rhs_evals,
+        circle_radius: match design.trajectory {
+            Trajectory::Circle { radius, .. } => Some(radius),
+            _ => None,
+        },
     })
 }
 

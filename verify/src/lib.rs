@@ -1,5 +1,6 @@
 //! Property checks of models and closed loops, with counterexamples.
 //!
+//! - [`check_run`]: torques, tensions and voltages of a closed-loop run, with counterexamples.
 //! - [`identity_residuals`]: the natural-system identities of MODELS.md 1 at one state.
 #![deny(missing_docs)]
 #![cfg_attr(
@@ -7,8 +8,10 @@
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
 )]
 
+pub mod closed_loop;
 pub mod error;
 pub mod identities;
 
+pub use closed_loop::{check_run, LoopCheck, PropertyCheck, TrackingSummary};
 pub use error::{Result, VerifyError};
 pub use identities::{identity_residuals, IdentityResiduals, IdentityWorkspace};
