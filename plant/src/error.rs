@@ -88,6 +88,15 @@ pub enum PlantError {
         /// What is wrong with it.
         reason: String,
     },
+    /// Simulation or solver options that are individually valid but inconsistent
+    /// (for example a fixed step that does not divide the output interval).
+    #[error("{what}: {reason}")]
+    InvalidOptions {
+        /// Which option.
+        what: String,
+        /// What is wrong with it.
+        reason: String,
+    },
     /// A numerical factorization failed where the model guarantees it should not
     /// (for example a mass matrix that is not positive definite at this state).
     #[error("{what}: numerical failure: {reason}")]

@@ -10,7 +10,9 @@
 #![deny(missing_docs)]
 
 pub mod error;
+pub mod sim;
 pub mod system;
 
 pub use error::{PlantError, Result};
+pub use sim::{simulate, Controller, Dynamics, SimOptions, SimStatus, Trajectory};
 pub use system::{NaturalSystem, OutputMap, Terms};
