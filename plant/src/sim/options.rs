@@ -58,11 +58,13 @@ impl Tolerance {
 /// Step-size controller of the adaptive integrator.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum StepControl {
-    /// `h_new = h * min(5, max(0.1, 0.9 * err^-1/5))` [HNW93 II.4 (4.13)].
+    /// `h_new = h * min(10, max(0.2, 0.9 * err^-1/5))` [HNW93 II.4 (4.13)]
+    /// (on rejection the step shrinks by at most 5 and does not grow).
     Standard,
     /// The PI (Lund-stabilized) controller of `dopri5.f`:
     /// `h_new = h * 0.9 * err^-(0.2 - 0.75 beta) * err_old^beta`, `beta = 0.04`,
-    /// same limits [HNW93 II.4, "Automatic step size control"; HW96 IV.2].
+    /// same limits (Gustafsson's PI control with Hairer's stabilization; [HNW93]
+    /// II.4 and the code `DOPRI5`; Hairer, Wanner, "Solving ODEs II", 1996, IV.2).
     Pi,
 }
 
