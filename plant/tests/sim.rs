@@ -49,7 +49,7 @@ fn logistic() -> impl Dynamics {
 }
 
 fn dopri(tol: f64) -> Method {
-    Method::Dopri5(Dopri5Options::new(tol, tol))
+    Method::dopri5(tol, tol)
 }
 
 fn run(dynamics: &dyn Dynamics, x0: &[f64], opts: &SimOptions) -> Trajectory {
@@ -336,7 +336,7 @@ fn natural_system_dynamics_matches_forward_dynamics() {
 
 /// `x0d = cos t` (so `x0 = sin t`) and a falling mass `x1d = x2`, `x2d = -g0`.
 /// Events given as `(name, direction, action, which)`:
-/// which 0: `sin t - 1/2`, 1: height `x1`, 2: `x1 - 5`.
+/// which 0: `sin t - 1/2`, 1: height `x1`, 2: `x1 - 5`, 3: `x1 + 1`.
 struct Evented {
     events: Vec<(EventSpec, usize)>,
 }
@@ -384,7 +384,8 @@ impl Dynamics for Evented {
             *o = match w {
                 0 => x[0] - 0.5,
                 1 => x[1],
-                _ => x[1] - 5.0,
+                2 => x[1] - 5.0,
+                _ => x[1] + 1.0,
             };
         }
         Ok(())
@@ -437,11 +438,13 @@ fn flag_events_are_located_and_filtered_by_direction() {
 fn stop_event_ends_the_run_at_the_located_time() {
     // A mass dropped from 10 m hits the ground at t* = sqrt(2 * 10 / g0) = 1.4278 s;
     // it passes 5 m at sqrt(2 * 5 / g0) (a Flag recorded first). A rising flag on the
-    // height never fires.
+    // height never fires, nor does a flag at -1 m that lies after the stop (in the
+    // same step for the adaptive method, whose steps are long on this quadratic).
     let d = Evented::new(&[
         ("rises", Direction::Rising, EventAction::Flag, 1),
         ("ground", Direction::Falling, EventAction::Stop, 1),
         ("half height", Direction::Falling, EventAction::Flag, 2),
+        ("below ground", Direction::Falling, EventAction::Flag, 3),
     ]);
     let t_hit = (2.0 * 10.0 / G0).sqrt();
     let t_half = (2.0 * 5.0 / G0).sqrt();
@@ -461,6 +464,7 @@ fn stop_event_ends_the_run_at_the_located_time() {
         assert_eq!(names, ["half height", "ground"]);
         assert!((traj.events[0].t - t_half).abs() < 1e-8);
         assert_eq!(traj.events[1].action, EventAction::Stop);
+        println!("{method:?}: {:?}", traj.stats);
     }
 }
 

@@ -118,6 +118,13 @@ pub enum Method {
     Dopri5(Dopri5Options),
 }
 
+impl Method {
+    /// [`Method::Dopri5`] with [`Dopri5Options::new`]`(rtol, atol)`.
+    pub fn dopri5(rtol: impl Into<Tolerance>, atol: impl Into<Tolerance>) -> Self {
+        Method::Dopri5(Dopri5Options::new(rtol, atol))
+    }
+}
+
 /// Options of [`super::simulate`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SimOptions {
