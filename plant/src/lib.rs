@@ -15,10 +15,12 @@
 
 pub mod error;
 pub mod motor;
+pub mod sim;
 pub mod system;
 pub mod tendon;
 
 pub use error::{PlantError, Result};
 pub use motor::DcMotor;
+pub use sim::{simulate, SimOptions, SimStatus};
 pub use system::{NaturalSystem, OutputMap, Terms};
 pub use tendon::{ElasticTendonPositioner, StiffTendonPositioner, TendonGeometry, TendonParams};

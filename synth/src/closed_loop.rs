@@ -211,9 +211,9 @@ pub fn run_stiff_design(design: &Design) -> Result<ClosedLoopRun> {
     let method = match s.integrator {
         IntegratorKind::Rk4 { step } => Method::Rk4 { h: step },
         IntegratorKind::Dopri5 { rtol, atol } => {
-            let mut o = agon_plant::sim::Dopri5Options::default();
-            o.rtol = rtol;
-            o.atol = agon_plant::sim::Tolerance::Scalar(atol);
+            let mut o = agon_plant::sim::Dopri5Options::new(rtol, atol);
+            // A design run is short but fast (20 Hz loops): allow many steps.
+            o.max_steps = 10_000_000;
             Method::Dopri5(o)
         }
     };
