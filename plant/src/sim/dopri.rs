@@ -141,7 +141,7 @@ fn rms(v: impl Iterator<Item = (f64, f64)>, n: usize) -> f64 {
     (s / n as f64).sqrt()
 }
 
-/// The starting step of [HNW93] II.4, "Starting step size" (a)-(f): with
+/// The starting step of \[HNW93\] II.4, "Starting step size" (a)-(f): with
 /// `sk = atol + rtol |x0|`, `d0 = ||x0||`, `d1 = ||f0||`, `h0 = 0.01 d0 / d1`, one
 /// explicit Euler step for `d2 = ||f(t0 + h0, x0 + h0 f0) - f0|| / h0`, and
 /// `h = min(100 h0, (0.01 / max(d1, d2))^(1/5))`.
@@ -313,10 +313,11 @@ impl Work {
 /// [`SimStatus::StepSizeUnderflow`].
 ///
 /// # References
-/// [HNW93] E. Hairer, S. P. Norsett, G. Wanner, "Solving Ordinary Differential
+/// \[HNW93\] E. Hairer, S. P. Norsett, G. Wanner, "Solving Ordinary Differential
 /// Equations I", 2nd ed., Springer 1993: II.4 (step-size control, starting step
-/// size), II.5 Table 5.2 (DOPRI5 coefficients), II.6 (dense output, eq. (6.12)-(6.13)
-/// and Shampine's coefficients as in the code `DOPRI5`); Dormand, Prince, J. Comp.
+/// size), II.5 Table 5.2 (DOPRI5 coefficients), II.6 (dense output: Shampine's
+/// fourth-order continuous extension, coefficients as in the code `DOPRI5`);
+/// Dormand, Prince, "A family of embedded Runge-Kutta formulae", J. Comp.
 /// Appl. Math. 6 (1980) 19-26.
 pub(crate) fn integrate(
     opts: &Dopri5Options,

@@ -28,7 +28,7 @@ pub(crate) struct LocateScratch {
 ///
 /// # References
 /// Dowell, Jarratt, "A modified regula falsi method for computing the root of an
-/// equation", BIT 11 (1971) 168-174; [HNW93] II.6 "Dense output, discontinuities".
+/// equation", BIT 11 (1971) 168-174; \[HNW93\] II.6 "Dense output, discontinuities".
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn locate(
     dynamics: &dyn Dynamics,

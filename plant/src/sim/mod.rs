@@ -10,7 +10,7 @@
 //!   non-finite state) is an outcome, not an error.
 //!
 //! # References
-//! [HNW93] E. Hairer, S. P. Norsett, G. Wanner, "Solving Ordinary Differential
+//! \[HNW93\] E. Hairer, S. P. Norsett, G. Wanner, "Solving Ordinary Differential
 //! Equations I: Nonstiff Problems", 2nd ed., Springer 1993, sec. II.1 (RK4), II.4
 //! (step-size control), II.5 (DOPRI5), II.6 (dense output).
 
@@ -38,9 +38,9 @@ pub const NON_FINITE_EVENT: &str = run::NON_FINITE_EVENT;
 /// Simulates `xd = f(t, x, u)`, `x(t0) = x0`, under `ctrl` from `opts.t0` to
 /// `opts.tf`, reporting the state and command at `t0, t0 + dt_out, ..., tf`.
 ///
-/// The integrator is [`Method::Rk4`] (classical Runge-Kutta, [HNW93] II.1) or
+/// The integrator is [`Method::Rk4`] (classical Runge-Kutta, \[HNW93\] II.1) or
 /// [`Method::Dopri5`] (Dormand-Prince 5(4) with PI step control and fourth-order
-/// dense output, [HNW93] II.4-II.6). With [`ControlMode::Sampled`] the command is
+/// dense output, \[HNW93\] II.4-II.6). With [`ControlMode::Sampled`] the command is
 /// computed at `t0 + j Ts` and held; no step crosses a sample instant.
 ///
 /// After every accepted step the model's event functions are compared at the step
@@ -80,7 +80,7 @@ pub const NON_FINITE_EVENT: &str = run::NON_FINITE_EVENT;
 /// ```
 ///
 /// # References
-/// [HNW93] II.1, II.4-II.6.
+/// \[HNW93\] II.1, II.4-II.6.
 pub fn simulate(
     dynamics: &dyn Dynamics,
     ctrl: &mut dyn Controller,

@@ -58,12 +58,12 @@ impl Tolerance {
 /// Step-size controller of the adaptive integrator.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum StepControl {
-    /// `h_new = h * min(10, max(0.2, 0.9 * err^-1/5))` [HNW93 II.4 (4.13)]
+    /// `h_new = h * min(10, max(0.2, 0.9 * err^-1/5))` \[HNW93 II.4 (4.13)\]
     /// (on rejection the step shrinks by at most 5 and does not grow).
     Standard,
     /// The PI (Lund-stabilized) controller of `dopri5.f`:
     /// `h_new = h * 0.9 * err^-(0.2 - 0.75 beta) * err_old^beta`, `beta = 0.04`,
-    /// same limits (Gustafsson's PI control with Hairer's stabilization; [HNW93]
+    /// same limits (Gustafsson's PI control with Hairer's stabilization; \[HNW93\]
     /// II.4 and the code `DOPRI5`; Hairer, Wanner, "Solving ODEs II", 1996, IV.2).
     Pi,
 }
@@ -75,7 +75,7 @@ pub struct Dopri5Options {
     pub rtol: Tolerance,
     /// Absolute tolerance (>= 0).
     pub atol: Tolerance,
-    /// Initial step; `None` picks one by [HNW93 II.4] "Starting step size".
+    /// Initial step; `None` picks one by \[HNW93 II.4\] "Starting step size".
     pub h_init: Option<f64>,
     /// Smallest step the error control may ask for (>= 0); below it the run ends with
     /// [`super::SimStatus::StepSizeUnderflow`]. Steps are also never shorter than

@@ -12,7 +12,7 @@ use super::trajectory::SimStatus;
 /// `h11 = th^3 - th^2`; its error is `O(h^4)`, the order of RK4 itself.
 ///
 /// # References
-/// [HNW93] II.6, "Hermite interpolation", eq. (6.7).
+/// \[HNW93\] II.6, "Hermite interpolation".
 pub(crate) struct Hermite<'a> {
     pub t0: f64,
     pub h: f64,
@@ -57,7 +57,7 @@ impl Dense for Hermite<'_> {
 /// extension used to locate events), so a step costs four RHS evaluations.
 ///
 /// # References
-/// [HNW93] II.1, Table 1.2 (Kutta 1901).
+/// \[HNW93\] II.1, Table 1.2 (Kutta 1901).
 pub(crate) fn integrate(
     h: f64,
     x0: &[f64],
