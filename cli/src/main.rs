@@ -14,7 +14,11 @@ mod commands;
 const EXIT_BAD_INPUT: u8 = 2;
 
 #[derive(Debug, Parser)]
-#[command(name = "agon", version, about = "Design, verify and report controllers for robot arms and tendon-driven positioners")]
+#[command(
+    name = "agon",
+    version,
+    about = "Design, verify and report controllers for robot arms and tendon-driven positioners"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

@@ -7,21 +7,26 @@
 //!   [`ReportDir::commit`]; [`write_atomic`] does the same for a single file.
 //! - [`Index`] writes `index.md` and a self-contained `index.html` from [`Section`]s.
 //!
-//! The crate takes no types of the model crates: callers pass slices and vectors.
+//! The drawing and table types take plain slices and vectors; [`write_design_report`]
+//! assembles them for one closed-loop run of `agon-synth`, checked by `agon-verify`.
 #![deny(missing_docs)]
 
+mod design_report;
 mod error;
 mod font;
 mod heatmap;
 mod index;
 mod output;
+mod pipeline;
 mod plot;
 mod table;
 
+pub use design_report::{write_design_report, DesignReport, Scenario};
 pub use error::ReportError;
 pub use font::{ensure_fonts, FONT_FAMILY};
 pub use heatmap::{contour_segments, ColorMap, Contour, HeatMap, Segment, NOT_AVAILABLE};
 pub use index::{html_escape, Figure, Index, Section};
 pub use output::{write_atomic, ReportDir};
+pub use pipeline::{report_design, ReportOutcome};
 pub use plot::{LinePlot, LineStyle, PanelPlot, RefLine, Rgb, Series, PALETTE};
 pub use table::{format_significant, Cell, Table, DEFAULT_DIGITS};

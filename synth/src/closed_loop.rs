@@ -93,7 +93,8 @@ impl<'a> StiffTendonController<'a> {
         match self.allocation {
             AllocationKind::Bias { bias_torque } => {
                 let bias = vec![bias_torque; self.model.n_tendons()];
-                let a = bias_allocation(&b, self.w.as_slice(), &bias, self.bounds[0], self.bounds[1])?;
+                let a =
+                    bias_allocation(&b, self.w.as_slice(), &bias, self.bounds[0], self.bounds[1])?;
                 Ok((a.torques, a.violations.is_empty()))
             }
         }
@@ -265,7 +266,8 @@ fn record(
         let (Some(x), Some(u)) = (traj.x_at(i), traj.u_at(i)) else {
             break;
         };
-        if x.iter().chain(u).any(|v| !v.is_finite()) || model.check_configuration(&x[..2]).is_err() {
+        if x.iter().chain(u).any(|v| !v.is_finite()) || model.check_configuration(&x[..2]).is_err()
+        {
             break;
         }
         let t = traj.t[i];

@@ -180,6 +180,16 @@ pub enum PlantModel {
     TendonElastic(ElasticTendonPositioner),
 }
 
+impl PlantModel {
+    /// The passage points and workspace of a tendon rig.
+    pub fn tendon_geometry(&self) -> Option<&TendonGeometry> {
+        match self {
+            Self::TendonStiff(p) => Some(&p.geometry),
+            Self::TendonElastic(p) => Some(&p.geometry),
+        }
+    }
+}
+
 /// Control law of a design.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LawKind {

@@ -143,7 +143,10 @@ pub fn check_run(run: &ClosedLoopRun, settle_band: f64) -> LoopCheck {
         radial_settle_time: settle_time(s, settle_band, |x| x.radial_error),
         tracking_settle_time: settle_time(s, settle_band, |x| x.tracking_error),
         max_radial_error: s.iter().map(|x| x.radial_error.abs()).fold(0.0, f64::max),
-        steady_radial_error: second.iter().map(|x| x.radial_error.abs()).fold(0.0, f64::max),
+        steady_radial_error: second
+            .iter()
+            .map(|x| x.radial_error.abs())
+            .fold(0.0, f64::max),
         // |q - c| = R + radial error.
         steady_radius: match run.circle_radius {
             Some(r) if !second.is_empty() => {
@@ -171,7 +174,13 @@ pub fn check_run(run: &ClosedLoopRun, settle_band: f64) -> LoopCheck {
             "every tendon tension f_i > 0 (taut)".into(),
             |x| x.tensions.len(),
             // Strictly positive: a zero margin fails.
-            |x, k| if x.tensions[k] > 0.0 { x.tensions[k] } else { -1.0 },
+            |x, k| {
+                if x.tensions[k] > 0.0 {
+                    x.tensions[k]
+                } else {
+                    -1.0
+                }
+            },
             |x, k| x.tensions[k],
         ),
         worst_margin(
@@ -208,4 +217,3 @@ pub fn check_run(run: &ClosedLoopRun, settle_band: f64) -> LoopCheck {
         properties,
     }
 }
-

@@ -10,8 +10,10 @@
 
 pub mod closed_loop;
 pub mod error;
+pub mod experiments;
 pub mod identities;
 
 pub use closed_loop::{check_run, LoopCheck, PropertyCheck, TrackingSummary};
 pub use error::{Result, VerifyError};
+pub use experiments::{y1_comparison, PaperComparison};
 pub use identities::{identity_residuals, IdentityResiduals, IdentityWorkspace};

@@ -12,20 +12,59 @@ pub struct ReportArgs {
     /// Design file (default: the built-in thesis rig, designs/thesis-rig.toml).
     #[arg(long)]
     design: Option<PathBuf>,
-    /// Output folder.
+    /// Output folder (replaced as a whole when the report is complete).
     #[arg(long, default_value = "agon-report")]
     out: PathBuf,
 }
 
-/// Runs the command.
+/// Runs the command: simulate, check, write. Exit 1 when a checked property fails.
 pub fn run(args: &ReportArgs) -> anyhow::Result<Outcome> {
     let design = match &args.design {
         Some(p) => agon_synth::Design::from_file(p)?,
         None => agon_synth::Design::thesis_rig()?,
     };
-    anyhow::bail!(
-        "report for {} to {}: the simulation pipeline is not wired in yet",
-        design.name,
-        args.out.display()
-    )
+    let outcome = agon_reports::report_design(&design, &args.out)?;
+    println!("design {} ({})", design.name, design.source);
+    for sc in std::iter::once(&outcome.main).chain(&outcome.extra) {
+        let s = &sc.check.summary;
+        println!("{}: {}", sc.title, sc.run.end.reason);
+        println!(
+            "  radial error inside {:.2} mm from {}; mean radius {:.4} cm; max |V| {:.2} V; torques [{:.4}, {:.4}] N m; min tension {:.3} N",
+            1e3 * s.settle_band,
+            s.radial_settle_time
+                .map(|t| format!("{:.1} ms", 1e3 * t))
+                .unwrap_or_else(|| "never".into()),
+            1e2 * s.steady_radius,
+            s.max_abs_voltage,
+            s.torque_range[0],
+            s.torque_range[1],
+            s.min_tension
+        );
+        for p in &sc.check.properties {
+            let mark = if p.holds { "holds" } else { "FAILS" };
+            println!(
+                "  {mark}: {} (worst {:.6e} at t = {:.4} s, #{}, q = ({:.5}, {:.5}))",
+                p.statement,
+                p.worst,
+                p.at_t,
+                p.index + 1,
+                p.at_q[0],
+                p.at_q[1]
+            );
+        }
+    }
+    println!("paper vs ours:");
+    for c in &outcome.comparisons {
+        let mark = if c.agrees { "agrees" } else { "differs" };
+        println!(
+            "  {} {}: paper \"{}\", ours {} ({mark})",
+            c.id, c.quantity, c.paper, c.ours
+        );
+    }
+    println!("report written to {}", outcome.dir.display());
+    Ok(if outcome.all_hold() {
+        Outcome::Ok
+    } else {
+        Outcome::PropertyFails
+    })
 }

@@ -1,0 +1,90 @@
+//! The main job: run a design, check it, and write its report.
+
+use std::path::{Path, PathBuf};
+
+use agon_synth::{run_stiff_design, Design, Trajectory};
+use agon_verify::{check_run, experiments::Y1_SETTLE_BAND, y1_comparison, PaperComparison};
+
+use crate::design_report::{write_design_report, DesignReport, Scenario};
+use crate::error::ReportError;
+
+/// What [`report_design`] found and where it wrote it.
+#[derive(Debug)]
+pub struct ReportOutcome {
+    /// The report folder.
+    pub dir: PathBuf,
+    /// The design's own run and checks.
+    pub main: Scenario,
+    /// Further scenarios.
+    pub extra: Vec<Scenario>,
+    /// Paper-vs-ours rows.
+    pub comparisons: Vec<PaperComparison>,
+}
+
+impl ReportOutcome {
+    /// Whether every property of the design's own run holds.
+    pub fn all_hold(&self) -> bool {
+        self.main.check.all_hold()
+    }
+}
+
+/// Runs `design` (its law, allocation and integrator on its plant), checks
+/// torques, tensions, voltages and completion, and writes the report to `out`.
+///
+/// When the reference is a circle and the design starts elsewhere than its
+/// centre, the same design is also run from rest at the centre: the 4 cm step
+/// that the thesis's "converges in about 60 ms" implies (EXPERIMENTS.md Y1 notes).
+///
+/// # Errors
+/// [`ReportError::InvalidInput`] when the design cannot be simulated (the
+/// simulator's or model's error), and drawing or I/O failures.
+pub fn report_design(design: &Design, out: &Path) -> Result<ReportOutcome, ReportError> {
+    let run = |d: &Design| {
+        run_stiff_design(d).map_err(|e| ReportError::InvalidInput {
+            what: format!("design {}", d.source),
+            reason: e.to_string(),
+        })
+    };
+    let main_run = run(design)?;
+    let main = Scenario {
+        slug: String::new(),
+        title: "Design run".into(),
+        note: format!(
+            "The design as written: start at q0 = ({}, {}) m, qd0 = ({}, {}) m/s.",
+            design.q0[0], design.q0[1], design.qd0[0], design.qd0[1]
+        ),
+        check: check_run(&main_run, Y1_SETTLE_BAND),
+        run: main_run,
+    };
+    let mut extra = Vec::new();
+    if let Trajectory::Circle { center, .. } = design.trajectory {
+        let at_centre = (design.q0[0] - center[0]).hypot(design.q0[1] - center[1]) < 1e-12;
+        if !at_centre {
+            let mut step = design.clone();
+            step.q0 = center.to_vec();
+            step.qd0 = vec![0.0; 2];
+            let r = run(&step)?;
+            extra.push(Scenario {
+                slug: "step-start".into(),
+                title: "Start at rest at the circle's centre (a radial step)".into(),
+                note: "The thesis does not say where the workpiece starts; from the centre the first instant is a step of one radius, which is what its 60 ms convergence suggests. Shown to compare the transient and what the allocation does to the torques.".into(),
+                check: check_run(&r, Y1_SETTLE_BAND),
+                run: r,
+            });
+        }
+    }
+    let comparisons = y1_comparison(&main.check, extra.first().map(|s| &s.check));
+    let report = DesignReport {
+        design,
+        main,
+        extra,
+        comparisons,
+    };
+    let dir = write_design_report(out, &report)?;
+    Ok(ReportOutcome {
+        dir,
+        main: report.main,
+        extra: report.extra,
+        comparisons: report.comparisons,
+    })
+}
