@@ -1,0 +1,126 @@
+//! The `agon` command line: outputs, exit codes and error messages.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn agon(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_agon"))
+        .args(args)
+        .output()
+        .expect("run agon")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("agon-cli-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn plant_eval_json_has_the_contract_keys_and_the_closed_form() {
+    let o = agon(&["plant", "eval", "--model", "thesis-rig", "--q", "0,0", "--qd", "0.1,0", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    for key in ["M", "C", "g", "Mdot", "h", "J"] {
+        assert!(v.get(key).is_some(), "missing key {key}");
+    }
+    // At q = 0, M = (m r^2 + 2 J) I = 3e-6 I (MODELS.md 2.1 with the thesis rig of [Y97] 5.1).
+    let m = &v["M"];
+    assert!((m[0][0].as_f64().unwrap() - 3e-6).abs() < 1e-18);
+    assert!(m[0][1].as_f64().unwrap().abs() < 1e-18);
+    // h = q for the stiff rig, J = I.
+    assert_eq!(v["h"][0].as_f64().unwrap(), 0.0);
+    assert_eq!(v["J"][1][1].as_f64().unwrap(), 1.0);
+    // C = J W Wdot^T; at q = 0, qd = (0.1, 0): bdot_2 = bdot_4 = (-0.1/0.08, 0) (tendons 2, 4
+    // are vertical), bdot_1 = bdot_3 = 0, so C = J (b2 bdot2^T + b4 bdot4^T) = 0 since b2 = -b4.
+    let c = &v["C"];
+    assert!(c[0][0].as_f64().unwrap().abs() < 1e-18);
+}
+
+#[test]
+fn plant_eval_text_output_names_every_term() {
+    let o = agon(&["plant", "eval", "--model", "thesis-rig-elastic", "--q", "0.01,0,0,0,0,0"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = String::from_utf8_lossy(&o.stdout);
+    for key in ["M =", "C =", "g =", "Mdot =", "h =", "J ="] {
+        assert!(s.contains(key), "missing {key} in\n{s}");
+    }
+}
+
+#[test]
+fn bad_input_exits_2_with_one_line() {
+    for args in [
+        vec!["plant", "eval", "--model", "no-such-model", "--q", "0,0"],
+        vec!["plant", "eval", "--model", "thesis-rig", "--q", "0,0,0"],
+        vec!["plant", "eval", "--model", "thesis-rig", "--q", "0.07,0.03"],
+        vec!["plant", "eval", "--model", "thesis-rig", "--q", "0,abc"],
+        vec!["plant", "eval", "--model", "thesis-rig", "--q", "0,0", "--qd", "1"],
+        vec!["report", "--design", "/no/such/design.toml"],
+    ] {
+        let o = agon(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        let err = stderr(&o);
+        assert_eq!(err.trim().lines().count(), 1, "{args:?}: {err}");
+        assert!(err.starts_with("agon: error:"), "{err}");
+    }
+}
+
+#[test]
+fn bad_design_names_file_key_and_line_and_writes_nothing() {
+    let dir = tmp("bad-design");
+    let design = dir.join("bad.toml");
+    std::fs::write(
+        &design,
+        "name = \"bad\"\n[plant]\nkind = \"tendon-stiff\"\npassage_points = [[-0.08, 0.0], [0.0, -0.08], [0.08, 0.0], [0.0, 0.08]]\nmass = -0.01\npulley_radius = 0.01\nrotor_inertia = 1e-6\n",
+    )
+    .unwrap();
+    let out = dir.join("report");
+    let o = agon(&["report", "--design", design.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    assert!(err.contains("bad.toml:5"), "{err}");
+    assert!(err.contains("plant.mass"), "{err}");
+    assert!(err.contains("> 0"), "{err}");
+    assert!(!out.exists(), "no partial output");
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1, "nothing but the design file");
+}
+
+#[test]
+fn default_report_writes_the_figures_and_summary() {
+    let dir = tmp("report");
+    let out = dir.join("agon-report");
+    let o = agon(&["report", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    for f in [
+        "index.md",
+        "index.html",
+        "summary.json",
+        "samples.csv",
+        "path.png",
+        "radial_error.png",
+        "torques.png",
+        "tensions.png",
+        "voltages.png",
+    ] {
+        assert!(out.join(f).is_file(), "missing {f}");
+    }
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(v["all_properties_hold"], serde_json::Value::Bool(true));
+    // EXPERIMENTS.md Y1: the circle of radius 4 cm is tracked; the settled radius is 4 cm.
+    let r = v["summary"]["steady_radius"].as_f64().unwrap();
+    assert!((r - 0.04).abs() < 1e-4, "radius {r}");
+    // Running again replaces the folder whole (no staging directories left behind).
+    let o = agon(&["report", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0));
+    let names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    assert_eq!(names, vec!["agon-report".to_string()]);
+}
