@@ -9,8 +9,10 @@
 //! Conventions are those of `shared/MODELS.md`; SI units throughout.
 #![deny(missing_docs)]
 
+pub mod chain;
 pub mod error;
 pub mod system;
 
+pub use chain::{ChainData, SerialChain};
 pub use error::{PlantError, Result};
 pub use system::{NaturalSystem, OutputMap, Terms};
