@@ -1,1 +1,83 @@
-fn main() {}
+//! Per-state cost of the serial-chain dynamics of the [TA81] arm.
+//!
+//! Run: `cargo bench -p agon-plant --bench dynamics -- --warm-up-time 1 --measurement-time 3`.
+
+#![allow(clippy::unwrap_used)]
+
+use std::hint::black_box;
+
+use agon_plant::chain::ta81_arm;
+use agon_plant::{NaturalSystem, Terms};
+use criterion::{criterion_group, criterion_main, Criterion};
+use nalgebra::{DMatrix, DVector};
+
+fn dynamics(c: &mut Criterion) {
+    let arm = ta81_arm().unwrap();
+    let q = [0.3, -0.7, 1.1, 0.4];
+    let qd = [0.5, -1.2, 0.8, 2.0];
+    let qdd = [1.0, 0.5, -0.3, 0.2];
+    let mut m = DMatrix::zeros(4, 4);
+    let mut cm = DMatrix::zeros(4, 4);
+    let mut md = DMatrix::zeros(4, 4);
+    let mut g = DVector::zeros(4);
+    let mut tau = DVector::zeros(4);
+    let mut data = arm.workspace();
+    let mut terms = Terms::new(4);
+
+    let mut grp = c.benchmark_group("ta81");
+    grp.bench_function("M (CRBA)", |b| {
+        b.iter(|| arm.mass_matrix(black_box(&q), &mut m).unwrap())
+    });
+    grp.bench_function("C (AD Christoffel)", |b| {
+        b.iter(|| {
+            arm.coriolis_matrix(black_box(&q), black_box(&qd), &mut cm)
+                .unwrap()
+        })
+    });
+    grp.bench_function("g", |b| {
+        b.iter(|| arm.gravity(black_box(&q), &mut g).unwrap())
+    });
+    grp.bench_function("Mdot (AD)", |b| {
+        b.iter(|| {
+            arm.mass_matrix_dot(black_box(&q), black_box(&qd), &mut md)
+                .unwrap()
+        })
+    });
+    grp.bench_function("M + C + g (mcg_with)", |b| {
+        b.iter(|| {
+            arm.mcg_with(
+                &mut data,
+                black_box(&q),
+                black_box(&qd),
+                &mut m,
+                &mut cm,
+                &mut g,
+            )
+            .unwrap()
+        })
+    });
+    grp.bench_function("M + C + g (trait methods)", |b| {
+        b.iter(|| {
+            arm.mass_matrix(black_box(&q), &mut m).unwrap();
+            arm.coriolis_matrix(black_box(&q), black_box(&qd), &mut cm)
+                .unwrap();
+            arm.gravity(black_box(&q), &mut g).unwrap();
+        })
+    });
+    grp.bench_function("M + C + g + Mdot (terms_with)", |b| {
+        b.iter(|| {
+            arm.terms_with(&mut data, black_box(&q), black_box(&qd), &mut terms)
+                .unwrap()
+        })
+    });
+    grp.bench_function("inverse dynamics (RNEA)", |b| {
+        b.iter(|| {
+            arm.inverse_dynamics(black_box(&q), black_box(&qd), black_box(&qdd), &mut tau)
+                .unwrap()
+        })
+    });
+    grp.finish();
+}
+
+criterion_group!(benches, dynamics);
+criterion_main!(benches);

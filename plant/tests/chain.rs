@@ -234,7 +234,7 @@ fn random_chain() -> impl Strategy<Value = SerialChain> {
             }
             let rot = Rotation3::from_euler_angles(rpy[0], rpy[1], rpy[2]);
             let name = format!("j{k}");
-            let j = if prism && k > 0 {
+            let j = if prism {
                 Joint::prismatic(&name, axis)
             } else {
                 Joint::revolute(&name, axis)

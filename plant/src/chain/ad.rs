@@ -247,10 +247,22 @@ impl<S: Real> M3<S> {
     /// `A c` for a constant vector `c`.
     #[inline(always)]
     pub fn mul_vc(&self, c: &Vector3<f64>) -> V3<S> {
-        let r = |i: usize| {
-            self.0[i][0].scale(c[0]) + self.0[i][1].scale(c[1]) + self.0[i][2].scale(c[2])
-        };
-        V3([r(0), r(1), r(2)])
+        // Model constants are often sparse (axes, offsets along one axis): skip zeros.
+        let mut out = V3::<S>::default();
+        for j in 0..3 {
+            let cj = c[j];
+            if cj != 0.0 {
+                for i in 0..3 {
+                    out.0[i] += self.0[i][j].scale(cj);
+                }
+            }
+        }
+        out
+    }
+    /// Column `a` of `A`.
+    #[inline(always)]
+    pub fn column(&self, a: usize) -> V3<S> {
+        V3([self.0[0][a], self.0[1][a], self.0[2][a]])
     }
     /// `A B`.
     #[inline(always)]
@@ -273,20 +285,6 @@ impl<S: Real> M3<S> {
                 out.0[i][j] = self.0[i][0].scale(c[(0, j)])
                     + self.0[i][1].scale(c[(1, j)])
                     + self.0[i][2].scale(c[(2, j)]);
-            }
-        }
-        out
-    }
-    /// `A B^T`, assumed symmetric: only the upper triangle is computed and mirrored.
-    #[inline(always)]
-    pub fn mul_mt_sym(&self, b: &Self) -> Self {
-        let mut out = Self::default();
-        for i in 0..3 {
-            for j in i..3 {
-                let v =
-                    self.0[i][0] * b.0[j][0] + self.0[i][1] * b.0[j][1] + self.0[i][2] * b.0[j][2];
-                out.0[i][j] = v;
-                out.0[j][i] = v;
             }
         }
         out

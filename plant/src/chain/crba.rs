@@ -37,14 +37,14 @@ pub(crate) struct CrbaState<S> {
 }
 
 /// Runs the CRBA; calls `sink(i, j, M_ij)` for `i <= j` and, if `g` is given, writes
-/// the gravity vector into it.
+/// the gravity vector for gravity `gamma` into it.
 #[inline(always)]
 pub(crate) fn crba<S: Real>(
     model: &SerialChain,
     q: &[S],
     st: &mut [CrbaState<S>],
     mut sink: impl FnMut(usize, usize, S),
-    g: Option<&mut [f64]>,
+    g: Option<(&mut [f64], Vector3<f64>)>,
 ) {
     let n = q.len();
     forward_kinematics(model, q, |k, f| {
@@ -56,21 +56,36 @@ pub(crate) fn crba<S: Real>(
         let f = &s.frame;
         let c = f.p.add(&f.r.mul_vc(&d.com));
         let m = d.mass;
-        let ri = f.r.mul_mc(&d.inertia);
-        let mut ibar = ri.mul_mt_sym(&f.r);
-        if m != 0.0 {
-            let c2 = c.dot(&c);
+        // Ibar = R I R^T + m (|c|^2 1 - c c^T), with I = iso 1 + sum w u u^T.
+        let mut ibar = M3::<S>::default();
+        let diag = S::cst(d.inertia_iso) + c.dot(&c).scale(m);
+        for (i, row) in ibar.0.iter_mut().enumerate() {
+            for (j, e) in row.iter_mut().enumerate().skip(i) {
+                let mut v = (c.0[i] * c.0[j]).scale(-m);
+                if i == j {
+                    v += diag;
+                }
+                *e = v;
+            }
+        }
+        for &(w, u, coord) in &d.inertia_terms {
+            if w == 0.0 {
+                continue;
+            }
+            let ru = match coord {
+                Some(a) => f.r.column(a),
+                None => f.r.mul_vc(&u),
+            };
+            let wru = ru.scale(w);
             for i in 0..3 {
                 for j in i..3 {
-                    let mut e = (c.0[i] * c.0[j]).scale(-m);
-                    if i == j {
-                        e += c2.scale(m);
-                    }
-                    ibar.0[i][j] += e;
-                    if i != j {
-                        ibar.0[j][i] += e;
-                    }
+                    ibar.0[i][j] += wru.0[i] * ru.0[j];
                 }
+            }
+        }
+        for i in 0..3 {
+            for j in 0..i {
+                ibar.0[i][j] = ibar.0[j][i];
             }
         }
         s.m = m;
@@ -115,8 +130,7 @@ pub(crate) fn crba<S: Real>(
             sink(i, j, mij);
         }
     }
-    if let Some(g) = g {
-        let gamma = model.gravity;
+    if let Some((g, gamma)) = g {
         for (gk, s) in g.iter_mut().zip(st.iter()) {
             let h: Vector3<f64> = s.h.re();
             let w = s.w.re();

@@ -3,12 +3,12 @@
 //! bodies, inverse dynamics by the RNEA, and the in-place `*_with` variants that
 //! allocate nothing per call.
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{DMatrix, DVector, Rotation3, Unit, Vector3};
 
 use super::ad::Dual;
 use super::crba::{crba, CrbaState};
-use super::kinematics::with_scratch;
-use super::model::SerialChain;
+use super::kinematics::{with_scratch, with_scratch_n};
+use super::model::{JointKind, SerialChain};
 use super::{energy, rnea};
 use crate::error::{check_vec, PlantError, Result};
 use crate::system::{check_out_mat, check_out_vec, NaturalSystem, Terms};
@@ -57,18 +57,19 @@ fn christoffel(
     mut c: Option<&mut DMatrix<f64>>,
     mut mdot: Option<&mut DMatrix<f64>>,
 ) {
-    let at = |k: usize, i: usize, j: usize| dm[(k * n + i) * n + j];
+    let nn = n * n;
+    let dot = |row: &[f64]| row.iter().zip(qd).map(|(a, b)| a * b).sum::<f64>();
     for i in 0..n {
         for j in 0..n {
-            let mut md = 0.0;
-            let mut aij = 0.0;
-            let mut aji = 0.0;
-            for (k, &v) in qd.iter().enumerate() {
-                md += at(k, i, j) * v;
-                aij += at(j, i, k) * v;
-                aji += at(i, j, k) * v;
-            }
+            let md: f64 = dm[i * n + j..]
+                .iter()
+                .step_by(nn)
+                .zip(qd)
+                .map(|(a, b)| a * b)
+                .sum();
             if let Some(c) = c.as_deref_mut() {
+                let aij = dot(&dm[j * nn + i * n..][..n]);
+                let aji = dot(&dm[i * nn + j * n..][..n]);
                 c[(i, j)] = 0.5 * (md + aij - aji);
             }
             if let Some(m) = mdot.as_deref_mut() {
@@ -87,7 +88,7 @@ impl SerialChain {
     /// `M(q)` by the CRBA, without input checks (internal).
     pub(crate) fn mass_matrix_unchecked(&self, q: &[f64], m: &mut DMatrix<f64>) {
         let n = q.len();
-        with_scratch(n, CrbaState::<f64>::default(), |st| {
+        let run = |st: &mut [CrbaState<f64>]| {
             crba(
                 self,
                 q,
@@ -98,12 +99,23 @@ impl SerialChain {
                 },
                 None,
             );
-        });
+        };
+        if n <= 4 {
+            with_scratch_n::<4, _, _>(n, CrbaState::<f64>::default(), run);
+        } else {
+            with_scratch(n, CrbaState::<f64>::default(), run);
+        }
     }
 
-    /// One AD pass of the CRBA seeded along `q_k0 .. q_k0+N-1`: `M`, those partials
-    /// of `M` into `dm`, and optionally `g`.
-    fn dual_pass_n<const N: usize>(
+    /// One AD pass of the CRBA seeded along `q_{k0+1} .. q_{k0+N}`: `M`, those
+    /// partials of `M` into `dm`, and optionally `g`. Scratch lives on the stack when
+    /// `nq <= NQ` (callers pass `NQ = nq`), on the heap otherwise.
+    ///
+    /// Uses the base symmetry: joint 1 moves the whole chain rigidly, so
+    /// `M(q) = M(0, q_2, ..)` and `dM/dq_1 = 0` for every chain, and
+    /// `g(q) = g(0, q_2, ..)` under the gravity seen from the moved chain,
+    /// `gamma' = Rot(a_1, q_1)^T gamma` (revolute) or `gamma` (prismatic).
+    fn dual_pass_n<const N: usize, const NQ: usize>(
         &self,
         q: &[f64],
         k0: usize,
@@ -112,11 +124,12 @@ impl SerialChain {
         g: Option<&mut [f64]>,
     ) {
         let n = q.len();
-        with_scratch(n, Dual::<N>::default(), |qs| {
-            for (i, (s, &v)) in qs.iter_mut().zip(q).enumerate() {
-                *s = Dual::var(v, i.wrapping_sub(k0));
+        let g = g.map(|g| (g, self.base_gravity(q[0])));
+        with_scratch_n::<NQ, _, _>(n, Dual::<N>::default(), |qs| {
+            for (i, (s, &v)) in qs.iter_mut().zip(q).enumerate().skip(1) {
+                *s = Dual::var(v, (i - 1).wrapping_sub(k0));
             }
-            with_scratch(n, CrbaState::<Dual<N>>::default(), |st| {
+            with_scratch_n::<NQ, _, _>(n, CrbaState::<Dual<N>>::default(), |st| {
                 crba(
                     self,
                     qs,
@@ -125,7 +138,7 @@ impl SerialChain {
                         m[(i, j)] = v.re;
                         m[(j, i)] = v.re;
                         for (t, &e) in v.eps.iter().enumerate() {
-                            let k = k0 + t;
+                            let k = k0 + t + 1;
                             if k < n {
                                 dm[(k * n + i) * n + j] = e;
                                 dm[(k * n + j) * n + i] = e;
@@ -138,22 +151,36 @@ impl SerialChain {
         });
     }
 
-    /// `M`, all `dM/dq_k` and optionally `g`: monomorphized dual numbers for
-    /// `nq <= 8`, chunks of 8 directions beyond.
+    /// Gravity as seen from the chain with `q_1 = 0`.
+    fn base_gravity(&self, q1: f64) -> Vector3<f64> {
+        let d = &self.data[0];
+        match d.kind {
+            JointKind::Revolute => {
+                Rotation3::from_axis_angle(&Unit::new_unchecked(d.axis), -q1) * self.gravity
+            }
+            JointKind::Prismatic => self.gravity,
+        }
+    }
+
+    /// `M`, all `dM/dq_k` and optionally `g`: monomorphized dual numbers with
+    /// `nq - 1` directions for `nq <= 9`, chunks of 8 directions beyond.
     fn dual_pass(&self, q: &[f64], m: &mut DMatrix<f64>, dm: &mut [f64], g: Option<&mut [f64]>) {
-        match q.len() {
-            1 => self.dual_pass_n::<1>(q, 0, m, dm, g),
-            2 => self.dual_pass_n::<2>(q, 0, m, dm, g),
-            3 => self.dual_pass_n::<3>(q, 0, m, dm, g),
-            4 => self.dual_pass_n::<4>(q, 0, m, dm, g),
-            5 => self.dual_pass_n::<5>(q, 0, m, dm, g),
-            6 => self.dual_pass_n::<6>(q, 0, m, dm, g),
-            7 => self.dual_pass_n::<7>(q, 0, m, dm, g),
-            8 => self.dual_pass_n::<8>(q, 0, m, dm, g),
+        let n = q.len();
+        dm[..n * n].fill(0.0);
+        match n {
+            1 => self.dual_pass_n::<0, 1>(q, 0, m, dm, g),
+            2 => self.dual_pass_n::<1, 2>(q, 0, m, dm, g),
+            3 => self.dual_pass_n::<2, 3>(q, 0, m, dm, g),
+            4 => self.dual_pass_n::<3, 4>(q, 0, m, dm, g),
+            5 => self.dual_pass_n::<4, 5>(q, 0, m, dm, g),
+            6 => self.dual_pass_n::<5, 6>(q, 0, m, dm, g),
+            7 => self.dual_pass_n::<6, 7>(q, 0, m, dm, g),
+            8 => self.dual_pass_n::<7, 8>(q, 0, m, dm, g),
+            9 => self.dual_pass_n::<8, 9>(q, 0, m, dm, g),
             n => {
                 let mut g = g;
-                for k0 in (0..n).step_by(8) {
-                    self.dual_pass_n::<8>(q, k0, m, dm, g.take());
+                for k0 in (0..n - 1).step_by(8) {
+                    self.dual_pass_n::<8, 0>(q, k0, m, dm, g.take());
                 }
             }
         }

@@ -29,6 +29,23 @@ pub(crate) fn with_scratch<T: Copy, R>(n: usize, init: T, f: impl FnOnce(&mut [T
     }
 }
 
+/// As [`with_scratch`] with the stack size `N` chosen by the caller (e.g. `N = nq`
+/// for a kernel monomorphized per chain size, so no more than needed is zeroed).
+#[inline(always)]
+pub(crate) fn with_scratch_n<const N: usize, T: Copy, R>(
+    n: usize,
+    init: T,
+    f: impl FnOnce(&mut [T]) -> R,
+) -> R {
+    if n <= N {
+        let mut a = [init; N];
+        f(&mut a[..n])
+    } else {
+        let mut v = vec![init; n];
+        f(&mut v)
+    }
+}
+
 /// World pose of one link frame and its joint axis.
 #[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct Frame<S> {
@@ -40,20 +57,53 @@ pub(crate) struct Frame<S> {
     pub z: V3<S>,
 }
 
-/// `Rot(a, q)` from `sin q`, `cos q` (Rodrigues' formula).
+/// `R Rot(a, q)` from `sin q`, `cos q` (Rodrigues' formula,
+/// `R (a a^T + c (I - a a^T) + s [a]x)`), with a sparse fast path for coordinate axes.
+/// `r = None` stands for the identity.
 #[inline(always)]
-fn rodrigues<S: Real>(d: &JointData, s: S, c: S) -> M3<S> {
-    let a = &d.axis;
-    let k = [[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]];
-    let mut out = M3::<S>::default();
-    for (i, row) in out.0.iter_mut().enumerate() {
+fn times_rot<S: Real>(r: Option<&M3<S>>, d: &JointData, s: S, c: S) -> M3<S> {
+    if let Some((a, sign)) = d.coord_axis {
+        let s = s.scale(sign);
+        let (b, e) = ((a + 1) % 3, (a + 2) % 3);
+        // Rot_a maps e_b -> c e_b + s e_e and e_e -> -s e_b + c e_e.
+        return match r {
+            None => {
+                let mut out = M3::<S>::identity();
+                out.0[b][b] = c;
+                out.0[e][b] = s;
+                out.0[b][e] = -s;
+                out.0[e][e] = c;
+                out
+            }
+            Some(r) => {
+                let mut out = *r;
+                for row in 0..3 {
+                    let (xb, xe) = (r.0[row][b], r.0[row][e]);
+                    out.0[row][b] = c * xb + s * xe;
+                    out.0[row][e] = c * xe - s * xb;
+                }
+                out
+            }
+        };
+    }
+    let ax = &d.axis;
+    let k = [
+        [0.0, -ax[2], ax[1]],
+        [ax[2], 0.0, -ax[0]],
+        [-ax[1], ax[0], 0.0],
+    ];
+    let mut rot = M3::<S>::default();
+    for (i, row) in rot.0.iter_mut().enumerate() {
         for (j, e) in row.iter_mut().enumerate() {
             let aat = d.aat[(i, j)];
             let delta = if i == j { 1.0 } else { 0.0 };
             *e = S::cst(aat) + c.scale(delta - aat) + s.scale(k[i][j]);
         }
     }
-    out
+    match r {
+        None => rot,
+        Some(r) => r.mul_m(&rot),
+    }
 }
 
 /// Forward kinematics; calls `out(k, frame_k)` for each link, base first.
@@ -67,21 +117,24 @@ pub(crate) fn forward_kinematics<S: Real>(
     let mut pp = V3::<S>::default();
     let mut first = true;
     for (k, (d, &qi)) in model.data.iter().zip(q).enumerate() {
-        let z = if first {
-            V3::cst(&d.axis)
-        } else {
-            rp.mul_vc(&d.axis)
+        let z = match (first, d.coord_axis) {
+            (true, _) => V3::cst(&d.axis),
+            (false, Some((a, sign))) if sign > 0.0 => rp.column(a),
+            (false, Some((a, _))) => rp.column(a).scale(-1.0),
+            (false, None) => rp.mul_vc(&d.axis),
         };
-        let mut p = pp.add(&rp.mul_vc(&d.trans));
+        let mut p = if d.trans == Vector3::zeros() {
+            pp
+        } else if first {
+            V3::cst(&d.trans)
+        } else {
+            pp.add(&rp.mul_vc(&d.trans))
+        };
+        let prev = if first { None } else { Some(&rp) };
         let r1 = match d.kind {
             JointKind::Revolute => {
                 let (s, c) = qi.sin_cos();
-                let rot = rodrigues(d, s, c);
-                if first {
-                    rot
-                } else {
-                    rp.mul_m(&rot)
-                }
+                times_rot(prev, d, s, c)
             }
             JointKind::Prismatic => {
                 p = p.add(&z.mul_s(qi));

@@ -119,6 +119,9 @@ impl Link {
     }
 }
 
+/// A rank-one inertia term `(w, u, Some(a) if u = +-e_a)`: `w u u^T`.
+pub(crate) type InertiaTerm = (f64, Vector3<f64>, Option<usize>);
+
 /// Per-joint data precomputed at construction (internal).
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct JointData {
@@ -133,6 +136,12 @@ pub(crate) struct JointData {
     pub mass: f64,
     pub com: Vector3<f64>,
     pub inertia: Matrix3<f64>,
+    /// `Some((a, sign))` if the axis is `sign * e_a` (a fast path of the kinematics).
+    pub coord_axis: Option<(usize, f64)>,
+    /// `inertia = iso 1 + sum_k w_k u_k u_k^T` (at most two nonzero terms).
+    pub inertia_iso: f64,
+    /// The terms `(w_k, u_k, Some(a) if u_k = +-e_a)`; `w_k = 0` terms are unused.
+    pub inertia_terms: [InertiaTerm; 2],
 }
 
 /// An immutable serial chain of rigid links joined by revolute and prismatic joints,
@@ -267,7 +276,15 @@ fn validate(j: &Joint, l: &Link) -> Result<JointData> {
     check_nonnegative(&ln("mass"), l.mass)?;
     check_finite(&ln("com"), l.com.as_slice())?;
     check_inertia(&ln("inertia"), &l.inertia)?;
+    let coord_axis = (0..3).find_map(|a| {
+        let others_zero = (0..3).all(|b| b == a || axis[b] == 0.0);
+        (others_zero && axis[a].abs() == 1.0).then_some((a, axis[a]))
+    });
+    let (inertia_iso, inertia_terms) = split_inertia(&l.inertia);
     Ok(JointData {
+        coord_axis,
+        inertia_iso,
+        inertia_terms,
         kind: j.kind,
         axis,
         aat: axis * axis.transpose(),
@@ -307,4 +324,30 @@ pub(crate) fn check_inertia(what: &str, i: &Matrix3<f64>) -> Result<()> {
         });
     }
     Ok(())
+}
+
+/// `I = iso 1 + sum_k w_k u_k u_k^T` with `iso` the middle principal moment: one term
+/// vanishes for an axisymmetric body, both for a spherical one. Exact for diagonal `I`.
+fn split_inertia(i: &Matrix3<f64>) -> (f64, [InertiaTerm; 2]) {
+    let diagonal = (0..3).all(|r| (0..3).all(|c| r == c || i[(r, c)] == 0.0));
+    let mut pairs: [InertiaTerm; 3] = if diagonal {
+        [0, 1, 2].map(|a| {
+            let mut u = Vector3::zeros();
+            u[a] = 1.0;
+            (i[(a, a)], u, Some(a))
+        })
+    } else {
+        let e = SymmetricEigen::new(*i);
+        [0, 1, 2].map(|k| {
+            (
+                e.eigenvalues[k],
+                e.eigenvectors.column(k).into_owned(),
+                None,
+            )
+        })
+    };
+    pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let iso = pairs[1].0;
+    let [lo, _, hi] = pairs;
+    (iso, [(lo.0 - iso, lo.1, lo.2), (hi.0 - iso, hi.1, hi.2)])
 }
