@@ -13,12 +13,14 @@
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
 )]
 
+pub mod chain;
 pub mod error;
 pub mod motor;
 pub mod sim;
 pub mod system;
 pub mod tendon;
 
+pub use chain::{ChainData, SerialChain};
 pub use error::{PlantError, Result};
 pub use motor::DcMotor;
 pub use sim::{simulate, SimOptions, SimStatus};
