@@ -23,7 +23,17 @@ fn stderr(o: &Output) -> String {
 
 #[test]
 fn plant_eval_json_has_the_contract_keys_and_the_closed_form() {
-    let o = agon(&["plant", "eval", "--model", "thesis-rig", "--q", "0,0", "--qd", "0.1,0", "--json"]);
+    let o = agon(&[
+        "plant",
+        "eval",
+        "--model",
+        "thesis-rig",
+        "--q",
+        "0,0",
+        "--qd",
+        "0.1,0",
+        "--json",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     for key in ["M", "C", "g", "Mdot", "h", "J"] {
@@ -44,7 +54,14 @@ fn plant_eval_json_has_the_contract_keys_and_the_closed_form() {
 
 #[test]
 fn plant_eval_text_output_names_every_term() {
-    let o = agon(&["plant", "eval", "--model", "thesis-rig-elastic", "--q", "0.01,0,0,0,0,0"]);
+    let o = agon(&[
+        "plant",
+        "eval",
+        "--model",
+        "thesis-rig-elastic",
+        "--q",
+        "0.01,0,0,0,0,0",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let s = String::from_utf8_lossy(&o.stdout);
     for key in ["M =", "C =", "g =", "Mdot =", "h =", "J ="] {
@@ -59,7 +76,16 @@ fn bad_input_exits_2_with_one_line() {
         vec!["plant", "eval", "--model", "thesis-rig", "--q", "0,0,0"],
         vec!["plant", "eval", "--model", "thesis-rig", "--q", "0.07,0.03"],
         vec!["plant", "eval", "--model", "thesis-rig", "--q", "0,abc"],
-        vec!["plant", "eval", "--model", "thesis-rig", "--q", "0,0", "--qd", "1"],
+        vec![
+            "plant",
+            "eval",
+            "--model",
+            "thesis-rig",
+            "--q",
+            "0,0",
+            "--qd",
+            "1",
+        ],
         vec!["report", "--design", "/no/such/design.toml"],
     ] {
         let o = agon(&args);
@@ -80,14 +106,24 @@ fn bad_design_names_file_key_and_line_and_writes_nothing() {
     )
     .unwrap();
     let out = dir.join("report");
-    let o = agon(&["report", "--design", design.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let o = agon(&[
+        "report",
+        "--design",
+        design.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert_eq!(o.status.code(), Some(2));
     let err = stderr(&o);
     assert!(err.contains("bad.toml:5"), "{err}");
     assert!(err.contains("plant.mass"), "{err}");
     assert!(err.contains("> 0"), "{err}");
     assert!(!out.exists(), "no partial output");
-    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1, "nothing but the design file");
+    assert_eq!(
+        std::fs::read_dir(&dir).unwrap().count(),
+        1,
+        "nothing but the design file"
+    );
 }
 
 #[test]

@@ -194,7 +194,7 @@ pub fn run_stiff_design(design: &Design) -> Result<ClosedLoopRun> {
     let PlantModel::TendonStiff(model) = &design.plant else {
         return Err(SynthError::OutOfRange {
             what: "plant.kind".into(),
-            expected: "\"tendon-stiff\" (the elastic closed loop is not available yet)".into(),
+            expected: "\"tendon-stiff\": closed loops are simulated for stiff tendon rigs; elastic rigs and chains are models only (agon plant eval) in this version".into(),
             got: f64::NAN,
         });
     };

@@ -7,10 +7,12 @@
 
 use std::path::{Path, PathBuf};
 
+use agon_plant::chain::{self, FramePointMap, Joint, Link, Ta81TaskMap};
 use agon_plant::{
-    DcMotor, ElasticTendonPositioner, PlantError, StiffTendonPositioner, TendonGeometry,
-    TendonParams,
+    DcMotor, ElasticTendonPositioner, NaturalSystem, OutputMap, PlantError, SerialChain,
+    StiffTendonPositioner, TendonGeometry, TendonParams,
 };
+use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, Vector3};
 use serde::Deserialize;
 use thiserror::Error;
 
@@ -31,14 +33,48 @@ pub struct DesignError {
     pub message: String,
 }
 
+/// `[[plant.links]]`: one joint of a serial chain and the link it carries.
+#[derive(Debug, Clone, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct LinkSpec {
+    /// Joint name (default `joint<k>`).
+    pub name: Option<String>,
+    /// `revolute` or `prismatic`.
+    pub joint: String,
+    /// Joint axis in the parent link's frame.
+    pub axis: [f64; 3],
+    /// Joint placement: translation from the parent link's frame (m).
+    #[serde(default)]
+    pub origin: [f64; 3],
+    /// Joint placement: rotation roll, pitch, yaw (rad), as in URDF.
+    #[serde(default)]
+    pub rpy: [f64; 3],
+    /// Link mass (kg, >= 0).
+    pub mass: f64,
+    /// Centre of mass in the link frame (m).
+    #[serde(default)]
+    pub com: [f64; 3],
+    /// Inertia about the COM in the link frame: `[ixx, iyy, izz, ixy, ixz, iyz]` (kg m^2).
+    #[serde(default)]
+    pub inertia: [f64; 6],
+}
+
 /// `[plant]`: a preset, optionally with parameters overridden, or explicit parameters.
 #[derive(Debug, Clone, Default, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct PlantSpec {
-    /// Base preset: `thesis-rig`, `thesis-rig-elastic`.
+    /// Base preset: `thesis-rig`, `thesis-rig-elastic`, `ta81-arm`, `planar-2link`.
     pub preset: Option<String>,
-    /// `tendon-stiff` or `tendon-elastic` (implied by the preset).
+    /// `tendon-stiff`, `tendon-elastic` or `chain` (implied by a preset or `urdf`).
     pub kind: Option<String>,
+    /// Chains: a URDF file, relative to the design file.
+    pub urdf: Option<String>,
+    /// Chains: gravity (m/s^2, world frame), default `(0, 0, -9.8)`.
+    pub gravity: Option<[f64; 3]>,
+    /// Chains: the output point on the last link (its frame, m), default its origin.
+    pub tip: Option<[f64; 3]>,
+    /// Chains: explicit joints and links, base first.
+    pub links: Option<Vec<LinkSpec>>,
     /// Passage points `[[x, y], ...]` (m), at least 3, enclosing the workspace.
     pub passage_points: Option<Vec<[f64; 2]>>,
     /// Workpiece mass (kg).
@@ -178,6 +214,60 @@ pub enum PlantModel {
     TendonStiff(StiffTendonPositioner),
     /// Elastic tendons with slack (MODELS.md 2.2).
     TendonElastic(ElasticTendonPositioner),
+    /// A serial chain with its output map (MODELS.md 3).
+    Chain {
+        /// The chain.
+        chain: SerialChain,
+        /// Its output map.
+        output: ChainOutput,
+    },
+}
+
+/// The output map of a chain plant.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ChainOutput {
+    /// `(x, y, z, phi_4)` of the [TA81] arm (MODELS.md 3).
+    Ta81(Ta81TaskMap),
+    /// Position of a point on the last link.
+    Point(FramePointMap),
+}
+
+impl OutputMap for ChainOutput {
+    fn ny(&self) -> usize {
+        match self {
+            Self::Ta81(h) => h.ny(),
+            Self::Point(h) => h.ny(),
+        }
+    }
+    fn nq_out(&self) -> usize {
+        match self {
+            Self::Ta81(h) => h.nq_out(),
+            Self::Point(h) => h.nq_out(),
+        }
+    }
+    fn output(&self, q: &[f64], y: &mut DVector<f64>) -> agon_plant::Result<()> {
+        match self {
+            Self::Ta81(h) => h.output(q, y),
+            Self::Point(h) => h.output(q, y),
+        }
+    }
+    fn jacobian(&self, q: &[f64], j: &mut DMatrix<f64>) -> agon_plant::Result<()> {
+        match self {
+            Self::Ta81(h) => h.jacobian(q, j),
+            Self::Point(h) => h.jacobian(q, j),
+        }
+    }
+    fn jacobian_dot_qd(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        out: &mut DVector<f64>,
+    ) -> agon_plant::Result<()> {
+        match self {
+            Self::Ta81(h) => h.jacobian_dot_qd(q, qd, out),
+            Self::Point(h) => h.jacobian_dot_qd(q, qd, out),
+        }
+    }
 }
 
 impl PlantModel {
@@ -186,6 +276,34 @@ impl PlantModel {
         match self {
             Self::TendonStiff(p) => Some(&p.geometry),
             Self::TendonElastic(p) => Some(&p.geometry),
+            Self::Chain { .. } => None,
+        }
+    }
+
+    /// The dynamics.
+    pub fn system(&self) -> &dyn NaturalSystem {
+        match self {
+            Self::TendonStiff(p) => p,
+            Self::TendonElastic(p) => p,
+            Self::Chain { chain, .. } => chain,
+        }
+    }
+
+    /// The output map.
+    pub fn output(&self) -> &dyn OutputMap {
+        match self {
+            Self::TendonStiff(p) => p,
+            Self::TendonElastic(p) => p,
+            Self::Chain { output, .. } => output,
+        }
+    }
+
+    /// Number of actuators: motors of a tendon rig, joints of a chain.
+    pub fn n_actuators(&self) -> usize {
+        match self {
+            Self::TendonStiff(p) => p.n_tendons(),
+            Self::TendonElastic(p) => p.n_tendons(),
+            Self::Chain { chain, .. } => chain.nq(),
         }
     }
 }
@@ -326,12 +444,9 @@ impl Design {
         build(raw, &ctx, base_dir)
     }
 
-    /// Number of motors (tendons).
+    /// Number of actuators (motors of a tendon rig, joints of a chain).
     pub fn n_motors(&self) -> usize {
-        match &self.plant {
-            PlantModel::TendonStiff(p) => p.n_tendons(),
-            PlantModel::TendonElastic(p) => p.n_tendons(),
-        }
+        self.plant.n_actuators()
     }
 }
 
@@ -416,27 +531,27 @@ fn find_key_line(text: &str, table: &str, key: &str) -> Option<usize> {
 }
 
 fn build(raw: DesignFile, ctx: &Ctx<'_>, base_dir: &Path) -> Result<Design, DesignError> {
-    let plant = build_plant(&raw, ctx)?;
+    let plant = build_plant(&raw, ctx, base_dir)?;
     let motor = build_motor(&raw.motor, ctx)?;
     let controller = build_controller(&raw.controller, ctx)?;
     let trajectory = build_trajectory(&raw.trajectory, ctx)?;
-    let nq = 2;
+    let is_chain = matches!(plant, PlantModel::Chain { .. });
+    let nq = if is_chain { plant.system().nq() } else { 2 };
     let r0 = trajectory.at(0.0);
     let q0 = match &raw.initial.q {
         Some(q) => checked_vec(ctx, "initial", "q", q, nq)?,
+        None if is_chain => vec![0.0; nq],
         None => r0.q.clone(),
     };
     let qd0 = match &raw.initial.qd {
         Some(v) => checked_vec(ctx, "initial", "qd", v, nq)?,
         None => vec![0.0; nq],
     };
-    let geometry = match &plant {
-        PlantModel::TendonStiff(p) => &p.geometry,
-        PlantModel::TendonElastic(p) => &p.geometry,
-    };
-    geometry
-        .check_configuration(&q0)
-        .map_err(|e| ctx.err("initial", "q", e.to_string()))?;
+    if let Some(geometry) = plant.tendon_geometry() {
+        geometry
+            .check_configuration(&q0)
+            .map_err(|e| ctx.err("initial", "q", e.to_string()))?;
+    }
     // Elastic rigs are built at rest in equilibrium at q0 with the pretension.
     let plant = match plant {
         PlantModel::TendonElastic(p) => {
@@ -484,18 +599,25 @@ fn positive(ctx: &Ctx<'_>, table: &str, key: &str, v: f64) -> Result<f64, Design
     Ok(v)
 }
 
-fn build_plant(raw: &DesignFile, ctx: &Ctx<'_>) -> Result<PlantModel, DesignError> {
+fn build_plant(
+    raw: &DesignFile,
+    ctx: &Ctx<'_>,
+    base_dir: &Path,
+) -> Result<PlantModel, DesignError> {
     let p = &raw.plant;
     let preset_kind = match p.preset.as_deref() {
+        None if p.urdf.is_some() || p.links.is_some() => Some("chain"),
         None => None,
         Some("thesis-rig") => Some("tendon-stiff"),
         Some("thesis-rig-elastic") => Some("tendon-elastic"),
+        Some("ta81-arm") | Some("planar-2link") => Some("chain"),
         Some(other) => {
             return Err(ctx.err(
                 "plant",
                 "preset",
                 format!(
-                    "unknown preset \"{other}\": expected \"thesis-rig\" or \"thesis-rig-elastic\""
+                    "unknown preset \"{other}\": expected one of {}",
+                    crate::models::PRESETS.join(", ")
                 ),
             ))
         }
@@ -517,10 +639,27 @@ fn build_plant(raw: &DesignFile, ctx: &Ctx<'_>) -> Result<PlantModel, DesignErro
             return Err(ctx.err(
                 "plant",
                 "kind",
-                "missing: expected kind = \"tendon-stiff\" or \"tendon-elastic\", or a preset",
+                "missing: expected kind = \"tendon-stiff\", \"tendon-elastic\" or \"chain\", or a preset",
             ))
         }
     };
+    if kind == "chain" {
+        return build_chain(p, ctx, base_dir);
+    }
+    for (key, present) in [
+        ("urdf", p.urdf.is_some()),
+        ("gravity", p.gravity.is_some()),
+        ("tip", p.tip.is_some()),
+        ("links", p.links.is_some()),
+    ] {
+        if present {
+            return Err(ctx.err(
+                "plant",
+                key,
+                format!("only for kind = \"chain\", not \"{kind}\""),
+            ));
+        }
+    }
     let base = TendonParams::thesis();
     let from_preset = p.preset.is_some();
     let param = |key: &str, v: Option<f64>, default: f64| -> Result<f64, DesignError> {
@@ -610,9 +749,127 @@ fn build_plant(raw: &DesignFile, ctx: &Ctx<'_>) -> Result<PlantModel, DesignErro
         other => Err(ctx.err(
             "plant",
             "kind",
-            format!("unknown kind \"{other}\": expected \"tendon-stiff\" or \"tendon-elastic\""),
+            format!("unknown kind \"{other}\": expected \"tendon-stiff\", \"tendon-elastic\" or \"chain\""),
         )),
     }
+}
+
+fn build_chain(p: &PlantSpec, ctx: &Ctx<'_>, base_dir: &Path) -> Result<PlantModel, DesignError> {
+    for (key, present) in [
+        ("passage_points", p.passage_points.is_some()),
+        ("mass", p.mass.is_some()),
+        ("pulley_radius", p.pulley_radius.is_some()),
+        ("rotor_inertia", p.rotor_inertia.is_some()),
+        ("coulomb_friction", p.coulomb_friction.is_some()),
+        ("tendon_stiffness", p.tendon_stiffness.is_some()),
+        ("tendon_damping", p.tendon_damping.is_some()),
+        ("pretension", p.pretension.is_some()),
+    ] {
+        if present {
+            return Err(ctx.err("plant", key, "only for tendon rigs, not kind = \"chain\""));
+        }
+    }
+    let sources = [p.preset.is_some(), p.urdf.is_some(), p.links.is_some()];
+    if sources.iter().filter(|&&b| b).count() != 1 {
+        return Err(ctx.err(
+            "plant",
+            "kind",
+            "a chain needs exactly one of preset = \"ta81-arm\" | \"planar-2link\", urdf = \"file.urdf\", or [[plant.links]]",
+        ));
+    }
+    let gravity = match p.gravity {
+        Some(g) => {
+            checked_vec(ctx, "plant", "gravity", &g, 3)?;
+            Some(Vector3::from(g))
+        }
+        None => None,
+    };
+    let with_gravity = |c: SerialChain, key: &str| -> Result<SerialChain, DesignError> {
+        match gravity {
+            None => Ok(c),
+            Some(g) => SerialChain::with_gravity(c.joints().to_vec(), c.links().to_vec(), g)
+                .map_err(|e| ctx.plant_err(key, e)),
+        }
+    };
+    if let Some(name) = p.preset.as_deref() {
+        if p.tip.is_some() {
+            return Err(ctx.err(
+                "plant",
+                "tip",
+                "presets fix their output map; use urdf or [[plant.links]] to choose a tip",
+            ));
+        }
+        return match name {
+            "ta81-arm" => {
+                let c = chain::ta81_arm_with_task_map().map_err(|e| ctx.plant_err("preset", e))?;
+                Ok(PlantModel::Chain {
+                    chain: with_gravity(c.chain, "gravity")?,
+                    output: ChainOutput::Ta81(c.output),
+                })
+            }
+            _ => {
+                let c = chain::planar_2link().map_err(|e| ctx.plant_err("preset", e))?;
+                let c = with_gravity(c, "gravity")?;
+                let out = FramePointMap::with_rows(&c, Vector3::new(1.0, 0.0, 0.0), &[0, 1])
+                    .map_err(|e| ctx.plant_err("preset", e))?;
+                Ok(PlantModel::Chain {
+                    chain: c,
+                    output: ChainOutput::Point(out),
+                })
+            }
+        };
+    }
+    let tip = match p.tip {
+        Some(t) => {
+            checked_vec(ctx, "plant", "tip", &t, 3)?;
+            Vector3::from(t)
+        }
+        None => Vector3::zeros(),
+    };
+    let chain = if let Some(file) = &p.urdf {
+        let path = base_dir.join(file);
+        let c = SerialChain::from_urdf_file(&path).map_err(|e| ctx.plant_err("urdf", e))?;
+        with_gravity(c, "urdf")?
+    } else {
+        let specs = p.links.as_deref().unwrap_or_default();
+        let mut joints = Vec::with_capacity(specs.len());
+        let mut links = Vec::with_capacity(specs.len());
+        for (k, l) in specs.iter().enumerate() {
+            let key = format!("links[{k}]");
+            let name = l.name.clone().unwrap_or_else(|| format!("joint{}", k + 1));
+            let axis = Vector3::from(l.axis);
+            let joint = match l.joint.as_str() {
+                "revolute" => Joint::revolute(&name, axis),
+                "prismatic" => Joint::prismatic(&name, axis),
+                other => {
+                    return Err(ctx.err(
+                        "plant",
+                        &format!("{key}.joint"),
+                        format!(
+                            "unknown joint \"{other}\": expected \"revolute\" or \"prismatic\""
+                        ),
+                    ))
+                }
+            };
+            let rot = Rotation3::from_euler_angles(l.rpy[0], l.rpy[1], l.rpy[2]);
+            joints.push(joint.with_placement(rot, Vector3::from(l.origin)));
+            let [ixx, iyy, izz, ixy, ixz, iyz] = l.inertia;
+            let inertia = Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz);
+            links.push(Link::new(
+                &format!("link{}", k + 1),
+                l.mass,
+                Vector3::from(l.com),
+                inertia,
+            ));
+        }
+        let g = gravity.unwrap_or(Vector3::new(0.0, 0.0, -9.8));
+        SerialChain::with_gravity(joints, links, g).map_err(|e| ctx.plant_err("links", e))?
+    };
+    let output = FramePointMap::new(&chain, tip).map_err(|e| ctx.plant_err("tip", e))?;
+    Ok(PlantModel::Chain {
+        chain,
+        output: ChainOutput::Point(output),
+    })
 }
 
 fn elastic_at(

@@ -18,10 +18,15 @@ pub struct LoadedModel {
 }
 
 /// The preset names `--model` accepts.
-pub const PRESETS: &[&str] = &["thesis-rig", "thesis-rig-elastic"];
+pub const PRESETS: &[&str] = &[
+    "thesis-rig",
+    "thesis-rig-elastic",
+    "ta81-arm",
+    "planar-2link",
+];
 
 /// Loads `arg`: a preset from [`PRESETS`], a `*.toml` design file (its plant), or
-/// a `*.urdf` file.
+/// a `*.urdf` file (output map: the origin of the last link, `(x, y, z)`).
 ///
 /// # Errors
 /// A [`DesignError`] naming the argument and what was expected.
@@ -37,6 +42,16 @@ pub fn load_model(arg: &str) -> Result<LoadedModel, DesignError> {
             system: Box::new(ElasticTendonPositioner::thesis_rig()),
             output: Box::new(ElasticTendonPositioner::thesis_rig()),
         }),
+        "ta81-arm" | "planar-2link" => {
+            let text = format!("[plant]\npreset = \"{arg}\"\n");
+            let design = Design::from_toml_str(&text, "--model", Path::new("."))?;
+            Ok(from_plant(arg, design.plant))
+        }
+        _ if arg.ends_with(".urdf") => {
+            let text = format!("[plant]\nurdf = {:?}\n", arg);
+            let design = Design::from_toml_str(&text, "--model", Path::new("."))?;
+            Ok(from_plant(arg, design.plant))
+        }
         _ if arg.ends_with(".toml") => {
             let design = Design::from_file(Path::new(arg))?;
             Ok(from_plant(arg, design.plant))
@@ -64,6 +79,11 @@ fn from_plant(name: &str, plant: PlantModel) -> LoadedModel {
             name: name.into(),
             system: Box::new(p.clone()),
             output: Box::new(p),
+        },
+        PlantModel::Chain { chain, output } => LoadedModel {
+            name: name.into(),
+            system: Box::new(chain),
+            output: Box::new(output),
         },
     }
 }
