@@ -7,7 +7,7 @@
 use std::hint::black_box;
 
 use agon_plant::chain::ta81_arm;
-use agon_plant::{NaturalSystem, Terms};
+use agon_plant::{ElasticTendonPositioner, NaturalSystem, StiffTendonPositioner, Terms};
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{DMatrix, DVector};
 
@@ -74,6 +74,67 @@ fn dynamics(c: &mut Criterion) {
         b.iter(|| {
             arm.inverse_dynamics(black_box(&q), black_box(&qd), black_box(&qdd), &mut tau)
                 .unwrap()
+        })
+    });
+    grp.finish();
+
+    // The thesis rig [Y97] 5.1 at an off-centre state inside |x| + |y| < 0.08.
+    let rig = StiffTendonPositioner::thesis_rig();
+    let (q2, qd2) = ([0.02, -0.015], [0.1, 0.2]);
+    let mut m2 = DMatrix::zeros(2, 2);
+    let mut c2 = DMatrix::zeros(2, 2);
+    let mut md2 = DMatrix::zeros(2, 2);
+    let mut g2 = DVector::zeros(2);
+    let mut grp = c.benchmark_group("tendon-stiff");
+    grp.bench_function("M", |b| {
+        b.iter(|| rig.mass_matrix(black_box(&q2), &mut m2).unwrap())
+    });
+    grp.bench_function("C", |b| {
+        b.iter(|| {
+            rig.coriolis_matrix(black_box(&q2), black_box(&qd2), &mut c2)
+                .unwrap()
+        })
+    });
+    grp.bench_function("g", |b| {
+        b.iter(|| rig.gravity(black_box(&q2), &mut g2).unwrap())
+    });
+    grp.bench_function("Mdot", |b| {
+        b.iter(|| {
+            rig.mass_matrix_dot(black_box(&q2), black_box(&qd2), &mut md2)
+                .unwrap()
+        })
+    });
+    grp.bench_function("M + C + g", |b| {
+        b.iter(|| {
+            rig.mass_matrix(black_box(&q2), &mut m2).unwrap();
+            rig.coriolis_matrix(black_box(&q2), black_box(&qd2), &mut c2)
+                .unwrap();
+            rig.gravity(black_box(&q2), &mut g2).unwrap();
+        })
+    });
+    grp.finish();
+
+    let el = ElasticTendonPositioner::thesis_rig();
+    let q6 = [0.02, -0.015, 0.1, -0.2, 0.05, 0.0];
+    let qd6 = [0.1, 0.2, 3.0, -1.0, 2.0, 0.5];
+    let mut terms6 = Terms::new(6);
+    let mut acc6 = DVector::zeros(6);
+    let mut grp = c.benchmark_group("tendon-elastic");
+    grp.bench_function("M + C + g + Mdot", |b| {
+        b.iter(|| {
+            el.terms(black_box(&q6), black_box(&qd6), &mut terms6)
+                .unwrap()
+        })
+    });
+    grp.bench_function("forward dynamics", |b| {
+        b.iter(|| {
+            el.forward_dynamics(
+                black_box(&q6),
+                black_box(&qd6),
+                black_box(&[0.05; 6]),
+                &mut acc6,
+            )
+            .unwrap()
         })
     });
     grp.finish();

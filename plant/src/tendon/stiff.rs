@@ -56,6 +56,16 @@ impl StiffTendonPositioner {
         self.geometry.n_tendons()
     }
 
+    /// `(b_i, l_i)` for every tendon, computed on the fly (no allocation).
+    fn unit_vectors<'s>(&'s self, q: &[f64]) -> impl Iterator<Item = (Vector2<f64>, f64)> + 's {
+        let qv = Vector2::new(q[0], q[1]);
+        self.geometry.passage_points().iter().map(move |p| {
+            let d = p - qv;
+            let l = d.norm();
+            (d / l, l)
+        })
+    }
+
     fn dirs(&self, q: &[f64]) -> (Vec<f64>, Vec<Vector2<f64>>) {
         let n = self.n_tendons();
         let mut l = vec![0.0; n];
@@ -189,11 +199,10 @@ impl NaturalSystem for StiffTendonPositioner {
     fn mass_matrix(&self, q: &[f64], m: &mut DMatrix<f64>) -> Result<()> {
         self.check_configuration(q)?;
         check_out_mat("M", m, 2, 2)?;
-        let (_, b) = self.dirs(q);
         let p = &self.params;
         let d = p.mass * p.pulley_radius * p.pulley_radius;
         let mut acc = nalgebra::Matrix2::identity() * d;
-        for bi in &b {
+        for (bi, _) in self.unit_vectors(q) {
             acc += bi * bi.transpose() * p.rotor_inertia;
         }
         m.copy_from(&acc);
@@ -203,12 +212,11 @@ impl NaturalSystem for StiffTendonPositioner {
     fn coriolis_matrix(&self, q: &[f64], qd: &[f64], c: &mut DMatrix<f64>) -> Result<()> {
         self.check_state(q, qd)?;
         check_out_mat("C", c, 2, 2)?;
-        let (l, b) = self.dirs(q);
         let qdv = Vector2::new(qd[0], qd[1]);
         let mut acc = nalgebra::Matrix2::zeros();
-        for i in 0..b.len() {
-            let bd = -(qdv - b[i] * b[i].dot(&qdv)) / l[i];
-            acc += b[i] * bd.transpose();
+        for (b, l) in self.unit_vectors(q) {
+            let bd = -(qdv - b * b.dot(&qdv)) / l;
+            acc += b * bd.transpose();
         }
         c.copy_from(&(acc * self.params.rotor_inertia));
         Ok(())
@@ -224,12 +232,11 @@ impl NaturalSystem for StiffTendonPositioner {
     fn mass_matrix_dot(&self, q: &[f64], qd: &[f64], mdot: &mut DMatrix<f64>) -> Result<()> {
         self.check_state(q, qd)?;
         check_out_mat("Mdot", mdot, 2, 2)?;
-        let (l, b) = self.dirs(q);
         let qdv = Vector2::new(qd[0], qd[1]);
         let mut acc = nalgebra::Matrix2::zeros();
-        for i in 0..b.len() {
-            let bd = -(qdv - b[i] * b[i].dot(&qdv)) / l[i];
-            acc += bd * b[i].transpose() + b[i] * bd.transpose();
+        for (b, l) in self.unit_vectors(q) {
+            let bd = -(qdv - b * b.dot(&qdv)) / l;
+            acc += bd * b.transpose() + b * bd.transpose();
         }
         mdot.copy_from(&(acc * self.params.rotor_inertia));
         Ok(())
