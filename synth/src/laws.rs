@@ -22,6 +22,14 @@ impl LawWorkspace {
             v: DVector::zeros(nq),
         }
     }
+
+    /// `M(q)`, `C(q, qd)` and `g(q)` into the buffers.
+    fn eval(&mut self, sys: &dyn NaturalSystem, q: &[f64], qd: &[f64]) -> Result<()> {
+        sys.mass_matrix(q, &mut self.terms.m)?;
+        sys.coriolis_matrix(q, qd, &mut self.terms.c)?;
+        sys.gravity(q, &mut self.terms.g)?;
+        Ok(())
+    }
 }
 
 fn check_reference(nq: usize, r: &ReferencePoint) -> Result<()> {
@@ -66,9 +74,7 @@ pub fn computed_torque(
     let n = sys.nq();
     check_ws(n, ws)?;
     check_reference(n, reference)?;
-    sys.mass_matrix(q, &mut ws.terms.m)?;
-    sys.coriolis_matrix(q, qd, &mut ws.terms.c)?;
-    sys.gravity(q, &mut ws.terms.g)?;
+    ws.eval(sys, q, qd)?;
     for i in 0..n {
         let e = q[i] - reference.q[i];
         let ed = qd[i] - reference.qd[i];
@@ -115,9 +121,7 @@ pub fn pd_plus(
             });
         }
     }
-    sys.mass_matrix(q, &mut ws.terms.m)?;
-    sys.coriolis_matrix(q, qd, &mut ws.terms.c)?;
-    sys.gravity(q, &mut ws.terms.g)?;
+    ws.eval(sys, q, qd)?;
     let e = DVector::from_iterator(n, (0..n).map(|i| q[i] - reference.q[i]));
     let ed = DVector::from_iterator(n, (0..n).map(|i| qd[i] - reference.qd[i]));
     let qdd_d = DVector::from_column_slice(&reference.qdd);

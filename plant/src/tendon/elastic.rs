@@ -163,11 +163,7 @@ impl ElasticTendonPositioner {
     }
 
     fn dirs(&self, p: Vector2<f64>) -> (Vec<f64>, Vec<Vector2<f64>>) {
-        let n = self.n_tendons();
-        let mut l = vec![0.0; n];
-        let mut b = vec![Vector2::zeros(); n];
-        self.geometry.directions(p, &mut l, &mut b);
-        (l, b)
+        self.geometry.directions(p)
     }
 
     /// Tendon extensions `e_i = l_i(q) - l_i0 + r theta_i` (m); `e_i <= 0` is slack.

@@ -167,18 +167,20 @@ impl TendonGeometry {
     }
 
     /// Tendon lengths `l_i = |P_i - q|` and unit directions `b_i`, without checks.
-    pub(crate) fn directions(
+    pub(crate) fn directions(&self, q: Vector2<f64>) -> (Vec<f64>, Vec<Vector2<f64>>) {
+        self.unit_vectors(q).map(|(b, l)| (l, b)).unzip()
+    }
+
+    /// `(b_i, l_i)` for every tendon, computed on the fly (no allocation, no checks).
+    pub(crate) fn unit_vectors(
         &self,
         q: Vector2<f64>,
-        lengths: &mut [f64],
-        dirs: &mut [Vector2<f64>],
-    ) {
-        for (i, p) in self.passage.iter().enumerate() {
+    ) -> impl Iterator<Item = (Vector2<f64>, f64)> + '_ {
+        self.passage.iter().map(move |p| {
             let d = p - q;
             let l = d.norm();
-            lengths[i] = l;
-            dirs[i] = d / l;
-        }
+            (d / l, l)
+        })
     }
 
     /// The structure matrix `W(q) = [b_1 ... b_nt]` (2 x n_t).

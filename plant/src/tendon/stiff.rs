@@ -57,22 +57,12 @@ impl StiffTendonPositioner {
     }
 
     /// `(b_i, l_i)` for every tendon, computed on the fly (no allocation).
-    fn unit_vectors<'s>(&'s self, q: &[f64]) -> impl Iterator<Item = (Vector2<f64>, f64)> + 's {
-        let qv = Vector2::new(q[0], q[1]);
-        self.geometry.passage_points().iter().map(move |p| {
-            let d = p - qv;
-            let l = d.norm();
-            (d / l, l)
-        })
+    fn unit_vectors(&self, q: &[f64]) -> impl Iterator<Item = (Vector2<f64>, f64)> + '_ {
+        self.geometry.unit_vectors(Vector2::new(q[0], q[1]))
     }
 
     fn dirs(&self, q: &[f64]) -> (Vec<f64>, Vec<Vector2<f64>>) {
-        let n = self.n_tendons();
-        let mut l = vec![0.0; n];
-        let mut b = vec![Vector2::zeros(); n];
-        self.geometry
-            .directions(Vector2::new(q[0], q[1]), &mut l, &mut b);
-        (l, b)
+        self.geometry.directions(Vector2::new(q[0], q[1]))
     }
 
     /// Pulley accelerations `thetadd_i = (b_i^T qdd + bdot_i^T qd) / r`, from
