@@ -31,6 +31,34 @@ pub enum SynthError {
         /// The value.
         value: f64,
     },
+    /// A matrix that must be square is not.
+    #[error("{what}: must be square, got {rows}x{cols}")]
+    NotSquare {
+        /// Which matrix (e.g. `A`).
+        what: String,
+        /// Rows.
+        rows: usize,
+        /// Columns.
+        cols: usize,
+    },
+    /// A matrix that must be symmetric is not.
+    #[error("{what}: must be symmetric (relative asymmetry |X - X^T|_F / |X|_F = {asymmetry:e})")]
+    NotSymmetric {
+        /// Which matrix (e.g. `Q`).
+        what: String,
+        /// Relative asymmetry.
+        asymmetry: f64,
+    },
+    /// A matrix that must be symmetric positive definite (or semidefinite) is not.
+    #[error("{what}: must be {required}, smallest eigenvalue {min_eigenvalue:e}")]
+    NotPositiveDefinite {
+        /// Which matrix (e.g. `R`).
+        what: String,
+        /// "positive definite" or "positive semidefinite".
+        required: String,
+        /// Its smallest eigenvalue.
+        min_eigenvalue: f64,
+    },
     /// A parameter was outside its admissible range.
     #[error("{what}: expected {expected}, got {got}")]
     OutOfRange {

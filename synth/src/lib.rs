@@ -13,6 +13,7 @@
 
 pub mod bias_allocation;
 pub mod closed_loop;
+pub mod dense;
 pub mod design;
 pub mod error;
 pub mod gains;
