@@ -33,6 +33,11 @@ enum Command {
     },
     /// Run a design (default: the built-in thesis rig) and write a report folder.
     Report(commands::report::ReportArgs),
+    /// Gain tables.
+    Gains {
+        #[command(subcommand)]
+        command: commands::gains::GainsCommand,
+    },
 }
 
 #[derive(Debug, Subcommand)]
@@ -64,6 +69,7 @@ fn main() -> ExitCode {
             command: PlantCommand::Eval(args),
         } => commands::plant_eval::run(&args),
         Command::Report(args) => commands::report::run(&args),
+        Command::Gains { command } => commands::gains::run(&command),
     };
     match result {
         Ok(Outcome::Ok) => ExitCode::SUCCESS,

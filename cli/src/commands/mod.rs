@@ -1,7 +1,26 @@
 //! One module per subcommand.
 
+pub mod gains;
 pub mod plant_eval;
 pub mod report;
+
+/// Writes `text` to stdout; a closed pipe (`agon ... | head`) ends output quietly.
+pub fn out(text: &str) -> anyhow::Result<()> {
+    use std::io::Write;
+    let mut stdout = std::io::stdout().lock();
+    match stdout
+        .write_all(text.as_bytes())
+        .and_then(|()| stdout.flush())
+    {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        other => Ok(other?),
+    }
+}
+
+/// Formats a number for a human-readable table: 10 significant digits.
+pub fn num(v: f64) -> String {
+    agon_reports::format_significant(v, 10)
+}
 
 /// Parses `1.0,2,-3e-2` into numbers; `what` names the flag in the error.
 pub fn parse_list(what: &str, s: &str) -> anyhow::Result<Vec<f64>> {
@@ -20,4 +39,45 @@ pub fn parse_list(what: &str, s: &str) -> anyhow::Result<Vec<f64>> {
             Ok(v)
         })
         .collect()
+}
+
+/// How a table is printed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum TableFormat {
+    /// A Markdown table.
+    Markdown,
+    /// CSV (RFC 4180).
+    Csv,
+    /// JSON (the command's own keys).
+    Json,
+}
+
+/// Prints a table of text cells in `format`; JSON prints `json` instead.
+pub fn emit(
+    title: &str,
+    columns: &[&str],
+    rows: &[Vec<String>],
+    json: &serde_json::Value,
+    format: TableFormat,
+) -> anyhow::Result<()> {
+    match format {
+        TableFormat::Json => out(&format!("{}\n", serde_json::to_string_pretty(json)?))?,
+        TableFormat::Markdown | TableFormat::Csv => {
+            let cells = rows
+                .iter()
+                .map(|r| {
+                    r.iter()
+                        .map(|c| agon_reports::Cell::Text(c.clone()))
+                        .collect()
+                })
+                .collect();
+            let t = agon_reports::Table::from_rows(title, columns.iter().copied(), cells)?;
+            if format == TableFormat::Csv {
+                out(&t.to_csv())?;
+            } else {
+                out(&format!("{}\n", t.to_markdown()))?;
+            }
+        }
+    }
+    Ok(())
 }

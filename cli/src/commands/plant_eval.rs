@@ -5,7 +5,7 @@ use clap::Args;
 use nalgebra::{DMatrix, DVector};
 use serde_json::json;
 
-use super::parse_list;
+use super::{out, parse_list};
 use crate::Outcome;
 
 /// Arguments of `agon plant eval`.
@@ -80,7 +80,7 @@ pub fn run(args: &EvalArgs) -> anyhow::Result<Outcome> {
             "J": rows(&j),
             "Jdot_qd": jdqd.as_slice(),
         });
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        out(&format!("{}\n", serde_json::to_string_pretty(&v)?))?;
     } else {
         let mut s = format!("model {} (nq = {nq})\n", model.name);
         s.push_str(&fmt_vec("q", &DVector::from_column_slice(&q)));
@@ -92,7 +92,7 @@ pub fn run(args: &EvalArgs) -> anyhow::Result<Outcome> {
         s.push_str(&fmt_vec("h", &h));
         s.push_str(&fmt_mat("J", &j));
         s.push_str(&fmt_vec("Jdot qd", &jdqd));
-        print!("{s}");
+        out(&s)?;
     }
     Ok(Outcome::Ok)
 }

@@ -24,11 +24,18 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<Outcome> {
         None => agon_synth::Design::thesis_rig()?,
     };
     let outcome = agon_reports::report_design(&design, &args.out)?;
-    println!("design {} ({})", design.name, design.source);
+    let mut text = String::new();
+    macro_rules! line {
+        ($($t:tt)*) => {{
+            text.push_str(&format!($($t)*));
+            text.push('\n');
+        }};
+    }
+    line!("design {} ({})", design.name, design.source);
     for sc in std::iter::once(&outcome.main).chain(&outcome.extra) {
         let s = &sc.check.summary;
-        println!("{}: {}", sc.title, sc.run.end.reason);
-        println!(
+        line!("{}: {}", sc.title, sc.run.end.reason);
+        line!(
             "  radial error inside {:.2} mm from {}; mean radius {:.4} cm; max |V| {:.2} V; torques [{:.4}, {:.4}] N m; min tension {:.3} N",
             1e3 * s.settle_band,
             s.radial_settle_time
@@ -42,7 +49,7 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<Outcome> {
         );
         for p in &sc.check.properties {
             let mark = if p.holds { "holds" } else { "FAILS" };
-            println!(
+            line!(
                 "  {mark}: {} (worst {:.6e} at t = {:.4} s, #{}, q = ({:.5}, {:.5}))",
                 p.statement,
                 p.worst,
@@ -53,15 +60,19 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<Outcome> {
             );
         }
     }
-    println!("paper vs ours:");
+    line!("paper vs ours:");
     for c in &outcome.comparisons {
         let mark = if c.agrees { "agrees" } else { "differs" };
-        println!(
+        line!(
             "  {} {}: paper \"{}\", ours {} ({mark})",
-            c.id, c.quantity, c.paper, c.ours
+            c.id,
+            c.quantity,
+            c.paper,
+            c.ours
         );
     }
-    println!("report written to {}", outcome.dir.display());
+    line!("report written to {}", outcome.dir.display());
+    super::out(&text)?;
     Ok(if outcome.all_hold() {
         Outcome::Ok
     } else {
