@@ -164,7 +164,17 @@ fn default_report_writes_the_figures_and_summary() {
 #[test]
 fn gains_pd_reproduces_the_thesis_gains_in_every_format() {
     // EXPERIMENTS.md Y1 / [Y97] 3.1.1: wn = 125.6, zeta = 0.707 -> kv = 177.6, kp = 15775.36.
-    let o = agon(&["gains", "pd", "--wn", "125.6", "--zeta", "0.707", "--json", "--mass-matrix-at", "0,0"]);
+    let o = agon(&[
+        "gains",
+        "pd",
+        "--wn",
+        "125.6",
+        "--zeta",
+        "0.707",
+        "--json",
+        "--mass-matrix-at",
+        "0,0",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert!((v["kp"].as_f64().unwrap() - 15775.36).abs() < 1e-9);
@@ -174,7 +184,9 @@ fn gains_pd_reproduces_the_thesis_gains_in_every_format() {
     let md = agon(&["gains", "pd", "--wn", "125.6", "--zeta", "0.707"]);
     let md = String::from_utf8_lossy(&md.stdout).into_owned();
     assert!(md.contains("| kp | 15775.36 | 1/s^2 |"), "{md}");
-    let csv = agon(&["gains", "pd", "--wn", "125.6", "--zeta", "0.707", "--format", "csv"]);
+    let csv = agon(&[
+        "gains", "pd", "--wn", "125.6", "--zeta", "0.707", "--format", "csv",
+    ]);
     let csv = String::from_utf8_lossy(&csv.stdout).into_owned();
     assert!(csv.starts_with("quantity,value,unit"), "{csv}");
     let bad = agon(&["gains", "pd", "--wn", "-1", "--zeta", "0.7"]);

@@ -237,7 +237,15 @@ fn design_table(design: &Design) -> Result<Table, ReportError> {
             c.gains.kp, c.gains.kv, c.gains.wn, c.gains.zeta
         ),
     );
-    push("allocation", format!("{:?}", c.allocation));
+    push(
+        "allocation",
+        match c.allocation {
+            agon_synth::design::AllocationKind::Bias { bias_torque } => format!(
+                "bias: T = B^+ w + (I - B^+ B) N, N = {bias_torque} N m [Y97 (3.6)]; bounds are reported, never clipped"
+            ),
+            other => format!("{other:?}"),
+        },
+    );
     push(
         "torque bounds [N m]",
         format!("[{}, {}]", c.torque_bounds[0], c.torque_bounds[1]),
