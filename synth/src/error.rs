@@ -69,6 +69,14 @@ pub enum SynthError {
         /// The given value.
         got: f64,
     },
+    /// A dense decomposition (SVD, eigenvalues) failed to converge on finite input.
+    #[error("{what}: {routine} did not converge")]
+    Decomposition {
+        /// Which matrix.
+        what: String,
+        /// Which decomposition.
+        routine: String,
+    },
 }
 
 /// Shorthand for results in this crate.

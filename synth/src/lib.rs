@@ -5,6 +5,9 @@
 //! - [`bias_allocation`]: the thesis's closed-form allocation [Y97 (3.6)].
 //! - [`Trajectory`]: reference trajectories.
 //! - [`design`]: the TOML design-file format.
+//! - [`structure`]: `ctrb`, `obsv`, controllability rank, PBH stabilizability/detectability.
+//! - [`place`]: pole placement (Hessenberg-Ackermann, KNV0) and its observer dual.
+//! - [`observer`]: the decentralized disturbance observer [Y97 (3.37)-(3.39)].
 #![deny(missing_docs)]
 #![cfg_attr(
     not(test),
@@ -19,6 +22,9 @@ pub mod error;
 pub mod gains;
 pub mod laws;
 pub mod models;
+pub mod observer;
+pub mod place;
+pub mod structure;
 pub mod trajectory;
 
 pub use bias_allocation::{bias_allocation, BiasAllocation, BoundViolation};
@@ -28,4 +34,10 @@ pub use error::{Result, SynthError};
 pub use gains::{pd_gains, scale_gains, PdGains, ScaledGains};
 pub use laws::{computed_torque, mass_matrix_at, pd_plus, LawWorkspace};
 pub use models::{load_model, LoadedModel};
+pub use observer::decentralized::{disturbance_observer_gains, DecentralizedObserverGains};
+pub use place::{acker, place, place_observer, PlaceObserverSolution, PlaceSolution, PlaceStatus};
+pub use structure::{
+    controllability_rank, ctrb, is_detectable, is_stabilizable, observability_rank, obsv, PbhMode,
+    PbhReport,
+};
 pub use trajectory::{ReferencePoint, Trajectory};
