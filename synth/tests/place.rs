@@ -450,6 +450,21 @@ fn system_strategy() -> impl Strategy<Value = (Mat<f64>, Mat<f64>, Vec<(f64, f64
         })
 }
 
+/// Condition number of the eigenvector matrix of `m` (unit columns).
+fn eigenvector_condition(m: &Mat<f64>) -> f64 {
+    let e = m.eigen().unwrap();
+    let u = e.U();
+    let mut x = u.to_owned();
+    for j in 0..x.ncols() {
+        let nrm = x.col(j).norm_l2();
+        for i in 0..x.nrows() {
+            x[(i, j)] /= faer::c64::new(nrm, 0.0);
+        }
+    }
+    let sv = x.singular_values().unwrap();
+    sv[0] / sv[sv.len() - 1]
+}
+
 proptest! {
     #![proptest_config(ProptestConfig { cases: 48, rng_seed: proptest::test_runner::RngSeed::Fixed(0x5eed), ..ProptestConfig::default() })]
     #[test]
@@ -458,6 +473,14 @@ proptest! {
         // Random Gaussian-like pairs are controllable almost surely; skip the rare miss.
         prop_assume!(!matches!(s.status, PlaceStatus::Uncontrollable { .. }));
         prop_assert_eq!(&s.status, &PlaceStatus::Placed);
-        prop_assert!(s.max_pole_error < 1e-6, "error {} method {} poles {:?}", s.max_pole_error, s.method, poles);
+        // 1e-6 relative, unless the closed-loop eigenproblem itself is ill-conditioned:
+        // then the bound is the first-order perturbation bound kappa(X) eps |A - B K|.
+        let acl = &a - &b * &s.k;
+        let kappa = eigenvector_condition(&acl);
+        let bound = 1e-6_f64.max(100.0 * kappa * f64::EPSILON * acl.norm_l2());
+        prop_assert!(
+            s.max_pole_error < bound,
+            "error {} > {} (kappa {}) method {} poles {:?}", s.max_pole_error, bound, kappa, s.method, poles
+        );
     }
 }
