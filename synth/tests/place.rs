@@ -300,9 +300,8 @@ fn repeated_poles_beyond_rank_b() {
     );
 }
 
-/// Multiplicity beyond rank B where no single input can reach: A = -I (2x2), B = I[:, 0..1]
-/// plus an extra zero column -- uncontrollable anyway; instead A = 0 (3x3), B with rank 2:
-/// a non-cyclic A has no controllable single-input reduction.
+/// A pole multiplicity beyond rank B that no single-input reduction `(A, B g)` can reach
+/// (a non-cyclic A) is the outcome `MultiplicityExceedsRank` with a zero gain.
 #[test]
 fn multiplicity_exceeds_rank_outcome() {
     let a = Mat::<f64>::zeros(3, 3);
