@@ -33,6 +33,8 @@ enum Command {
     },
     /// Run a design (default: the built-in thesis rig) and write a report folder.
     Report(commands::report::ReportArgs),
+    /// Observer gain tables.
+    Observer(commands::observer::ObserverArgs),
     /// Gain tables.
     Gains {
         #[command(subcommand)]
@@ -70,6 +72,7 @@ fn main() -> ExitCode {
         } => commands::plant_eval::run(&args),
         Command::Report(args) => commands::report::run(&args),
         Command::Gains { command } => commands::gains::run(&command),
+        Command::Observer(args) => commands::observer::run(&args),
     };
     match result {
         Ok(Outcome::Ok) => ExitCode::SUCCESS,

@@ -192,3 +192,38 @@ fn gains_pd_reproduces_the_thesis_gains_in_every_format() {
     let bad = agon(&["gains", "pd", "--wn", "-1", "--zeta", "0.7"]);
     assert_eq!(bad.status.code(), Some(2));
 }
+
+#[test]
+fn decentralized_observer_reproduces_the_thesis_gains() {
+    // EXPERIMENTS.md Y11 / [Y97] (3.37)-(3.39): poles -20, -30, -50 with r/J = 1e4
+    // give k = (100, 3100, -3).
+    let o = agon(&[
+        "observer",
+        "--method",
+        "decentralized",
+        "--poles=-20,-30,-50",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let k: Vec<f64> = v["k"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    for (got, want) in k.iter().zip([100.0, 3100.0, -3.0]) {
+        assert!((got - want).abs() < 1e-9, "{k:?}");
+    }
+    assert_eq!(v["motors"].as_array().unwrap().len(), 4);
+    let md = agon(&[
+        "observer",
+        "--method",
+        "decentralized",
+        "--poles=-20,-30,-50",
+    ]);
+    assert!(String::from_utf8_lossy(&md.stdout).contains("| 1 | 100 | 3100 | -3 |"));
+    let bad = agon(&["observer", "--method", "decentralized", "--poles=-20,-30"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(stderr(&bad).contains("expected 3 poles"));
+}

@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod gains;
+pub mod observer;
 pub mod plant_eval;
 pub mod report;
 
