@@ -18,6 +18,7 @@ pub mod design;
 pub mod error;
 pub mod gains;
 pub mod laws;
+pub mod lyapunov;
 pub mod models;
 pub mod trajectory;
 
@@ -27,5 +28,6 @@ pub use design::{Design, DesignError, PlantModel};
 pub use error::{Result, SynthError};
 pub use gains::{pd_gains, scale_gains, PdGains, ScaledGains};
 pub use laws::{computed_torque, mass_matrix_at, pd_plus, LawWorkspace};
+pub use lyapunov::{dlyap, dlyap_t, lyap, lyap_t, sylvester, LyapunovSolution, LyapunovStatus};
 pub use models::{load_model, LoadedModel};
 pub use trajectory::{ReferencePoint, Trajectory};

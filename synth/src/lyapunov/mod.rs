@@ -1,0 +1,166 @@
+//! Lyapunov, Stein and Sylvester equations by the Bartels-Stewart method.
+//!
+//! - [`lyap`]: `A X + X A^T + Q = 0` (python-control's `lyap` convention);
+//!   [`lyap_t`]: `A^T X + X A + Q = 0` (the form Newton's method for CARE needs).
+//! - [`dlyap`]: `A X A^T - X + Q = 0`; [`dlyap_t`]: `A^T X A - X + Q = 0`.
+//! - [`sylvester`]: `A X + X B = C` (SciPy's `solve_sylvester` convention).
+//!
+//! Each reduces `A` (and `B`) to real Schur form with faer's multishift QR, solves the
+//! quasi-triangular equation by block back substitution and transforms back.
+//! A singular equation (an eigenvalue of `A` equal to one of `-B`, or for the Stein
+//! equation a reciprocal pair) is an outcome, [`LyapunovStatus::Singular`], not an error.
+//!
+//! # References
+//! - [BS72] R. H. Bartels, G. W. Stewart, "Solution of the matrix equation AX + XB = C",
+//!   Comm. ACM 15(9), 820-826, 1972 (Algorithm 432).
+//! - [Ba82] A. Y. Barraud, "A numerical algorithm to solve A^T X A - X = Q",
+//!   IEEE Trans. Automat. Control 22, 883-885, 1977.
+
+pub mod dlyap;
+pub mod lyap;
+pub(crate) mod quasi;
+pub(crate) mod schur;
+pub mod sylvester;
+
+pub use dlyap::{dlyap, dlyap_t};
+pub use lyap::{lyap, lyap_t};
+pub use sylvester::sylvester;
+
+use faer::{Mat, MatRef};
+
+use crate::error::{Result, SynthError};
+
+/// The solution of a Lyapunov, Stein or Sylvester equation.
+#[derive(Debug, Clone)]
+pub struct LyapunovSolution {
+    /// The solution `X` (NaN-filled unless `status` is [`LyapunovStatus::Ok`]).
+    pub x: Mat<f64>,
+    /// The relative residual; each solver documents its normalization.
+    pub residual: f64,
+    /// Whether `X` is a solution.
+    pub status: LyapunovStatus,
+}
+
+/// The outcome of a Lyapunov, Stein or Sylvester solve.
+#[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum LyapunovStatus {
+    /// A unique solution was found.
+    Ok,
+    /// The equation is singular to working precision: no unique solution.
+    Singular {
+        /// The evidence: `min |lambda_i(A) + mu_j(B)|` for the continuous-time
+        /// equations, `min |lambda_i mu_j - 1|` for the Stein equations.
+        min_gap: f64,
+    },
+    /// The real Schur decomposition (QR algorithm) did not converge.
+    NoConvergence,
+}
+
+impl LyapunovSolution {
+    pub(crate) fn failed(rows: usize, cols: usize, status: LyapunovStatus) -> Self {
+        LyapunovSolution {
+            x: Mat::from_fn(rows, cols, |_, _| f64::NAN),
+            residual: f64::NAN,
+            status,
+        }
+    }
+}
+
+/// `min |l + m|` over pairs of eigenvalues (continuous) or `min |l m - 1|` (discrete).
+pub(crate) fn min_gap(la: &[(f64, f64)], lb: &[(f64, f64)], discrete: bool) -> f64 {
+    let mut best = f64::INFINITY;
+    for &(ar, ai) in la {
+        for &(br, bi) in lb {
+            let g = if discrete {
+                (ar * br - ai * bi - 1.0).hypot(ar * bi + ai * br)
+            } else {
+                (ar + br).hypot(ai + bi)
+            };
+            best = best.min(g);
+        }
+    }
+    best
+}
+
+/// Errors unless `m` is square; returns its order.
+pub(crate) fn check_square(what: &str, m: MatRef<'_, f64>) -> Result<usize> {
+    if m.nrows() != m.ncols() {
+        return Err(SynthError::NotSquare {
+            what: what.to_string(),
+            rows: m.nrows(),
+            cols: m.ncols(),
+        });
+    }
+    check_finite(what, m)?;
+    Ok(m.nrows())
+}
+
+/// Errors unless `m` is `rows x cols` with finite entries.
+pub(crate) fn check_shape(what: &str, m: MatRef<'_, f64>, rows: usize, cols: usize) -> Result<()> {
+    if m.nrows() != rows || m.ncols() != cols {
+        return Err(SynthError::DimensionMismatch {
+            what: what.to_string(),
+            expected: format!("{rows}x{cols}"),
+            got: format!("{}x{}", m.nrows(), m.ncols()),
+        });
+    }
+    check_finite(what, m)
+}
+
+/// Errors on the first NaN or infinite entry of `m`.
+pub(crate) fn check_finite(what: &str, m: MatRef<'_, f64>) -> Result<()> {
+    for j in 0..m.ncols() {
+        for i in 0..m.nrows() {
+            let value = m[(i, j)];
+            if !value.is_finite() {
+                return Err(SynthError::NonFinite {
+                    what: format!("{what}[{i},{j}]"),
+                    value,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Relative asymmetry `|M - M^T|_F / max(|M|_F, tiny)` of a square matrix.
+pub(crate) fn asymmetry(m: MatRef<'_, f64>) -> f64 {
+    let n = m.nrows();
+    let mut d = 0.0;
+    for j in 0..n {
+        for i in 0..j {
+            let e = m[(i, j)] - m[(j, i)];
+            d += 2.0 * e * e;
+        }
+    }
+    d.sqrt() / m.norm_l2().max(f64::MIN_POSITIVE)
+}
+
+/// Relative tolerance for symmetry checks of inputs.
+pub(crate) const SYMMETRY_TOL: f64 = 1e-10;
+
+/// Errors unless the square matrix `m` is symmetric to [`SYMMETRY_TOL`].
+#[allow(dead_code)] // used by the Riccati solvers
+pub(crate) fn check_symmetric(what: &str, m: MatRef<'_, f64>) -> Result<()> {
+    let asym = asymmetry(m);
+    if asym > SYMMETRY_TOL {
+        return Err(SynthError::NotSymmetric {
+            what: what.to_string(),
+            asymmetry: asym,
+        });
+    }
+    Ok(())
+}
+
+/// `(M + M^T) / 2` in place.
+pub(crate) fn symmetrize(m: &mut Mat<f64>) {
+    let n = m.nrows();
+    for j in 0..n {
+        for i in 0..j {
+            let v = 0.5 * (m[(i, j)] + m[(j, i)]);
+            m[(i, j)] = v;
+            m[(j, i)] = v;
+        }
+    }
+}
