@@ -5,6 +5,8 @@
 //! - [`bias_allocation`]: the thesis's closed-form allocation [Y97 (3.6)].
 //! - [`Trajectory`]: reference trajectories.
 //! - [`design`]: the TOML design-file format.
+//! - [`care`], [`dare`]: algebraic Riccati equations ([`riccati`]).
+//! - [`lyap`], [`dlyap`], [`sylvester`]: Lyapunov, Stein and Sylvester equations ([`lyapunov`]).
 #![deny(missing_docs)]
 #![cfg_attr(
     not(test),
@@ -20,6 +22,7 @@ pub mod gains;
 pub mod laws;
 pub mod lyapunov;
 pub mod models;
+pub mod riccati;
 pub mod trajectory;
 
 pub use bias_allocation::{bias_allocation, BiasAllocation, BoundViolation};
@@ -30,4 +33,8 @@ pub use gains::{pd_gains, scale_gains, PdGains, ScaledGains};
 pub use laws::{computed_torque, mass_matrix_at, pd_plus, LawWorkspace};
 pub use lyapunov::{dlyap, dlyap_t, lyap, lyap_t, sylvester, LyapunovSolution, LyapunovStatus};
 pub use models::{load_model, LoadedModel};
+pub use riccati::{
+    care, care_g, dare, dare_g, CareOptions, DareOptions, RiccatiOptions, RiccatiSolution,
+    RiccatiStatus,
+};
 pub use trajectory::{ReferencePoint, Trajectory};

@@ -141,7 +141,6 @@ pub(crate) fn asymmetry(m: MatRef<'_, f64>) -> f64 {
 pub(crate) const SYMMETRY_TOL: f64 = 1e-10;
 
 /// Errors unless the square matrix `m` is symmetric to [`SYMMETRY_TOL`].
-#[allow(dead_code)] // used by the Riccati solvers
 pub(crate) fn check_symmetric(what: &str, m: MatRef<'_, f64>) -> Result<()> {
     let asym = asymmetry(m);
     if asym > SYMMETRY_TOL {

@@ -1,0 +1,258 @@
+//! The continuous-time algebraic Riccati equation.
+
+use faer::{Mat, MatRef, Side};
+
+use super::diagnostics::classify_care;
+use super::newton::refine_care;
+use super::sign::sign_care;
+use super::{CareOptions, RiccatiSolution, RiccatiStatus};
+use crate::error::{Result, SynthError};
+use crate::lyapunov::{check_shape, check_square, check_symmetric};
+
+/// The inputs of a B/R-form Riccati equation reduced to the G form.
+pub(crate) struct Reduced {
+    /// `A - B R^-1 S^T`.
+    pub(crate) a: Mat<f64>,
+    /// `B R^-1 B^T`.
+    pub(crate) g: Mat<f64>,
+    /// `Q - S R^-1 S^T`.
+    pub(crate) q: Mat<f64>,
+}
+
+/// Checks `(A, B, Q, R, S)` and reduces to `(A - B R^-1 S^T, B R^-1 B^T, Q - S R^-1 S^T)`.
+pub(crate) fn reduce(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    r: MatRef<'_, f64>,
+    s: Option<MatRef<'_, f64>>,
+) -> Result<Reduced> {
+    let n = check_square("A", a)?;
+    if b.nrows() != n {
+        return Err(SynthError::DimensionMismatch {
+            what: "B".into(),
+            expected: format!("{n} rows (as A)"),
+            got: format!("{}x{}", b.nrows(), b.ncols()),
+        });
+    }
+    let m = b.ncols();
+    check_shape("B", b, n, m)?;
+    check_shape("Q", q, n, n)?;
+    check_symmetric("Q", q)?;
+    check_shape("R", r, m, m)?;
+    check_symmetric("R", r)?;
+    if let Some(s) = s {
+        check_shape("S", s, n, m)?;
+    }
+    let Ok(llt) = r.llt(Side::Lower) else {
+        let min_eigenvalue = r
+            .self_adjoint_eigenvalues(Side::Lower)
+            .ok()
+            .and_then(|v| v.first().copied())
+            .unwrap_or(f64::NAN);
+        return Err(SynthError::NotPositiveDefinite {
+            what: "R".into(),
+            required: "positive definite".into(),
+            min_eigenvalue,
+        });
+    };
+    // R^-1 [B^T, S^T]
+    let mut rhs = Mat::<f64>::zeros(m, if s.is_some() { 2 * n } else { n });
+    rhs.as_mut().subcols_mut(0, n).copy_from(b.transpose());
+    if let Some(s) = s {
+        rhs.as_mut().subcols_mut(n, n).copy_from(s.transpose());
+    }
+    faer::linalg::solvers::Solve::solve_in_place(&llt, rhs.as_mut());
+    let rinv_bt = rhs.as_ref().subcols(0, n);
+    let mut g = b * rinv_bt;
+    crate::lyapunov::symmetrize(&mut g);
+    let (a, q) = match s {
+        Some(s) => {
+            let rinv_st = rhs.as_ref().subcols(n, n);
+            let mut qt = q - s * rinv_st;
+            crate::lyapunov::symmetrize(&mut qt);
+            (a - b * rinv_st, qt)
+        }
+        None => (a.to_owned(), q.to_owned()),
+    };
+    Ok(Reduced { a, g, q })
+}
+
+/// Solves `A^T X + X A - (X B + S) R^-1 (B^T X + S^T) + Q = 0` for the stabilizing `X`
+/// (`A - B K` Hurwitz, `K = R^-1 (B^T X + S^T)`); `S = 0` unless given in `opts`.
+///
+/// With `S`, the equation is solved in the equivalent form with `A - B R^-1 S^T` and
+/// `Q - S R^-1 S^T`, and the relative residual reported is that of the G form
+/// (`G = B R^-1 B^T`, the transformed `A` and `Q`):
+/// `|A^T X + X A - X G X + Q|_F / max(1, |Q|_F + 2 |A^T X|_F + |X G X|_F)`.
+///
+/// Method: matrix sign function of the Hamiltonian with determinantal scaling, then
+/// Newton-Kleinman refinement with exact line search (see [`crate::riccati`]).
+/// Allocates only its working matrices; all inputs are borrowed, so solving the same
+/// problem `N` times is `N` calls.
+///
+/// # Errors
+/// [`SynthError::NotSquare`] for `A`; [`SynthError::DimensionMismatch`] for `B`, `Q`,
+/// `R` or `S`; [`SynthError::NotSymmetric`] for `Q` or `R` (relative tolerance 1e-10);
+/// [`SynthError::NotPositiveDefinite`] for `R`; [`SynthError::NonFinite`].
+/// No stabilizing solution is not an error but a [`RiccatiStatus`] with evidence.
+///
+/// # Examples
+/// ```
+/// use agon_synth::riccati::{care, CareOptions, RiccatiStatus};
+/// use faer::{mat, Mat};
+/// // double integrator, Q = I, R = 1: X = [[sqrt 3, 1], [1, sqrt 3]], K = [1, sqrt 3]
+/// let a = mat![[0.0, 1.0], [0.0, 0.0]];
+/// let b = mat![[0.0], [1.0]];
+/// let q = Mat::<f64>::identity(2, 2);
+/// let r = mat![[1.0]];
+/// let sol = care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), &CareOptions::default()).unwrap();
+/// assert_eq!(sol.status, RiccatiStatus::Ok);
+/// assert!((sol.x[(0, 0)] - 3f64.sqrt()).abs() < 1e-12);
+/// assert!((sol.k[(0, 1)] - 3f64.sqrt()).abs() < 1e-12);
+/// ```
+///
+/// # References
+/// [R80]; [B87] section 3 (scaling); [GL86] eq. (9); [K68]; [BB98] (see [`crate::riccati`]).
+pub fn care(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    r: MatRef<'_, f64>,
+    opts: &CareOptions<'_>,
+) -> Result<RiccatiSolution> {
+    let red = reduce(a, b, q, r, opts.s)?;
+    let mut sol = solve_g(red.a.as_ref(), red.g.as_ref(), red.q.as_ref(), opts);
+    if sol.status == RiccatiStatus::Ok {
+        // K = R^-1 (B^T X + S^T)
+        let mut k = b.transpose() * &sol.x;
+        if let Some(s) = opts.s {
+            k += s.transpose();
+        }
+        if let Ok(llt) = r.llt(Side::Lower) {
+            faer::linalg::solvers::Solve::solve_in_place(&llt, k.as_mut());
+        }
+        sol.k = k;
+    } else {
+        sol.k = Mat::from_fn(b.ncols(), a.nrows(), |_, _| f64::NAN);
+    }
+    Ok(sol)
+}
+
+/// Solves `A^T X + X A - X G X + Q = 0` for the stabilizing `X` (`A - G X` Hurwitz), with
+/// `G` symmetric positive semidefinite (possibly singular) given directly.
+///
+/// Relative residual `|A^T X + X A - X G X + Q|_F / max(1, |Q|_F + 2 |A^T X|_F + |X G X|_F)`.
+/// `k` of the result is `0 x n`. `opts.s` must be `None`.
+///
+/// # Errors
+/// [`SynthError::NotSquare`] for `A`; [`SynthError::DimensionMismatch`] for `G`, `Q`
+/// or a given `S`; [`SynthError::NotSymmetric`] for `G` or `Q`; [`SynthError::NonFinite`].
+///
+/// # Examples
+/// ```
+/// use agon_synth::riccati::{care_g, CareOptions};
+/// use faer::mat;
+/// // 2 a x - g x^2 + q = 0 with a = 1, g = 1, q = 3: x = 3
+/// let sol = care_g(mat![[1.0]].as_ref(), mat![[1.0]].as_ref(), mat![[3.0]].as_ref(), &CareOptions::default()).unwrap();
+/// assert!((sol.x[(0, 0)] - 3.0).abs() < 1e-13);
+/// ```
+///
+/// # References
+/// As [`care`].
+pub fn care_g(
+    a: MatRef<'_, f64>,
+    g: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    opts: &CareOptions<'_>,
+) -> Result<RiccatiSolution> {
+    let n = check_square("A", a)?;
+    check_shape("G", g, n, n)?;
+    check_symmetric("G", g)?;
+    check_shape("Q", q, n, n)?;
+    check_symmetric("Q", q)?;
+    if let Some(s) = opts.s {
+        return Err(SynthError::DimensionMismatch {
+            what: "S".into(),
+            expected: "none (the G form has no cross term)".into(),
+            got: format!("{}x{}", s.nrows(), s.ncols()),
+        });
+    }
+    let mut gs = g.to_owned();
+    crate::lyapunov::symmetrize(&mut gs);
+    let mut qs = q.to_owned();
+    crate::lyapunov::symmetrize(&mut qs);
+    Ok(solve_g(a, gs.as_ref(), qs.as_ref(), opts))
+}
+
+/// The G-form solver on checked, symmetric inputs.
+pub(crate) fn solve_g(
+    a: MatRef<'_, f64>,
+    g: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    opts: &CareOptions<'_>,
+) -> RiccatiSolution {
+    let n = a.nrows();
+    let stage = sign_care(a, g, q, opts.max_iterations);
+    let mut sol = RiccatiSolution {
+        x: Mat::from_fn(n, n, |_, _| f64::NAN),
+        k: Mat::zeros(0, n),
+        closed_loop_poles: Vec::new(),
+        residual: f64::NAN,
+        symmetry_error: stage.asymmetry,
+        spectral_abscissa: f64::NAN,
+        condition_estimate: stage.condition,
+        status: RiccatiStatus::IterationLimit { residual: f64::NAN },
+        iterations: stage.iterations,
+        refinement_steps: 0,
+    };
+    let converged = stage.converged;
+    let Some(mut x0) = stage.x else {
+        sol.status = fail_status(a, g, q, f64::NAN, converged);
+        return sol;
+    };
+    crate::lyapunov::symmetrize(&mut x0);
+    let refined = refine_care(a, g, q, x0, opts.max_refinement_steps);
+    sol.refinement_steps = refined.steps;
+    sol.residual = refined.residual;
+    let ac = a - g * &refined.x;
+    let poles: Vec<(f64, f64)> = match ac.eigenvalues() {
+        Ok(ev) => ev.iter().map(|c| (c.re, c.im)).collect(),
+        Err(_) => Vec::new(),
+    };
+    let abscissa = poles.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
+    let hurwitz = poles.len() == n && abscissa < 0.0;
+    if hurwitz && refined.residual <= opts.accept_residual {
+        sol.x = refined.x;
+        sol.closed_loop_poles = poles;
+        sol.spectral_abscissa = abscissa;
+        sol.status = RiccatiStatus::Ok;
+    } else {
+        sol.status = fail_status(a, g, q, refined.residual, hurwitz);
+    }
+    sol
+}
+
+/// The outcome when no acceptable `X` came out: eigenvalue evidence if there is any;
+/// else, if the candidate was plausible (stabilizing, residual merely too large), an
+/// iteration limit with the residual reached; else "no stabilizing solution" (`U1`
+/// singular or too ill conditioned).
+fn fail_status(
+    a: MatRef<'_, f64>,
+    g: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    residual: f64,
+    plausible: bool,
+) -> RiccatiStatus {
+    match classify_care(a, g, q) {
+        (Some(status), _) => status,
+        (None, _) if plausible => RiccatiStatus::IterationLimit { residual },
+        (None, min_re) => RiccatiStatus::NoStabilizingSolution {
+            reason: format!(
+                "the stable invariant subspace is not a graph (U1 singular) or too ill \
+                 conditioned; min |Re(lambda(H))| = {min_re:e}"
+            ),
+            min_abs_real_part_hamiltonian_eig: min_re,
+        },
+    }
+}

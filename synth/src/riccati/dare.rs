@@ -1,0 +1,192 @@
+//! The discrete-time algebraic Riccati equation.
+
+use faer::linalg::solvers::{DenseSolveCore, Solve};
+use faer::{Mat, MatRef};
+
+use super::care::reduce;
+use super::diagnostics::{classify_dare, dare_residual};
+use super::newton::refine_dare;
+use super::sda::sda_dare;
+use super::{DareOptions, RiccatiSolution, RiccatiStatus};
+use crate::error::{Result, SynthError};
+use crate::lyapunov::{check_shape, check_square, check_symmetric, symmetrize};
+
+/// Solves `A^T X A - X - (A^T X B + S)(R + B^T X B)^-1 (B^T X A + S^T) + Q = 0` for the
+/// stabilizing `X` (`A - B K` Schur stable, `K = (R + B^T X B)^-1 (B^T X A + S^T)`).
+///
+/// The equation is solved in the equivalent G form `X = A^T X (I + G X)^-1 A + Q` with
+/// `G = B R^-1 B^T` and, with `S`, `A - B R^-1 S^T` and `Q - S R^-1 S^T` in place of `A`
+/// and `Q`. The relative residual reported is that of the G form:
+/// `|A^T X (I + G X)^-1 A - X + Q|_F / max(1, |Q|_F + |X|_F + |A^T X (I + G X)^-1 A|_F)`.
+///
+/// Method: structure-preserving doubling, then Newton (Hewer) refinement
+/// (see [`crate::riccati`]).
+///
+/// # Errors
+/// As [`care`](super::care): [`SynthError::NotSquare`], [`SynthError::DimensionMismatch`],
+/// [`SynthError::NotSymmetric`], [`SynthError::NotPositiveDefinite`] (for `R`),
+/// [`SynthError::NonFinite`].
+///
+/// # Examples
+/// ```
+/// use agon_synth::riccati::{dare, DareOptions, RiccatiStatus};
+/// use faer::mat;
+/// // scalar a = 2, b = 1, q = 1, r = 1: x^2 - 4 x - 1 = 0, x = 2 + sqrt 5
+/// let (a, b, q, r) = (mat![[2.0]], mat![[1.0]], mat![[1.0]], mat![[1.0]]);
+/// let sol = dare(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), &DareOptions::default()).unwrap();
+/// assert_eq!(sol.status, RiccatiStatus::Ok);
+/// assert!((sol.x[(0, 0)] - (2.0 + 5f64.sqrt())).abs() < 1e-12);
+/// ```
+///
+/// # References
+/// [CFL05] (doubling); [H71] (Newton refinement); see [`crate::riccati`].
+pub fn dare(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    r: MatRef<'_, f64>,
+    opts: &DareOptions<'_>,
+) -> Result<RiccatiSolution> {
+    let red = reduce(a, b, q, r, opts.s)?;
+    let mut sol = solve_g(red.a.as_ref(), red.g.as_ref(), red.q.as_ref(), opts);
+    if sol.status == RiccatiStatus::Ok {
+        // K = (R + B^T X B)^-1 (B^T X A + S^T)
+        let btx = b.transpose() * &sol.x;
+        let lhs = r + &btx * b;
+        let mut k = &btx * a;
+        if let Some(s) = opts.s {
+            k += s.transpose();
+        }
+        lhs.partial_piv_lu().solve_in_place(k.as_mut());
+        sol.k = k;
+    } else {
+        sol.k = Mat::from_fn(b.ncols(), a.nrows(), |_, _| f64::NAN);
+    }
+    Ok(sol)
+}
+
+/// Solves `X = A^T X (I + G X)^-1 A + Q` for the stabilizing `X` (`(I + G X)^-1 A` Schur
+/// stable), with `G` symmetric positive semidefinite (possibly singular) given directly.
+///
+/// Relative residual as for [`dare`]. `k` of the result is `0 x n`; `opts.s` must be `None`.
+///
+/// # Errors
+/// [`SynthError::NotSquare`] for `A`; [`SynthError::DimensionMismatch`] for `G`, `Q` or
+/// a given `S`; [`SynthError::NotSymmetric`] for `G` or `Q`; [`SynthError::NonFinite`].
+///
+/// # Examples
+/// ```
+/// use agon_synth::riccati::{dare_g, DareOptions};
+/// use faer::mat;
+/// // a = 2, g = 1, q = 1: same as b = r = 1, x = 2 + sqrt 5
+/// let sol = dare_g(mat![[2.0]].as_ref(), mat![[1.0]].as_ref(), mat![[1.0]].as_ref(), &DareOptions::default()).unwrap();
+/// assert!((sol.x[(0, 0)] - (2.0 + 5f64.sqrt())).abs() < 1e-12);
+/// ```
+///
+/// # References
+/// As [`dare`].
+pub fn dare_g(
+    a: MatRef<'_, f64>,
+    g: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    opts: &DareOptions<'_>,
+) -> Result<RiccatiSolution> {
+    let n = check_square("A", a)?;
+    check_shape("G", g, n, n)?;
+    check_symmetric("G", g)?;
+    check_shape("Q", q, n, n)?;
+    check_symmetric("Q", q)?;
+    if let Some(s) = opts.s {
+        return Err(SynthError::DimensionMismatch {
+            what: "S".into(),
+            expected: "none (the G form has no cross term)".into(),
+            got: format!("{}x{}", s.nrows(), s.ncols()),
+        });
+    }
+    let mut gs = g.to_owned();
+    symmetrize(&mut gs);
+    let mut qs = q.to_owned();
+    symmetrize(&mut qs);
+    Ok(solve_g(a, gs.as_ref(), qs.as_ref(), opts))
+}
+
+fn solve_g(
+    a: MatRef<'_, f64>,
+    g: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    opts: &DareOptions<'_>,
+) -> RiccatiSolution {
+    let n = a.nrows();
+    let stage = sda_dare(a, g, q, opts.max_iterations);
+    let mut sol = RiccatiSolution {
+        x: Mat::from_fn(n, n, |_, _| f64::NAN),
+        k: Mat::zeros(0, n),
+        closed_loop_poles: Vec::new(),
+        residual: f64::NAN,
+        symmetry_error: stage.asymmetry,
+        spectral_abscissa: f64::NAN,
+        condition_estimate: f64::NAN,
+        status: RiccatiStatus::IterationLimit { residual: f64::NAN },
+        iterations: stage.iterations,
+        refinement_steps: 0,
+    };
+    let Some(x0) = stage.x else {
+        sol.status = fail_status(a, g, q, f64::NAN, false);
+        return sol;
+    };
+    let Some(refined) = refine_dare(a, g, q, x0, opts.max_refinement_steps) else {
+        sol.status = fail_status(a, g, q, f64::NAN, false);
+        return sol;
+    };
+    sol.refinement_steps = refined.steps;
+    sol.residual = refined.residual;
+    let Some((_, _, ac)) = dare_residual(a, g, q, refined.x.as_ref()) else {
+        sol.status = fail_status(a, g, q, refined.residual, false);
+        return sol;
+    };
+    let poles: Vec<(f64, f64)> = match ac.eigenvalues() {
+        Ok(ev) => ev.iter().map(|c| (c.re, c.im)).collect(),
+        Err(_) => Vec::new(),
+    };
+    let radius = poles.iter().map(|p| p.0.hypot(p.1)).fold(0.0, f64::max);
+    let stable = poles.len() == n && radius < 1.0;
+    if stable && refined.residual <= opts.accept_residual {
+        let w = Mat::<f64>::identity(n, n) + g * &refined.x;
+        let winv = w.partial_piv_lu().inverse();
+        sol.condition_estimate = norm_1(w.as_ref()) * norm_1(winv.as_ref());
+        sol.x = refined.x;
+        sol.closed_loop_poles = poles;
+        sol.spectral_abscissa = radius;
+        sol.status = RiccatiStatus::Ok;
+    } else {
+        sol.status = fail_status(a, g, q, refined.residual, stable);
+    }
+    sol
+}
+
+fn norm_1(m: MatRef<'_, f64>) -> f64 {
+    (0..m.ncols())
+        .map(|j| (0..m.nrows()).map(|i| m[(i, j)].abs()).sum::<f64>())
+        .fold(0.0, f64::max)
+}
+
+/// As for CARE: eigenvalue evidence first, then iteration limit or "not a graph".
+fn fail_status(
+    a: MatRef<'_, f64>,
+    g: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    residual: f64,
+    plausible: bool,
+) -> RiccatiStatus {
+    match classify_dare(a, g, q) {
+        (Some(status), _) => status,
+        (None, _) if plausible => RiccatiStatus::IterationLimit { residual },
+        (None, dist) => RiccatiStatus::NoStabilizingSolution {
+            reason: format!(
+                "the stable deflating subspace is not a graph or too ill conditioned; \
+                 min ||lambda| - 1| = {dist:e}"
+            ),
+            min_abs_real_part_hamiltonian_eig: dist,
+        },
+    }
+}

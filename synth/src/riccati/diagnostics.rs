@@ -1,0 +1,204 @@
+//! Residuals of the Riccati equations and the eigenvalue evidence for the outcomes.
+
+use faer::{Mat, MatRef};
+
+use super::RiccatiStatus;
+
+/// `R(X) = A^T X + X A - X G X + Q` and its relative size
+/// `|R|_F / max(1, |Q|_F + 2 |A^T X|_F + |X G X|_F)`.
+pub(crate) fn care_residual(
+    a: MatRef<'_, f64>,
+    g: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    x: MatRef<'_, f64>,
+) -> (Mat<f64>, f64) {
+    let atx = a.transpose() * x;
+    let xgx = x * g * x;
+    let r = &atx + atx.transpose() - &xgx + q;
+    let rel = r.norm_l2() / (q.norm_l2() + 2.0 * atx.norm_l2() + xgx.norm_l2()).max(1.0);
+    (r, rel)
+}
+
+/// `R(X) = A^T X (I + G X)^-1 A - X + Q`, its relative size
+/// `|R|_F / max(1, |Q|_F + |X|_F + |A^T X (I + G X)^-1 A|_F)` and the closed-loop matrix
+/// `(I + G X)^-1 A`; `None` if `I + G X` is singular.
+pub(crate) fn dare_residual(
+    a: MatRef<'_, f64>,
+    g: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    x: MatRef<'_, f64>,
+) -> Option<(Mat<f64>, f64, Mat<f64>)> {
+    let n = a.nrows();
+    let w = Mat::<f64>::identity(n, n) + g * x;
+    let lu = w.partial_piv_lu();
+    let u = lu.U();
+    if (0..n).any(|i| u[(i, i)] == 0.0 || !u[(i, i)].is_finite()) {
+        return None;
+    }
+    let mut ac = a.to_owned();
+    faer::linalg::solvers::Solve::solve_in_place(&lu, ac.as_mut());
+    let t = a.transpose() * x * &ac;
+    let r = &t - x + q;
+    let rel = r.norm_l2() / (q.norm_l2() + x.norm_l2() + t.norm_l2()).max(1.0);
+    if !rel.is_finite() {
+        return None;
+    }
+    Some((r, rel, ac))
+}
+
+/// Eigenvalue evidence (if any) why the Hamiltonian `H = [[A, -G], [-Q, -A^T]]` has no stabilizing graph subspace,
+/// and `min |Re(lambda(H))|`.
+pub(crate) fn classify_care(
+    a: MatRef<'_, f64>,
+    g: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+) -> (Option<RiccatiStatus>, f64) {
+    let n = a.nrows();
+    let h = Mat::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+        (true, true) => a[(i, j)],
+        (true, false) => -g[(i, j - n)],
+        (false, true) => -q[(i - n, j)],
+        (false, false) => -a[(j - n, i - n)],
+    });
+    let Ok(evd) = h.eigen() else {
+        return (None, f64::NAN);
+    };
+    let hn = h.norm_l2().max(f64::MIN_POSITIVE);
+    let axis_tol = 1e-8 * hn;
+    let s = evd.S();
+    let u = evd.U();
+    let mut min_re = f64::INFINITY;
+    let mut stabilizable_issue = None;
+    let mut detectable_issue = None;
+    for k in 0..2 * n {
+        let mu = s[k];
+        min_re = min_re.min(mu.re.abs());
+        let top: f64 = (0..n).map(|i| u[(i, k)].norm().powi(2)).sum::<f64>().sqrt();
+        let bot: f64 = (n..2 * n)
+            .map(|i| u[(i, k)].norm().powi(2))
+            .sum::<f64>()
+            .sqrt();
+        // [0; w] with A^T w = -mu w, G w = 0: mode -mu of A uncontrollable; a problem if
+        // -mu is not strictly stable, i.e. mu is in the closed left half-plane.
+        if top <= 1e-6 * bot && mu.re <= axis_tol {
+            stabilizable_issue.get_or_insert((-mu.re, mu.im));
+        }
+        // [v; 0] with A v = mu v, Q v = 0 on the imaginary axis: unobservable mode.
+        if bot <= 1e-6 * top && mu.re.abs() <= axis_tol {
+            detectable_issue.get_or_insert((mu.re, mu.im));
+        }
+    }
+    if let Some(mode) = stabilizable_issue {
+        return (
+            Some(RiccatiStatus::NotStabilizable {
+                mode,
+                min_abs_real_part_hamiltonian_eig: min_re,
+            }),
+            min_re,
+        );
+    }
+    if let Some(mode) = detectable_issue {
+        return (
+            Some(RiccatiStatus::NotDetectable {
+                mode,
+                min_abs_real_part_hamiltonian_eig: min_re,
+            }),
+            min_re,
+        );
+    }
+    if min_re <= axis_tol {
+        return (
+            Some(RiccatiStatus::NoStabilizingSolution {
+                reason: "Hamiltonian eigenvalues on the imaginary axis (to 1e-8 |H|_F)".into(),
+                min_abs_real_part_hamiltonian_eig: min_re,
+            }),
+            min_re,
+        );
+    }
+    (None, min_re)
+}
+
+/// Eigenvalue evidence (if any) why the symplectic pencil `L - lambda M`, `L = [[A, 0], [-Q, I]]`,
+/// `M = [[I, G], [0, A^T]]`, has no stabilizing deflating graph
+/// subspace, and `min ||lambda| - 1|`.
+pub(crate) fn classify_dare(
+    a: MatRef<'_, f64>,
+    g: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+) -> (Option<RiccatiStatus>, f64) {
+    let n = a.nrows();
+    let l = Mat::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+        (true, true) => a[(i, j)],
+        (true, false) => 0.0,
+        (false, true) => -q[(i - n, j)],
+        (false, false) => f64::from(u8::from(i == j)),
+    });
+    let m = Mat::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+        (true, true) => f64::from(u8::from(i == j)),
+        (true, false) => g[(i, j - n)],
+        (false, true) => 0.0,
+        (false, false) => a[(j - n, i - n)],
+    });
+    let Ok(gevd) = l.generalized_eigen(m.as_ref()) else {
+        return (None, f64::NAN);
+    };
+    let (sa, sb, u) = (gevd.S_a(), gevd.S_b(), gevd.U());
+    let circle_tol = 1e-8;
+    let mut min_dist = f64::INFINITY;
+    let mut stabilizable_issue = None;
+    let mut detectable_issue = None;
+    for k in 0..2 * n {
+        let (alpha, beta) = (sa[k], sb[k]);
+        let (an, bn) = (alpha.norm(), beta.norm());
+        let top: f64 = (0..n).map(|i| u[(i, k)].norm().powi(2)).sum::<f64>().sqrt();
+        let bot: f64 = (n..2 * n)
+            .map(|i| u[(i, k)].norm().powi(2))
+            .sum::<f64>()
+            .sqrt();
+        // |mu| = an / bn; finite and compared with 1 without dividing.
+        let dist = if bn > 0.0 {
+            (an / bn - 1.0).abs()
+        } else {
+            f64::INFINITY
+        };
+        min_dist = min_dist.min(dist);
+        // [0; w]: uncontrollable mode 1/mu of A, a problem if |1/mu| >= 1.
+        if top <= 1e-6 * bot && an <= bn * (1.0 + circle_tol) {
+            let mu = alpha / beta;
+            let inv = faer::c64::new(1.0, 0.0) / mu;
+            stabilizable_issue.get_or_insert((inv.re, inv.im));
+        }
+        if bot <= 1e-6 * top && dist <= circle_tol {
+            let mu = alpha / beta;
+            detectable_issue.get_or_insert((mu.re, mu.im));
+        }
+    }
+    if let Some(mode) = stabilizable_issue {
+        return (
+            Some(RiccatiStatus::NotStabilizable {
+                mode,
+                min_abs_real_part_hamiltonian_eig: min_dist,
+            }),
+            min_dist,
+        );
+    }
+    if let Some(mode) = detectable_issue {
+        return (
+            Some(RiccatiStatus::NotDetectable {
+                mode,
+                min_abs_real_part_hamiltonian_eig: min_dist,
+            }),
+            min_dist,
+        );
+    }
+    if min_dist <= circle_tol {
+        return (
+            Some(RiccatiStatus::NoStabilizingSolution {
+                reason: "symplectic pencil eigenvalues on the unit circle (to 1e-8)".into(),
+                min_abs_real_part_hamiltonian_eig: min_dist,
+            }),
+            min_dist,
+        );
+    }
+    (None, min_dist)
+}

@@ -1,0 +1,150 @@
+//! Newton refinement of Riccati solutions: Kleinman's iteration with the exact line
+//! search of [BB98] for CARE, Hewer's iteration for DARE. Stops when the residual
+//! stops decreasing.
+
+use faer::{Mat, MatRef};
+
+use super::diagnostics::{care_residual, dare_residual};
+use crate::lyapunov::schur::real_schur;
+use crate::lyapunov::{dlyap, lyap, symmetrize};
+
+/// A refined `X`, the accepted steps and its relative residual.
+pub(crate) struct Refined {
+    pub(crate) x: Mat<f64>,
+    pub(crate) steps: usize,
+    pub(crate) residual: f64,
+}
+
+/// Below this relative residual a further step cannot help.
+const DONE: f64 = 4.0 * f64::EPSILON;
+
+/// Minimizes `f(t) = |(1 - t) R - t^2 V|_F^2` over `t` in `[0, 2]` ([BB98] eq. (9)):
+/// `f(t) = alpha (1-t)^2 - 2 beta (1-t) t^2 + gamma t^4`.
+fn line_search(r: MatRef<'_, f64>, v: MatRef<'_, f64>) -> f64 {
+    let alpha = r.norm_l2().powi(2);
+    let gamma = v.norm_l2().powi(2);
+    let mut beta = 0.0;
+    for j in 0..r.ncols() {
+        for i in 0..r.nrows() {
+            beta += r[(i, j)] * v[(i, j)];
+        }
+    }
+    let f = |t: f64| alpha * (1.0 - t).powi(2) - 2.0 * beta * (1.0 - t) * t * t + gamma * t.powi(4);
+    let mut best = (1.0, f(1.0));
+    for k in 0..=200 {
+        let t = f64::from(k) * 0.01;
+        let ft = f(t);
+        if ft < best.1 {
+            best = (t, ft);
+        }
+    }
+    // golden-section polish around the grid minimum
+    let (mut lo, mut hi) = ((best.0 - 0.01).max(0.0), (best.0 + 0.01).min(2.0));
+    let phi = 0.5 * (5f64.sqrt() - 1.0);
+    for _ in 0..40 {
+        let t1 = hi - phi * (hi - lo);
+        let t2 = lo + phi * (hi - lo);
+        if f(t1) < f(t2) {
+            hi = t2;
+        } else {
+            lo = t1;
+        }
+    }
+    let t = 0.5 * (lo + hi);
+    if f(t) < best.1 {
+        t
+    } else {
+        best.0
+    }
+}
+
+/// Newton-Kleinman refinement of `A^T X + X A - X G X + Q = 0` from `x`: each step
+/// solves `(A - G X)^T D + D (A - G X) + R(X) = 0` by Bartels-Stewart and moves to
+/// `X + t D` with the exact line search ([K68]; [BB98] Algorithm 1).
+pub(crate) fn refine_care(
+    a: MatRef<'_, f64>,
+    g: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    x: Mat<f64>,
+    max_steps: usize,
+) -> Refined {
+    let (mut r, mut res) = care_residual(a, g, q, x.as_ref());
+    let mut out = Refined {
+        x,
+        steps: 0,
+        residual: res,
+    };
+    for _ in 0..max_steps {
+        if res.is_nan() || res <= DONE {
+            break;
+        }
+        let ac = a - g * &out.x;
+        let Some(schur) = real_schur(ac.as_ref()) else {
+            break;
+        };
+        let (mut d, singular) = lyap::solve_with_schur(&schur, r.as_ref(), true);
+        if singular || !d.is_all_finite() {
+            break;
+        }
+        symmetrize(&mut d);
+        let v = &d * g * &d;
+        let t = line_search(r.as_ref(), v.as_ref());
+        let mut xn = &out.x + &d * t;
+        symmetrize(&mut xn);
+        let (rn, resn) = care_residual(a, g, q, xn.as_ref());
+        if resn.is_nan() || resn >= res {
+            break;
+        }
+        out.x = xn;
+        out.steps += 1;
+        r = rn;
+        res = resn;
+    }
+    out.residual = res;
+    out
+}
+
+/// Newton (Hewer) refinement of `X = A^T X (I + G X)^-1 A + Q` from `x`: each step
+/// solves `Ac^T D Ac - D + R(X) = 0`, `Ac = (I + G X)^-1 A`, by Bartels-Stewart ([H71]).
+pub(crate) fn refine_dare(
+    a: MatRef<'_, f64>,
+    g: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    x: Mat<f64>,
+    max_steps: usize,
+) -> Option<Refined> {
+    let (mut r, mut res, mut ac) = dare_residual(a, g, q, x.as_ref())?;
+    let mut out = Refined {
+        x,
+        steps: 0,
+        residual: res,
+    };
+    for _ in 0..max_steps {
+        if res.is_nan() || res <= DONE {
+            break;
+        }
+        let Some(schur) = real_schur(ac.as_ref()) else {
+            break;
+        };
+        let (mut d, singular) = dlyap::solve_with_schur(&schur, r.as_ref(), true);
+        if singular || !d.is_all_finite() {
+            break;
+        }
+        symmetrize(&mut d);
+        let mut xn = &out.x + &d;
+        symmetrize(&mut xn);
+        let Some((rn, resn, acn)) = dare_residual(a, g, q, xn.as_ref()) else {
+            break;
+        };
+        if resn.is_nan() || resn >= res {
+            break;
+        }
+        out.x = xn;
+        out.steps += 1;
+        r = rn;
+        res = resn;
+        ac = acn;
+    }
+    out.residual = res;
+    Some(out)
+}
