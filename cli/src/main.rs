@@ -35,6 +35,20 @@ enum Command {
     Report(commands::report::ReportArgs),
     /// Observer gain tables.
     Observer(commands::observer::ObserverArgs),
+    /// Solve A^T X + X A - (X B + S) R^-1 (B^T X + S^T) + Q = 0 (or the G form).
+    Care(commands::linear::LinearArgs),
+    /// Solve the discrete-time algebraic Riccati equation.
+    Dare(commands::linear::LinearArgs),
+    /// Continuous-time LQR gain K (u = -K x).
+    Lqr(commands::linear::LinearArgs),
+    /// Discrete-time LQR gain.
+    Dlqr(commands::linear::LinearArgs),
+    /// Continuous-time Kalman-Bucy estimator gain L.
+    Lqe(commands::linear::LinearArgs),
+    /// Discrete-time Kalman predictor gain L.
+    Dlqe(commands::linear::LinearArgs),
+    /// Pole placement: K with eig(A - B K) = poles.
+    Place(commands::linear::LinearArgs),
     /// Gain tables.
     Gains {
         #[command(subcommand)]
@@ -73,6 +87,13 @@ fn main() -> ExitCode {
         Command::Report(args) => commands::report::run(&args),
         Command::Gains { command } => commands::gains::run(&command),
         Command::Observer(args) => commands::observer::run(&args),
+        Command::Care(args) => commands::linear::run(commands::linear::Solver::Care, &args),
+        Command::Dare(args) => commands::linear::run(commands::linear::Solver::Dare, &args),
+        Command::Lqr(args) => commands::linear::run(commands::linear::Solver::Lqr, &args),
+        Command::Dlqr(args) => commands::linear::run(commands::linear::Solver::Dlqr, &args),
+        Command::Lqe(args) => commands::linear::run(commands::linear::Solver::Lqe, &args),
+        Command::Dlqe(args) => commands::linear::run(commands::linear::Solver::Dlqe, &args),
+        Command::Place(args) => commands::linear::run(commands::linear::Solver::Place, &args),
     };
     match result {
         Ok(Outcome::Ok) => ExitCode::SUCCESS,

@@ -227,3 +227,124 @@ fn decentralized_observer_reproduces_the_thesis_gains() {
     assert_eq!(bad.status.code(), Some(2));
     assert!(stderr(&bad).contains("expected 3 poles"));
 }
+
+fn problem(name: &str, json: &str) -> PathBuf {
+    let dir = tmp(name);
+    let p = dir.join("problem.json");
+    std::fs::write(&p, json).unwrap();
+    p
+}
+
+fn solve(cmd: &str, p: &PathBuf, extra: &[&str]) -> (Option<i32>, serde_json::Value) {
+    let mut args = vec![cmd, "--input", p.to_str().unwrap(), "--json"];
+    args.extend_from_slice(extra);
+    let o = agon(&args);
+    let v = serde_json::from_slice(&o.stdout).unwrap_or(serde_json::Value::Null);
+    (o.status.code(), v)
+}
+
+#[test]
+fn linear_solvers_answer_in_the_contract_keys() {
+    // Double integrator, Q = I, R = 1: X = [[sqrt 3, 1], [1, sqrt 3]], K = [1, sqrt 3]
+    // (the textbook closed form; e.g. Anderson & Moore, "Optimal Control", 1990).
+    let p = problem(
+        "di",
+        r#"{"A": [[0, 1], [0, 0]], "B": [[0], [1]], "Q": [[1, 0], [0, 1]], "R": [[1]]}"#,
+    );
+    let s3 = 3f64.sqrt();
+    for cmd in ["care", "lqr"] {
+        let (code, v) = solve(cmd, &p, &["--repeat", "5"]);
+        assert_eq!(code, Some(0), "{cmd}: {v}");
+        assert_eq!(v["status"], "ok");
+        assert!((v["X"][0][0].as_f64().unwrap() - s3).abs() < 1e-12);
+        assert!((v["K"][0][1].as_f64().unwrap() - s3).abs() < 1e-12);
+        assert!(v["residual"].as_f64().unwrap() < 1e-14);
+        let poles = v["closed_loop_poles"].as_array().unwrap();
+        assert_eq!(poles.len(), 2);
+        assert!(
+            (poles[0][0].as_f64().unwrap() + s3 / 2.0).abs() < 1e-12,
+            "poles -sqrt3/2 +- i/2"
+        );
+        let t = &v["timing"];
+        assert!(
+            t["median_s"].as_f64().unwrap() > 0.0
+                && t["min_s"].as_f64().unwrap() <= t["median_s"].as_f64().unwrap()
+        );
+    }
+    // Scalar DARE x+ = x + u, Q = R = 1: X = (1 + sqrt 5) / 2 (golden ratio).
+    let p = problem("sd", r#"{"A": [[1]], "B": [[1]], "Q": [[1]], "R": [[1]]}"#);
+    for cmd in ["dare", "dlqr"] {
+        let (code, v) = solve(cmd, &p, &[]);
+        assert_eq!(code, Some(0));
+        assert!((v["X"][0][0].as_f64().unwrap() - (1.0 + 5f64.sqrt()) / 2.0).abs() < 1e-12);
+    }
+    // Kalman-Bucy for xd = w, y = x + v with unit intensities: P = 1, L = 1.
+    let p = problem("kf", r#"{"A": [[0]], "C": [[1]], "Q": [[1]], "R": [[1]]}"#);
+    let (code, v) = solve("lqe", &p, &[]);
+    assert_eq!(code, Some(0), "{v}");
+    assert!((v["L"][0][0].as_f64().unwrap() - 1.0).abs() < 1e-12);
+    assert_eq!(v["K"], v["L"]);
+    // Ogata, Modern Control Engineering, Example 10-1: K = [199, 55, 8].
+    let p = problem(
+        "pl",
+        r#"{"A": [[0, 1, 0], [0, 0, 1], [-1, -5, -6]], "B": [[0], [0], [1]], "poles": [[-2, 4], [-2, -4], -10]}"#,
+    );
+    let (code, v) = solve("place", &p, &[]);
+    assert_eq!(code, Some(0), "{v}");
+    for (j, want) in [199.0, 55.0, 8.0].iter().enumerate() {
+        assert!((v["K"][0][j].as_f64().unwrap() - want).abs() < 1e-9, "{v}");
+    }
+}
+
+#[test]
+fn no_stabilizing_solution_is_an_outcome_with_exit_1() {
+    // An unstable mode (+1) the input cannot reach: not stabilizable, no X.
+    let p = problem(
+        "ns",
+        r#"{"A": [[1, 0], [0, -1]], "B": [[0], [1]], "Q": [[1, 0], [0, 1]], "R": [[1]]}"#,
+    );
+    let (code, v) = solve("care", &p, &[]);
+    assert_eq!(code, Some(1), "{v}");
+    assert_ne!(v["status"], "ok");
+    assert!(v["status"].as_str().unwrap().contains("stabiliz"), "{v}");
+}
+
+#[test]
+fn bad_matrices_exit_2_naming_the_matrix() {
+    for (json, expect) in [
+        (
+            r#"{"A": [[0, 1]], "B": [[0], [1]], "Q": [[1]], "R": [[1]]}"#,
+            "A",
+        ),
+        (
+            r#"{"A": [[0, 1], [0, 0]], "B": [[0], [1], [2]], "Q": [[1, 0], [0, 1]], "R": [[1]]}"#,
+            "B",
+        ),
+        (
+            r#"{"A": [[0, 1], [0, 0]], "B": [[0], [1]], "Q": [[1, 2], [0, 1]], "R": [[1]]}"#,
+            "Q",
+        ),
+        (
+            r#"{"A": [[0, 1], [0, 0]], "B": [[0], [1]], "Q": [[1, 0], [0, 1]], "R": [[-1]]}"#,
+            "R",
+        ),
+        (
+            r#"{"A": [[0, 1], [0, 0]], "B": [[0], [1]], "Q": [[1, 0], [0, 1]]}"#,
+            "\"R\" missing",
+        ),
+        (
+            r#"{"A": [[0, 1], [0, 0]], "B": [[0], [1]], "Q": [[1, 0], [0, 1]], "R": [[1]], "X": 1}"#,
+            "unknown field",
+        ),
+    ] {
+        let p = problem("bad", json);
+        let o = agon(&["care", "--input", p.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2), "{json}");
+        let err = stderr(&o);
+        assert!(
+            err.contains(expect) && err.contains("problem.json"),
+            "{json}: {err}"
+        );
+        assert_eq!(err.trim().lines().count(), 1, "{err}");
+    }
+}

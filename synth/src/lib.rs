@@ -8,6 +8,9 @@
 //! - [`structure`]: `ctrb`, `obsv`, controllability rank, PBH stabilizability/detectability.
 //! - [`place`]: pole placement (Hessenberg-Ackermann, KNV0) and its observer dual.
 //! - [`observer`]: the decentralized disturbance observer [Y97 (3.37)-(3.39)].
+//! - [`care`], [`dare`]: algebraic Riccati equations ([`riccati`]).
+//! - [`lyap`], [`dlyap`], [`sylvester`]: Lyapunov, Stein and Sylvester equations ([`lyapunov`]).
+//! - [`lqr`], [`dlqr`], [`lqe`] / [`kalman`], [`dlqe`]: optimal regulators and estimators.
 #![deny(missing_docs)]
 #![cfg_attr(
     not(test),
@@ -21,9 +24,12 @@ pub mod design;
 pub mod error;
 pub mod gains;
 pub mod laws;
+pub mod lqr;
+pub mod lyapunov;
 pub mod models;
 pub mod observer;
 pub mod place;
+pub mod riccati;
 pub mod structure;
 pub mod trajectory;
 
@@ -33,9 +39,15 @@ pub use design::{Design, DesignError, PlantModel};
 pub use error::{Result, SynthError};
 pub use gains::{pd_gains, scale_gains, PdGains, ScaledGains};
 pub use laws::{computed_torque, mass_matrix_at, pd_plus, LawWorkspace};
+pub use lqr::{dlqe, dlqr, kalman, lqe, lqr, LqeSolution, LqrSolution};
+pub use lyapunov::{dlyap, dlyap_t, lyap, lyap_t, sylvester, LyapunovSolution, LyapunovStatus};
 pub use models::{load_model, LoadedModel};
 pub use observer::decentralized::{disturbance_observer_gains, DecentralizedObserverGains};
 pub use place::{acker, place, place_observer, PlaceObserverSolution, PlaceSolution, PlaceStatus};
+pub use riccati::{
+    care, care_g, dare, dare_g, CareOptions, DareOptions, RiccatiOptions, RiccatiSolution,
+    RiccatiStatus,
+};
 pub use structure::{
     controllability_rank, ctrb, is_detectable, is_stabilizable, observability_rank, obsv, PbhMode,
     PbhReport,
