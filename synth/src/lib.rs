@@ -3,6 +3,8 @@
 //! - [`pd_gains`], [`scale_gains`]: PD gains from `(wn, zeta)` and `M(q0)` scaling [Y97 (3.17)].
 //! - [`computed_torque`], [`pd_plus`]: the control laws of [Y97] 3.1.1 / [K87].
 //! - [`bias_allocation`]: the thesis's closed-form allocation [Y97 (3.6)].
+//! - [`allocation`]: bounded minimum-norm torque allocation (Clarabel QP, 4-tendon fast path).
+//! - [`workspace_map`]: the wrench-feasible workspace on a grid.
 //! - [`Trajectory`]: reference trajectories.
 //! - [`design`]: the TOML design-file format.
 #![deny(missing_docs)]
@@ -11,6 +13,7 @@
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
 )]
 
+pub mod allocation;
 pub mod bias_allocation;
 pub mod closed_loop;
 pub mod dense;
@@ -20,7 +23,9 @@ pub mod gains;
 pub mod laws;
 pub mod models;
 pub mod trajectory;
+pub mod workspace_map;
 
+pub use allocation::{Allocation, AllocationStatus, Allocator, BoundActivity, Method, Objective};
 pub use bias_allocation::{bias_allocation, BiasAllocation, BoundViolation};
 pub use closed_loop::{run_stiff_design, ClosedLoopRun, LoopSample, RunEnd};
 pub use design::{Design, DesignError, PlantModel};

@@ -1,0 +1,650 @@
+//! Bounded torque allocation for tendon positioners: the minimum-norm (or weighted,
+//! or reference-tracking) motor torques that produce a generalized force.
+//!
+//! ```text
+//! minimize    (T - T_ref)^T D (T - T_ref)
+//! subject to  r W(q) T = w,    T_min <= T <= T_max
+//! ```
+//!
+//! - [`Allocator`]: built once per rig (tendon count, pulley radius, bounds,
+//!   objective). It owns the Clarabel problem structure and all scratch memory;
+//!   each call only overwrites what changes with `q` and `w`.
+//! - [`Method`]: the QP through Clarabel (any tendon count), the exact
+//!   active-set fast path for four tendons, or the thesis's bias allocation
+//!   [Y97 (3.6)], all returning the same [`Allocation`].
+//! - When no torques satisfy the bounds, the outcome is
+//!   [`AllocationStatus::Infeasible`] with the nearest producible wrench, never
+//!   an error and never a silent clip.
+//!
+//! # References
+//! MODELS.md 4.3; [Y97] eq. (3.6); P. Goulart, Y. Chen, "Clarabel: An
+//! interior-point solver for conic programs with quadratic objectives",
+//! arXiv:2405.12762 (2024).
+
+mod clarabel;
+mod fast;
+mod kkt;
+mod nearest;
+
+use agon_plant::TendonGeometry;
+use nalgebra::DMatrix;
+use serde::Serialize;
+
+use crate::bias_allocation::{bias_allocation, BoundViolation};
+use crate::error::{check_len, Result, SynthError};
+
+use self::clarabel::ClarabelQp;
+use self::nearest::NearestQp;
+
+/// A torque is reported at a bound when it lies within
+/// `ACTIVE_TOL * (1 + |bound|)` of it.
+pub const ACTIVE_TOL: f64 = 1e-9;
+
+/// Which algorithm computes the torques.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub enum Method {
+    /// The QP solved by Clarabel (any tendon count); polished on its active set.
+    Clarabel,
+    /// The exact active-set enumeration for four tendons (2-D null space);
+    /// same QP, same answer, allocation-free on feasible instances.
+    Fast,
+    /// The thesis baseline `T = B^+ w + (I - B^+ B) N` with the bias `n` on
+    /// every motor [Y97 (3.6)]; bound violations are listed, not prevented.
+    Bias {
+        /// The bias torque `N_i` (N m), the same for every motor.
+        n: f64,
+    },
+}
+
+/// The cost the allocation minimizes.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub enum Objective {
+    /// `|T|^2`, the minimum-norm allocation.
+    MinNorm,
+    /// `|T - T_ref|^2`.
+    Reference(Vec<f64>),
+    /// `(T - T_ref)^T D (T - T_ref)` with `D = diag(weights)`, every weight > 0.
+    Weighted {
+        /// Diagonal of `D`.
+        weights: Vec<f64>,
+        /// `T_ref` (N m).
+        reference: Vec<f64>,
+    },
+}
+
+/// Where a motor's torque sits relative to its bounds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum BoundActivity {
+    /// Strictly between the bounds.
+    Free,
+    /// At `T_min` (within [`ACTIVE_TOL`]).
+    AtLower,
+    /// At `T_max` (within [`ACTIVE_TOL`]).
+    AtUpper,
+}
+
+/// Whether the requested wrench could be produced.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[non_exhaustive]
+pub enum AllocationStatus {
+    /// `r W T = w` holds with `T` inside its bounds (or, for [`Method::Bias`],
+    /// the equation holds and `bound_violations` lists what the bounds say).
+    Ok,
+    /// No `T` within the bounds produces `w`: the wrench is outside the
+    /// feasible set at this `q`. The evidence is the least-squares solution of
+    /// `min |r W T - w|^2` over the bounds.
+    Infeasible {
+        /// The nearest producible generalized force `r W T*` (N m).
+        nearest_wrench: [f64; 2],
+        /// Torques `T*` that produce it (N m), all within their bounds.
+        nearest_torques: Vec<f64>,
+        /// `|r W T* - w|`, the distance from `w` to the feasible set (N m).
+        violation_norm: f64,
+    },
+    /// Clarabel stopped without a solution or an infeasibility certificate
+    /// (iteration limit, numerical trouble); the torques are its last iterate.
+    NotSolved {
+        /// Clarabel's `SolverStatus`, as text.
+        solver_status: String,
+    },
+}
+
+/// Motor torques for one generalized force, and how they were obtained.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Allocation {
+    /// Motor torques `T` (N m). For an infeasible wrench: the nearest torques.
+    pub torques: Vec<f64>,
+    /// Tendon tensions at rest `f = T / r` (N).
+    pub tensions: Vec<f64>,
+    /// Whether the wrench was produced.
+    pub status: AllocationStatus,
+    /// Per motor: free, at its lower or at its upper bound.
+    pub active: Vec<BoundActivity>,
+    /// Interior-point iterations (0 for the fast path and the bias method).
+    pub solver_iterations: u32,
+    /// `|r W T - w|` (N m).
+    pub residual: f64,
+    /// Bounds the torques violate; always empty for the QP paths (only
+    /// [`Method::Bias`] can violate them).
+    pub bound_violations: Vec<BoundViolation>,
+}
+
+impl Allocation {
+    /// An empty allocation to be filled by [`Allocator::allocate_into`].
+    pub fn empty() -> Self {
+        Self {
+            torques: Vec::new(),
+            tensions: Vec::new(),
+            status: AllocationStatus::Ok,
+            active: Vec::new(),
+            solver_iterations: 0,
+            residual: 0.0,
+            bound_violations: Vec::new(),
+        }
+    }
+
+    /// Whether the wrench was produced within the bounds
+    /// (status `Ok` and no bound violations).
+    pub fn is_feasible(&self) -> bool {
+        self.status == AllocationStatus::Ok && self.bound_violations.is_empty()
+    }
+}
+
+/// A torque allocator for one rig: tendon count, pulley radius, per-motor
+/// bounds and the objective, with the QP structure and scratch memory.
+///
+/// ```text
+/// T = argmin (T - T_ref)^T D (T - T_ref)   s.t.  r W T = w,  T_min <= T <= T_max
+/// ```
+///
+/// The equality is passed to Clarabel scaled by `1/r` (`W T = w / r`, unit
+/// columns) and the objective by `1 / max D`; neither changes the minimizer.
+/// Clarabel's data are updated in place (`update_A`, `update_b`, `update_q`)
+/// with presolve disabled, so a call rebuilds nothing; the interior-point
+/// solution is then polished by one equality-constrained solve on its active
+/// set (checked against the KKT conditions, kept only if they hold).
+///
+/// # Errors
+/// See [`Allocator::new`] and [`Allocator::allocate`].
+///
+/// # Examples
+/// ```
+/// use agon_plant::TendonGeometry;
+/// use agon_synth::allocation::{Allocator, AllocationStatus, Objective};
+/// // The thesis rig at the origin with pretension 0.055 N m and no wrench:
+/// // every motor holds the bias torque of [Y97 (3.6)].
+/// let g = TendonGeometry::square(0.08).unwrap();
+/// let mut alloc = Allocator::new(4, 0.01, &[0.055; 4], &[1.0; 4], Objective::MinNorm).unwrap();
+/// let a = alloc.allocate_at(&g, &[0.0, 0.0], &[0.0, 0.0]).unwrap();
+/// assert_eq!(a.status, AllocationStatus::Ok);
+/// assert!(a.torques.iter().all(|t| (t - 0.055).abs() < 1e-12));
+/// ```
+///
+/// # References
+/// MODELS.md 4.3; [Y97] eq. (3.6) (the baseline it replaces); Goulart & Chen
+/// 2024, arXiv:2405.12762 (Clarabel).
+#[derive(Debug)]
+pub struct Allocator {
+    nt: usize,
+    r: f64,
+    t_min: Vec<f64>,
+    t_max: Vec<f64>,
+    weights: Vec<f64>,
+    t_ref: Vec<f64>,
+    qp: ClarabelQp,
+    nearest: Option<NearestQp>,
+    /// `W(q)` scratch for [`Allocator::allocate_at`].
+    w_scratch: DMatrix<f64>,
+}
+
+impl Allocator {
+    /// An allocator for `n_tendons` motors on pulleys of radius `pulley_radius`,
+    /// with per-motor torque bounds (`t_max` may be `+inf`).
+    ///
+    /// # Errors
+    /// [`SynthError::DimensionMismatch`] for bound, weight or reference vectors
+    /// of the wrong length or fewer than 3 tendons, [`SynthError::NonFinite`]
+    /// for NaN entries or an infinite `t_min` / `T_ref`, [`SynthError::OutOfRange`]
+    /// for a negative `t_min`, `t_min > t_max`, a non-positive radius or weight.
+    pub fn new(
+        n_tendons: usize,
+        pulley_radius: f64,
+        t_min: &[f64],
+        t_max: &[f64],
+        objective: Objective,
+    ) -> Result<Self> {
+        if n_tendons < 3 {
+            return Err(SynthError::DimensionMismatch {
+                what: "number of tendons".into(),
+                expected: "at least 3".into(),
+                got: n_tendons.to_string(),
+            });
+        }
+        crate::error::check_positive("pulley radius r", pulley_radius)?;
+        check_len("T_min", t_min, n_tendons)?;
+        if t_max.len() != n_tendons {
+            return Err(SynthError::DimensionMismatch {
+                what: "T_max".into(),
+                expected: format!("length {n_tendons}"),
+                got: format!("length {}", t_max.len()),
+            });
+        }
+        for i in 0..n_tendons {
+            if t_max[i].is_nan() || t_max[i] == f64::NEG_INFINITY {
+                return Err(SynthError::NonFinite {
+                    what: format!("T_max[{i}]"),
+                    value: t_max[i],
+                });
+            }
+            if t_min[i] < 0.0 {
+                return Err(SynthError::OutOfRange {
+                    what: format!("T_min[{i}] (pretension)"),
+                    expected: "T_min >= 0 (tendons can only pull)".into(),
+                    got: t_min[i],
+                });
+            }
+            if t_min[i] > t_max[i] {
+                return Err(SynthError::OutOfRange {
+                    what: format!("T_min[{i}]"),
+                    expected: format!("T_min <= T_max = {}", t_max[i]),
+                    got: t_min[i],
+                });
+            }
+        }
+        let (weights, t_ref) = match objective {
+            Objective::MinNorm => (vec![1.0; n_tendons], vec![0.0; n_tendons]),
+            Objective::Reference(t_ref) => (vec![1.0; n_tendons], t_ref),
+            Objective::Weighted { weights, reference } => (weights, reference),
+        };
+        check_len("weights D", &weights, n_tendons)?;
+        for (i, &d) in weights.iter().enumerate() {
+            crate::error::check_positive(&format!("weight D[{i}]"), d)?;
+        }
+        check_len("T_ref", &t_ref, n_tendons)?;
+        let qp = ClarabelQp::new(t_min, t_max, &weights, &t_ref)?;
+        Ok(Self {
+            nt: n_tendons,
+            r: pulley_radius,
+            t_min: t_min.to_vec(),
+            t_max: t_max.to_vec(),
+            weights,
+            t_ref,
+            qp,
+            nearest: None,
+            w_scratch: DMatrix::zeros(2, n_tendons),
+        })
+    }
+
+    /// The same bounds `[t_min, t_max]` on every motor and the minimum-norm objective.
+    ///
+    /// # Errors
+    /// As [`Allocator::new`].
+    pub fn uniform(n_tendons: usize, pulley_radius: f64, t_min: f64, t_max: f64) -> Result<Self> {
+        Self::new(
+            n_tendons,
+            pulley_radius,
+            &vec![t_min; n_tendons],
+            &vec![t_max; n_tendons],
+            Objective::MinNorm,
+        )
+    }
+
+    /// Number of motors.
+    pub fn n_tendons(&self) -> usize {
+        self.nt
+    }
+
+    /// Pulley radius `r` (m).
+    pub fn pulley_radius(&self) -> f64 {
+        self.r
+    }
+
+    /// Lower torque bounds (N m).
+    pub fn t_min(&self) -> &[f64] {
+        &self.t_min
+    }
+
+    /// Upper torque bounds (N m).
+    pub fn t_max(&self) -> &[f64] {
+        &self.t_max
+    }
+
+    /// Replaces `T_ref` (e.g. with the previous sample's torques) without
+    /// rebuilding anything.
+    ///
+    /// # Errors
+    /// Wrong length or non-finite entries.
+    pub fn set_reference(&mut self, t_ref: &[f64]) -> Result<()> {
+        check_len("T_ref", t_ref, self.nt)?;
+        self.t_ref.copy_from_slice(t_ref);
+        self.qp.set_reference(&self.weights, &self.t_ref)
+    }
+
+    /// The QP allocation (Clarabel path) for a structure matrix `W` (2 x n_t,
+    /// the unit tendon directions) and a generalized force `w = r W T` (N m).
+    ///
+    /// `minimize (T - T_ref)^T D (T - T_ref)  s.t.  r W T = w,  T_min <= T <= T_max`.
+    ///
+    /// # Errors
+    /// [`SynthError::DimensionMismatch`] for `W` not 2 x n_t or `w` not of
+    /// length 2; [`SynthError::NonFinite`] for NaN or infinite entries.
+    ///
+    /// # Examples
+    /// ```
+    /// use nalgebra::DMatrix;
+    /// use agon_synth::allocation::Allocator;
+    /// // Thesis rig at the origin: W = [[-1, 0, 1, 0], [0, -1, 0, 1]], r = 0.01.
+    /// let w_mat = DMatrix::from_row_slice(2, 4, &[-1.0, 0.0, 1.0, 0.0, 0.0, -1.0, 0.0, 1.0]);
+    /// let mut alloc = Allocator::uniform(4, 0.01, 0.01, 1.0).unwrap();
+    /// // w = (1e-3, 0) N m: motor 3 pulls 0.1 N m more than motor 1.
+    /// let a = alloc.allocate(&w_mat, &[1e-3, 0.0]).unwrap();
+    /// assert!((a.torques[2] - a.torques[0] - 0.1).abs() < 1e-12);
+    /// assert!((a.torques[0] - 0.01).abs() < 1e-12);
+    /// ```
+    ///
+    /// # References
+    /// MODELS.md 4.3; Goulart & Chen 2024, arXiv:2405.12762.
+    pub fn allocate(&mut self, structure: &DMatrix<f64>, w: &[f64]) -> Result<Allocation> {
+        self.allocate_with(Method::Clarabel, structure, w)
+    }
+
+    /// [`Allocator::allocate`] with `W = W(q)` computed from the rig's geometry.
+    ///
+    /// # Errors
+    /// As [`Allocator::allocate`], plus [`SynthError::Plant`] (wrapping
+    /// `PlantError::OutsideWorkspace`) when `q` is outside the workspace, and
+    /// [`SynthError::DimensionMismatch`] when the geometry has another tendon count.
+    pub fn allocate_at(
+        &mut self,
+        geometry: &TendonGeometry,
+        q: &[f64],
+        w: &[f64],
+    ) -> Result<Allocation> {
+        let mut out = Allocation::empty();
+        self.allocate_at_into(Method::Clarabel, geometry, q, w, &mut out)?;
+        Ok(out)
+    }
+
+    /// [`Allocator::allocate_with`] with `W = W(q)` from the geometry, writing
+    /// into `out` (its vectors are reused, so feasible calls allocate nothing
+    /// on the fast path).
+    ///
+    /// # Errors
+    /// As [`Allocator::allocate_at`].
+    pub fn allocate_at_into(
+        &mut self,
+        method: Method,
+        geometry: &TendonGeometry,
+        q: &[f64],
+        w: &[f64],
+        out: &mut Allocation,
+    ) -> Result<()> {
+        if geometry.n_tendons() != self.nt {
+            return Err(SynthError::DimensionMismatch {
+                what: "geometry (number of tendons)".into(),
+                expected: self.nt.to_string(),
+                got: geometry.n_tendons().to_string(),
+            });
+        }
+        geometry.check_configuration(q)?;
+        let mut ws = std::mem::replace(&mut self.w_scratch, DMatrix::zeros(0, 0));
+        for (i, p) in geometry.passage_points().iter().enumerate() {
+            let (dx, dy) = (p.x - q[0], p.y - q[1]);
+            let l = dx.hypot(dy);
+            ws[(0, i)] = dx / l;
+            ws[(1, i)] = dy / l;
+        }
+        let res = self.allocate_into(method, &ws, w, out);
+        self.w_scratch = ws;
+        res
+    }
+
+    /// The allocation by the chosen [`Method`], in the common [`Allocation`] shape,
+    /// so the QP, the fast path and the thesis baseline can be compared on the
+    /// same inputs.
+    ///
+    /// # Errors
+    /// As [`Allocator::allocate`]; [`Method::Fast`] also needs `n_t = 4`
+    /// ([`SynthError::DimensionMismatch`] otherwise); [`Method::Bias`] needs a
+    /// finite bias.
+    ///
+    /// # Examples
+    /// ```
+    /// use nalgebra::DMatrix;
+    /// use agon_synth::allocation::{Allocator, Method};
+    /// let w_mat = DMatrix::from_row_slice(2, 4, &[-1.0, 0.0, 1.0, 0.0, 0.0, -1.0, 0.0, 1.0]);
+    /// let mut alloc = Allocator::uniform(4, 0.01, 0.01, 1.0).unwrap();
+    /// // The bias method with N = 0.01 needs a negative torque for w = (4e-4, 0) ...
+    /// let bias = alloc.allocate_with(Method::Bias { n: 0.01 }, &w_mat, &[4e-4, 0.0]).unwrap();
+    /// assert!((bias.torques[0] - (-0.01)).abs() < 1e-12);
+    /// assert_eq!(bias.bound_violations.len(), 1);
+    /// // ... the QP keeps every torque at or above T_min.
+    /// let qp = alloc.allocate_with(Method::Fast, &w_mat, &[4e-4, 0.0]).unwrap();
+    /// assert!((qp.torques[0] - 0.01).abs() < 1e-12 && (qp.torques[2] - 0.05).abs() < 1e-12);
+    /// ```
+    ///
+    /// # References
+    /// [Y97] eq. (3.6); MODELS.md 4.3.
+    pub fn allocate_with(
+        &mut self,
+        method: Method,
+        structure: &DMatrix<f64>,
+        w: &[f64],
+    ) -> Result<Allocation> {
+        let mut out = Allocation::empty();
+        self.allocate_into(method, structure, w, &mut out)?;
+        Ok(out)
+    }
+
+    /// [`Allocator::allocate_with`] writing into `out`, reusing its vectors.
+    ///
+    /// # Errors
+    /// As [`Allocator::allocate_with`].
+    pub fn allocate_into(
+        &mut self,
+        method: Method,
+        structure: &DMatrix<f64>,
+        w: &[f64],
+        out: &mut Allocation,
+    ) -> Result<()> {
+        self.check_inputs(structure, w)?;
+        let wv = [w[0], w[1]];
+        match method {
+            Method::Clarabel => self.solve_clarabel(structure, wv, out)?,
+            Method::Fast => self.solve_fast(structure, wv, out)?,
+            Method::Bias { n } => self.solve_bias(structure, wv, n, out)?,
+        }
+        self.finish(structure, wv, out);
+        Ok(())
+    }
+
+    fn check_inputs(&self, structure: &DMatrix<f64>, w: &[f64]) -> Result<()> {
+        if structure.nrows() != 2 || structure.ncols() != self.nt {
+            return Err(SynthError::DimensionMismatch {
+                what: "structure matrix W".into(),
+                expected: format!("2x{}", self.nt),
+                got: format!("{}x{}", structure.nrows(), structure.ncols()),
+            });
+        }
+        if let Some(&value) = structure.iter().find(|x| !x.is_finite()) {
+            return Err(SynthError::NonFinite {
+                what: "structure matrix W".into(),
+                value,
+            });
+        }
+        check_len("w (generalized force)", w, 2)
+    }
+
+    fn solve_clarabel(
+        &mut self,
+        structure: &DMatrix<f64>,
+        w: [f64; 2],
+        out: &mut Allocation,
+    ) -> Result<()> {
+        let v = [w[0] / self.r, w[1] / self.r];
+        let outcome = self.qp.solve(structure, v, &mut out.torques)?;
+        out.solver_iterations = outcome.iterations;
+        out.status = AllocationStatus::Ok;
+        match outcome.kind {
+            self::clarabel::OutcomeKind::Solved => {
+                kkt::polish(
+                    structure,
+                    v,
+                    &self.t_min,
+                    &self.t_max,
+                    &self.weights,
+                    &self.t_ref,
+                    &mut out.torques,
+                );
+            }
+            self::clarabel::OutcomeKind::Infeasible => self.nearest_into(structure, w, out)?,
+            self::clarabel::OutcomeKind::Failed(status) => {
+                out.status = AllocationStatus::NotSolved {
+                    solver_status: status,
+                };
+            }
+        }
+        Ok(())
+    }
+
+    fn solve_fast(
+        &mut self,
+        structure: &DMatrix<f64>,
+        w: [f64; 2],
+        out: &mut Allocation,
+    ) -> Result<()> {
+        if self.nt != 4 {
+            return Err(SynthError::DimensionMismatch {
+                what: "Method::Fast (number of tendons)".into(),
+                expected: "4".into(),
+                got: self.nt.to_string(),
+            });
+        }
+        let v = [w[0] / self.r, w[1] / self.r];
+        let cols = [
+            [structure[(0, 0)], structure[(1, 0)]],
+            [structure[(0, 1)], structure[(1, 1)]],
+            [structure[(0, 2)], structure[(1, 2)]],
+            [structure[(0, 3)], structure[(1, 3)]],
+        ];
+        let arr = |s: &[f64]| [s[0], s[1], s[2], s[3]];
+        let problem = fast::FastProblem {
+            cols,
+            v,
+            t_min: arr(&self.t_min),
+            t_max: arr(&self.t_max),
+            weights: arr(&self.weights),
+            t_ref: arr(&self.t_ref),
+        };
+        out.solver_iterations = 0;
+        out.status = AllocationStatus::Ok;
+        match fast::solve(&problem) {
+            fast::FastOutcome::Solved(t) => {
+                out.torques.clear();
+                out.torques.extend_from_slice(&t);
+            }
+            fast::FastOutcome::Infeasible => {
+                out.torques.clear();
+                self.nearest_into(structure, w, out)?;
+            }
+            // W (nearly) rank-deficient: the same QP through the general path.
+            fast::FastOutcome::Degenerate => self.solve_clarabel(structure, w, out)?,
+        }
+        Ok(())
+    }
+
+    fn solve_bias(
+        &mut self,
+        structure: &DMatrix<f64>,
+        w: [f64; 2],
+        n: f64,
+        out: &mut Allocation,
+    ) -> Result<()> {
+        let b = structure * self.r;
+        let bias = vec![n; self.nt];
+        let a = bias_allocation(&b, &w, &bias, f64::NEG_INFINITY, f64::INFINITY)?;
+        out.torques.clear();
+        out.torques.extend_from_slice(&a.torques);
+        out.solver_iterations = 0;
+        out.status = AllocationStatus::Ok;
+        Ok(())
+    }
+
+    /// Fills `out` with the least-squares nearest wrench (the infeasible outcome).
+    fn nearest_into(
+        &mut self,
+        structure: &DMatrix<f64>,
+        w: [f64; 2],
+        out: &mut Allocation,
+    ) -> Result<()> {
+        if self.nearest.is_none() {
+            self.nearest = Some(NearestQp::new(
+                &self.t_min,
+                &self.t_max,
+                &self.weights,
+                &self.t_ref,
+            )?);
+        }
+        let Some(nq) = self.nearest.as_mut() else {
+            return Ok(());
+        };
+        let v = [w[0] / self.r, w[1] / self.r];
+        let iterations = nq.solve(structure, v, &self.t_ref, &mut out.torques)?;
+        out.solver_iterations += iterations;
+        // Interior-point iterates sit within the solver tolerance of the bounds.
+        for ((t, lo), hi) in out.torques.iter_mut().zip(&self.t_min).zip(&self.t_max) {
+            *t = t.clamp(*lo, *hi);
+        }
+        let f = self.wrench(structure, &out.torques);
+        let violation_norm = (f[0] - w[0]).hypot(f[1] - w[1]);
+        out.status = AllocationStatus::Infeasible {
+            nearest_wrench: f,
+            nearest_torques: out.torques.clone(),
+            violation_norm,
+        };
+        Ok(())
+    }
+
+    fn wrench(&self, structure: &DMatrix<f64>, t: &[f64]) -> [f64; 2] {
+        let mut f = [0.0; 2];
+        for (j, tj) in t.iter().enumerate() {
+            f[0] += self.r * structure[(0, j)] * tj;
+            f[1] += self.r * structure[(1, j)] * tj;
+        }
+        f
+    }
+
+    /// Tensions, activity, residual and bound violations from the torques.
+    fn finish(&self, structure: &DMatrix<f64>, w: [f64; 2], out: &mut Allocation) {
+        let f = self.wrench(structure, &out.torques);
+        out.residual = (f[0] - w[0]).hypot(f[1] - w[1]);
+        out.tensions.clear();
+        out.tensions.extend(out.torques.iter().map(|t| t / self.r));
+        out.active.clear();
+        out.bound_violations.clear();
+        for (j, &t) in out.torques.iter().enumerate() {
+            let (lo, hi) = (self.t_min[j], self.t_max[j]);
+            let act = if (t - lo).abs() <= ACTIVE_TOL * (1.0 + lo.abs()) {
+                BoundActivity::AtLower
+            } else if hi.is_finite() && (t - hi).abs() <= ACTIVE_TOL * (1.0 + hi.abs()) {
+                BoundActivity::AtUpper
+            } else {
+                BoundActivity::Free
+            };
+            out.active.push(act);
+            if act == BoundActivity::Free && t < lo {
+                out.bound_violations.push(BoundViolation {
+                    motor: j,
+                    torque: t,
+                    bound: lo,
+                });
+            } else if act == BoundActivity::Free && t > hi {
+                out.bound_violations.push(BoundViolation {
+                    motor: j,
+                    torque: t,
+                    bound: hi,
+                });
+            }
+        }
+    }
+}
