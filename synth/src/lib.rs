@@ -34,3 +34,4 @@ pub use gains::{pd_gains, scale_gains, PdGains, ScaledGains};
 pub use laws::{computed_torque, mass_matrix_at, pd_plus, LawWorkspace};
 pub use models::{load_model, LoadedModel};
 pub use trajectory::{ReferencePoint, Trajectory};
+pub use workspace_map::{wrench_feasible_map, wrench_margin, WrenchFeasibleMap, WrenchSet};
