@@ -49,6 +49,10 @@ enum Command {
     Dlqe(commands::linear::LinearArgs),
     /// Pole placement: K with eig(A - B K) = poles.
     Place(commands::linear::LinearArgs),
+    /// Static torque allocation r W(q) T = w with T_min <= T <= T_max (one case or a timed batch).
+    Allocate(commands::allocate::AllocateArgs),
+    /// The wrench-feasible workspace of a design: CSV grid and PNG map.
+    Workspace(commands::workspace::WorkspaceArgs),
     /// Gain tables.
     Gains {
         #[command(subcommand)]
@@ -87,6 +91,8 @@ fn main() -> ExitCode {
         Command::Report(args) => commands::report::run(&args),
         Command::Gains { command } => commands::gains::run(&command),
         Command::Observer(args) => commands::observer::run(&args),
+        Command::Allocate(args) => commands::allocate::run(&args),
+        Command::Workspace(args) => commands::workspace::run(&args),
         Command::Care(args) => commands::linear::run(commands::linear::Solver::Care, &args),
         Command::Dare(args) => commands::linear::run(commands::linear::Solver::Dare, &args),
         Command::Lqr(args) => commands::linear::run(commands::linear::Solver::Lqr, &args),

@@ -348,3 +348,89 @@ fn bad_matrices_exit_2_naming_the_matrix() {
         assert_eq!(err.trim().lines().count(), 1, "{err}");
     }
 }
+
+#[test]
+fn allocate_contract_keys_feasible_and_infeasible() {
+    // Thesis rig at q = 0 with no net force and T_ref = T_min = 0.055 N m: every motor
+    // gives the thesis's bias torque 0.055 N m, 5.5 N of tension ([Y97 (3.6)], r = 0.01 m).
+    let o = agon(&[
+        "allocate", "--q", "0,0", "--force", "0,0", "--tmin", "0.055", "--tmax", "1", "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["status"], "ok");
+    for k in 0..4 {
+        assert!((v["T"][k].as_f64().unwrap() - 0.055).abs() < 1e-9, "{v}");
+        assert!(
+            (v["tensions"][k].as_f64().unwrap() - 5.5).abs() < 1e-7,
+            "{v}"
+        );
+    }
+    assert!(v.get("nearest_force").is_none());
+    // 300 N along +x needs 300 N in tendon 3 alone, beyond T_max / r = 100 N: infeasible,
+    // with the nearest producible force reported (exit 1, the outcome, not an error).
+    for method in ["clarabel", "fast"] {
+        let o = agon(&[
+            "allocate", "--q", "0,0", "--force", "300,0", "--tmin", "0.01", "--tmax", "1",
+            "--method", method, "--json",
+        ]);
+        assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        assert_eq!(v["status"], "infeasible");
+        // Nearest: tendon 3 at 100 N, tendon 1 at its 1 N minimum: Fx = 99 N, Fy = 0.
+        let nf = v["nearest_force"].as_array().unwrap();
+        assert!((nf[0].as_f64().unwrap() - 99.0).abs() < 1e-6, "{v}");
+        assert!(nf[1].as_f64().unwrap().abs() < 1e-6, "{v}");
+    }
+    let o = agon(&["allocate", "--q", "0.07,0.03", "--force", "0,0"]);
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "outside the workspace is bad input"
+    );
+    let o = agon(&[
+        "allocate", "--q", "0,0", "--force", "0,0", "--tmin", "0.5", "--tmax", "0.1",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+}
+
+#[test]
+fn allocate_batch_reports_timing_per_instance() {
+    let p = problem(
+        "batch",
+        r#"{"tmin": 0.01, "tmax": 1.0, "cases": [{"q": [0, 0], "force": [1, 0]}, {"q": [0.01, -0.02], "force": [0, 2]}]}"#,
+    );
+    let o = agon(&[
+        "allocate",
+        "--batch",
+        p.to_str().unwrap(),
+        "--method",
+        "fast",
+        "--repeat",
+        "3",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let t = &v["timing"];
+    let (med, p90) = (
+        t["median_s_per_instance"].as_f64().unwrap(),
+        t["p90_s_per_instance"].as_f64().unwrap(),
+    );
+    assert!(med > 0.0 && p90 >= med, "{t}");
+    assert_eq!(t["instances"], 6);
+    assert_eq!(v["results"].as_array().unwrap().len(), 2);
+}
+
+#[test]
+fn workspace_writes_the_grid_and_the_map() {
+    let dir = tmp("ws");
+    let out = dir.join("ws");
+    let o = agon(&["workspace", "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(out.join("workspace.csv")).unwrap();
+    assert!(csv.starts_with("x,y,margin,feasible"), "{}", &csv[..40]);
+    // The built-in design's grid is 81 x 81 (designs/thesis-rig.toml [workspace]).
+    assert_eq!(csv.lines().count(), 1 + 81 * 81);
+    assert!(out.join("workspace.png").is_file());
+}

@@ -38,6 +38,8 @@ pub struct DesignReport<'a> {
     pub extra: Vec<Scenario>,
     /// Paper-vs-ours rows.
     pub comparisons: Vec<PaperComparison>,
+    /// The wrench-feasible workspace map and a sentence saying what it shows.
+    pub workspace: Option<(agon_synth::WrenchFeasibleMap, String)>,
 }
 
 fn col(run: &ClosedLoopRun, f: impl Fn(&agon_synth::LoopSample) -> f64) -> Vec<f64> {
@@ -362,6 +364,15 @@ fn per_motor(
     plot
 }
 
+fn allocation_label(design: &Design) -> String {
+    match design.controller.allocation {
+        agon_synth::design::AllocationKind::Bias { .. } => "bias [Y97 (3.6)]".into(),
+        agon_synth::design::AllocationKind::Qp { fast: false, .. } => "Clarabel QP".into(),
+        agon_synth::design::AllocationKind::Qp { fast: true, .. } => "exact QP, 4 tendons".into(),
+        _ => "allocation".into(),
+    }
+}
+
 fn file(slug: &str, name: &str) -> String {
     if slug.is_empty() {
         name.to_string()
@@ -440,14 +451,34 @@ fn scenario_section(
     dir.write_png_with(&file(slug, "radial_error.png"), |p| err.write_png(p))?;
 
     let torques = per(&|s| &s.torques);
+    let bias = per(&|s| &s.bias_torques);
+    let applied = allocation_label(design);
     let panels: Vec<LinePlot> = torques
         .iter()
+        .zip(&bias)
         .enumerate()
-        .map(|(i, v)| {
-            LinePlot::new(format!("motor {}", i + 1))
+        .map(|(i, (v, b))| {
+            let mut p = LinePlot::new(format!("motor {}", i + 1))
                 .y_label("T [N m]")
-                .series(Series::new(format!("T{}", i + 1), t.clone(), v.clone()))
-                .hline(run.torque_bounds[0], "T_min")
+                .series(Series::new(
+                    format!("T{} ({applied})", i + 1),
+                    t.clone(),
+                    v.clone(),
+                ));
+            if !matches!(
+                design.controller.allocation,
+                agon_synth::design::AllocationKind::Bias { .. }
+            ) {
+                p = p.series(
+                    Series::new(
+                        format!("T{} bias [Y97 (3.6)], same wrench", i + 1),
+                        t.clone(),
+                        b.clone(),
+                    )
+                    .with_style(LineStyle::Dashed),
+                );
+            }
+            p.hline(run.torque_bounds[0], "T_min")
         })
         .collect();
     let torque_fig = PanelPlot::stacked(format!("Motor torques: {}", sc.title), panels)
@@ -564,6 +595,9 @@ pub fn write_design_report(out: &Path, report: &DesignReport<'_>) -> Result<Path
     }
     md.push_str(&comparisons.to_markdown());
     dir.write("summary.md", md.as_bytes())?;
+    if let Some((map, what)) = &report.workspace {
+        index = index.section(workspace_section(&dir, map, what)?);
+    }
     let main = &report.main;
     let json = serde_json::json!({
         "design": report.design.name,
@@ -587,4 +621,40 @@ pub fn write_design_report(out: &Path, report: &DesignReport<'_>) -> Result<Path
     ));
     index.write_to(&dir)?;
     dir.commit()
+}
+
+/// Draws `workspace.png` and writes `workspace.csv` into `dir`; returns the index section.
+///
+/// # Errors
+/// Drawing and I/O failures.
+pub(crate) fn workspace_section(
+    dir: &ReportDir,
+    map: &agon_synth::WrenchFeasibleMap,
+    what: &str,
+) -> Result<Section, ReportError> {
+    let (ny, nx) = map.margin.dim();
+    let z: Vec<f64> = map.margin.iter().copied().collect();
+    let heat = crate::heatmap::HeatMap::new(
+        "Wrench-feasible workspace: margin [N]",
+        map.x.clone(),
+        map.y.clone(),
+        z,
+    )
+    .x_label("x [m]")
+    .y_label("y [m]")
+    .colorbar_label("margin [N] (> 0: every force of the set is producible)")
+    .colormap(crate::heatmap::ColorMap::Diverging)
+    .contour_zero("boundary (margin 0)")
+    .equal_aspect(true)
+    .size(900, 800);
+    dir.write_png_with("workspace.png", |p| heat.write_png(p))?;
+    dir.write("workspace.csv", map.to_csv().as_bytes())?;
+    let feasible = map.feasible.iter().filter(|&&f| f).count();
+    let inside = map.margin.iter().filter(|m| m.is_finite()).count();
+    Ok(Section::new("Wrench-feasible workspace")
+        .paragraph(what.to_string())
+        .paragraph(format!(
+            "{feasible} of the {inside} grid points inside the workspace ({nx} x {ny} grid) can produce every force of the set; workspace.csv holds the grid (x, y, margin, feasible)."
+        ))
+        .figure("workspace.png", "Margin of the wrench-feasible workspace: how much the required force set could grow (N) and still be produced, with the boundary where it is zero. Grey: outside the workspace."))
 }

@@ -27,6 +27,6 @@ pub use font::{ensure_fonts, FONT_FAMILY};
 pub use heatmap::{contour_segments, ColorMap, Contour, HeatMap, Segment, NOT_AVAILABLE};
 pub use index::{html_escape, Figure, Index, Section};
 pub use output::{write_atomic, ReportDir};
-pub use pipeline::{report_design, ReportOutcome};
+pub use pipeline::{report_design, workspace_map, write_workspace_map, ReportOutcome};
 pub use plot::{LinePlot, LineStyle, PanelPlot, RefLine, Rgb, Series, PALETTE};
 pub use table::{format_significant, Cell, Table, DEFAULT_DIGITS};

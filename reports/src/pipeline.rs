@@ -5,8 +5,10 @@ use std::path::{Path, PathBuf};
 use agon_synth::{run_stiff_design, Design, Trajectory};
 use agon_verify::{check_run, experiments::Y1_SETTLE_BAND, y1_comparison, PaperComparison};
 
-use crate::design_report::{write_design_report, DesignReport, Scenario};
+use crate::design_report::{workspace_section, write_design_report, DesignReport, Scenario};
 use crate::error::ReportError;
+use crate::index::Index;
+use crate::output::ReportDir;
 
 /// What [`report_design`] found and where it wrote it.
 #[derive(Debug)]
@@ -74,11 +76,13 @@ pub fn report_design(design: &Design, out: &Path) -> Result<ReportOutcome, Repor
         }
     }
     let comparisons = y1_comparison(&main.check, extra.first().map(|s| &s.check));
+    let workspace = workspace_map(design)?;
     let report = DesignReport {
         design,
         main,
         extra,
         comparisons,
+        workspace,
     };
     let dir = write_design_report(out, &report)?;
     Ok(ReportOutcome {
@@ -87,4 +91,83 @@ pub fn report_design(design: &Design, out: &Path) -> Result<ReportOutcome, Repor
         extra: report.extra,
         comparisons: report.comparisons,
     })
+}
+
+/// The design's wrench-feasible workspace map, when its plant is a tendon rig and
+/// its torque bounds are finite.
+///
+/// # Errors
+/// [`ReportError::InvalidInput`] for a request the map rejects.
+pub fn workspace_map(
+    design: &Design,
+) -> Result<Option<(agon_synth::WrenchFeasibleMap, String)>, ReportError> {
+    let agon_synth::PlantModel::TendonStiff(p) = &design.plant else {
+        return Ok(None);
+    };
+    let [t_min, t_max] = design.controller.torque_bounds;
+    if !t_max.is_finite() {
+        return Ok(None);
+    }
+    let n = p.n_tendons();
+    let g = design.workspace.grid;
+    let map = agon_synth::wrench_feasible_map(
+        &p.geometry,
+        p.params.pulley_radius,
+        &vec![t_min; n],
+        &vec![t_max; n],
+        &design.workspace.wrench,
+        g,
+        g,
+    )
+    .map_err(|e| ReportError::InvalidInput {
+        what: "[workspace]".into(),
+        reason: e.to_string(),
+    })?;
+    let what = format!(
+        "Required net forces: {}; motor torques in [{t_min}, {t_max}] N m (tensions T / r).",
+        describe(&design.workspace.wrench)
+    );
+    Ok(Some((map, what)))
+}
+
+fn describe(set: &agon_synth::WrenchSet) -> String {
+    match set {
+        agon_synth::WrenchSet::Box { fx, fy } => {
+            format!(
+                "the box Fx in [{}, {}] N, Fy in [{}, {}] N",
+                fx[0], fx[1], fy[0], fy[1]
+            )
+        }
+        agon_synth::WrenchSet::Disk { center, radius } => {
+            format!(
+                "the disk of radius {radius} N about ({}, {}) N",
+                center[0], center[1]
+            )
+        }
+        agon_synth::WrenchSet::List(l) => format!(
+            "{} forces along the reference trajectory (m qdd_d)",
+            l.len()
+        ),
+    }
+}
+
+/// Writes the design's wrench-feasible workspace to the folder `out`:
+/// `workspace.csv` (x, y, margin, feasible), `workspace.png` and `index.md`/`index.html`.
+///
+/// # Errors
+/// [`ReportError::InvalidInput`] when the plant is not a stiff tendon rig or the
+/// torque bounds are not finite; drawing and I/O failures.
+pub fn write_workspace_map(design: &Design, out: &Path) -> Result<PathBuf, ReportError> {
+    let Some((map, what)) = workspace_map(design)? else {
+        return Err(ReportError::InvalidInput {
+            what: format!("{}: controller.torque_max", design.source),
+            reason: "the wrench-feasible workspace needs a stiff tendon rig and a finite torque_max (N m)".into(),
+        });
+    };
+    let dir = ReportDir::create(out)?;
+    let section = workspace_section(&dir, &map, &what)?;
+    Index::new(format!("agon wrench-feasible workspace: {}", design.name))
+        .section(section)
+        .write_to(&dir)?;
+    dir.commit()
 }

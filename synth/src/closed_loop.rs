@@ -7,6 +7,9 @@ use agon_plant::{DcMotor, NaturalSystem, PlantError, StiffTendonPositioner};
 use nalgebra::DVector;
 use serde::Serialize;
 
+use crate::allocation::{
+    Allocation, AllocationStatus, Allocator, Method as AllocMethod, Objective,
+};
 use crate::bias_allocation::bias_allocation;
 use crate::design::{AllocationKind, Design, IntegratorKind, LawKind, PlantModel};
 use crate::error::{Result, SynthError};
@@ -25,37 +28,60 @@ pub struct StiffTendonController<'a> {
     trajectory: &'a Trajectory,
     allocation: AllocationKind,
     bounds: [f64; 2],
+    bias_torque: f64,
+    allocator: Option<Allocator>,
+    alloc_out: Allocation,
     ws: LawWorkspace,
     w: DVector<f64>,
-    /// Allocation calls whose torques left `[T_min, T_max]` (never clipped).
+    /// Allocation calls that could not produce the wrench within `[T_min, T_max]`:
+    /// the bias method's bound violations, or the QP's infeasible wrenches (whose
+    /// nearest feasible torques were applied). Never clipped silently.
     pub bound_violations: usize,
     /// Allocation calls.
     pub calls: usize,
 }
 
 impl<'a> StiffTendonController<'a> {
-    /// A controller for `model` tracking `trajectory`; PD+ gains are scaled by
-    /// `M(q_d(0))` [Y97 (3.17)].
+    /// A controller for `model` tracking `trajectory` with the design's law and
+    /// allocation; PD+ gains are scaled by `M(q_d(0))` [Y97 (3.17)].
     ///
     /// # Errors
-    /// The model's errors at `q_d(0)`.
+    /// The model's errors at `q_d(0)`; the allocator's for bad bounds.
     pub fn new(
         model: &'a StiffTendonPositioner,
-        law: LawKind,
-        gains: PdGains,
+        controller: &crate::design::ControllerDesign,
         trajectory: &'a Trajectory,
-        allocation: AllocationKind,
-        bounds: [f64; 2],
     ) -> Result<Self> {
         let m0 = mass_matrix_at(model, &trajectory.at(0.0).q)?;
+        let n = model.n_tendons();
+        let [t_min, t_max] = controller.torque_bounds;
+        let allocator = match controller.allocation {
+            AllocationKind::Qp { torque_ref, .. } => {
+                let objective = match torque_ref {
+                    Some(t) => Objective::Reference(vec![t; n]),
+                    None => Objective::MinNorm,
+                };
+                Some(Allocator::new(
+                    n,
+                    model.params.pulley_radius,
+                    &vec![t_min; n],
+                    &vec![t_max; n],
+                    objective,
+                )?)
+            }
+            _ => None,
+        };
         Ok(Self {
             model,
-            law,
-            gains,
-            scaled: scale_gains(&gains, &m0),
+            law: controller.law,
+            gains: controller.gains,
+            scaled: scale_gains(&controller.gains, &m0),
             trajectory,
-            allocation,
-            bounds,
+            allocation: controller.allocation,
+            bounds: controller.torque_bounds,
+            bias_torque: controller.bias_torque,
+            allocator,
+            alloc_out: Allocation::empty(),
             ws: LawWorkspace::new(2),
             w: DVector::zeros(2),
             bound_violations: 0,
@@ -63,11 +89,75 @@ impl<'a> StiffTendonController<'a> {
         })
     }
 
-    /// The generalized force and motor torques at `(t, q, qd)`.
+    /// The generalized force `w` the law asks for at `(t, q, qd)`.
+    ///
+    /// # Errors
+    /// The model's errors for a bad state.
+    pub fn wrench(&mut self, t: f64, q: &[f64], qd: &[f64]) -> Result<[f64; 2]> {
+        self.law_wrench(t, q, qd)?;
+        Ok([self.w[0], self.w[1]])
+    }
+
+    /// The thesis's bias allocation [Y97 (3.6)] of the law's wrench at `(t, q, qd)`:
+    /// the baseline a report sets against the design's own allocation.
+    ///
+    /// # Errors
+    /// The model's errors for a bad state.
+    pub fn bias_baseline(&mut self, t: f64, q: &[f64], qd: &[f64]) -> Result<Vec<f64>> {
+        self.law_wrench(t, q, qd)?;
+        let b = self.model.geometry.structure_matrix(q)? * self.model.params.pulley_radius;
+        let bias = vec![self.bias_torque; self.model.n_tendons()];
+        Ok(bias_allocation(&b, self.w.as_slice(), &bias, self.bounds[0], self.bounds[1])?.torques)
+    }
+
+    /// Motor torques at `(t, q, qd)` and whether they produce the law's wrench
+    /// within the bounds.
     ///
     /// # Errors
     /// The model's errors for a bad state.
     pub fn torques(&mut self, t: f64, q: &[f64], qd: &[f64]) -> Result<(Vec<f64>, bool)> {
+        self.law_wrench(t, q, qd)?;
+        let b = self.model.geometry.structure_matrix(q)? * self.model.params.pulley_radius;
+        match self.allocation {
+            AllocationKind::Bias { bias_torque } => {
+                let bias = vec![bias_torque; self.model.n_tendons()];
+                let a =
+                    bias_allocation(&b, self.w.as_slice(), &bias, self.bounds[0], self.bounds[1])?;
+                Ok((a.torques, a.violations.is_empty()))
+            }
+            AllocationKind::Qp { fast, .. } => {
+                let method = if fast {
+                    AllocMethod::Fast
+                } else {
+                    AllocMethod::Clarabel
+                };
+                let w = [self.w[0], self.w[1]];
+                let Some(allocator) = self.allocator.as_mut() else {
+                    return Err(SynthError::OutOfRange {
+                        what: "controller.allocation".into(),
+                        expected: "an allocator built for the QP allocation".into(),
+                        got: f64::NAN,
+                    });
+                };
+                allocator.allocate_at_into(
+                    method,
+                    &self.model.geometry,
+                    q,
+                    &w,
+                    &mut self.alloc_out,
+                )?;
+                let torques = match &self.alloc_out.status {
+                    AllocationStatus::Infeasible {
+                        nearest_torques, ..
+                    } => nearest_torques.clone(),
+                    _ => self.alloc_out.torques.clone(),
+                };
+                Ok((torques, self.alloc_out.is_feasible()))
+            }
+        }
+    }
+
+    fn law_wrench(&mut self, t: f64, q: &[f64], qd: &[f64]) -> Result<()> {
         let r = self.trajectory.at(t);
         match self.law {
             LawKind::ComputedTorque => computed_torque(
@@ -89,15 +179,7 @@ impl<'a> StiffTendonController<'a> {
                 &mut self.w,
             )?,
         }
-        let b = self.model.geometry.structure_matrix(q)? * self.model.params.pulley_radius;
-        match self.allocation {
-            AllocationKind::Bias { bias_torque } => {
-                let bias = vec![bias_torque; self.model.n_tendons()];
-                let a =
-                    bias_allocation(&b, self.w.as_slice(), &bias, self.bounds[0], self.bounds[1])?;
-                Ok((a.torques, a.violations.is_empty()))
-            }
-        }
+        Ok(())
     }
 }
 
@@ -146,8 +228,11 @@ pub struct LoopSample {
     pub radial_error: f64,
     /// Tracking error `|q - q_ref|` (m).
     pub tracking_error: f64,
-    /// Motor torques (N m).
+    /// Motor torques (N m), from the design's allocation.
     pub torques: Vec<f64>,
+    /// The thesis's bias allocation [Y97 (3.6)] of the same wrench at the same
+    /// state (N m): the baseline, not applied to the plant.
+    pub bias_torques: Vec<f64>,
     /// Tendon tensions (N).
     pub tensions: Vec<f64>,
     /// Motor voltages (V).
@@ -172,7 +257,8 @@ pub struct ClosedLoopRun {
     pub end: RunEnd,
     /// Allocation calls (at every integrator stage).
     pub allocation_calls: usize,
-    /// Allocation calls whose torques left the bounds (reported, not clipped).
+    /// Allocation calls that could not produce the wrench within the bounds
+    /// (reported, never clipped silently).
     pub allocation_violations: usize,
     /// Torque bounds `[T_min, T_max]` (N m).
     pub torque_bounds: [f64; 2],
@@ -199,14 +285,7 @@ pub fn run_stiff_design(design: &Design) -> Result<ClosedLoopRun> {
         });
     };
     let c = &design.controller;
-    let mut ctrl = StiffTendonController::new(
-        model,
-        c.law,
-        c.gains,
-        &design.trajectory,
-        c.allocation,
-        c.torque_bounds,
-    )?;
+    let mut ctrl = StiffTendonController::new(model, c, &design.trajectory)?;
     let dynamics = StiffTendonDynamics { model };
     let s = &design.simulation;
     let method = match s.integrator {
@@ -239,12 +318,13 @@ pub fn run_stiff_design(design: &Design) -> Result<ClosedLoopRun> {
             reason: format!("{other:?}"),
         },
     };
-    let samples = record(model, &design.motor, &design.trajectory, &traj)?;
+    let (calls, violations) = (ctrl.calls, ctrl.bound_violations);
+    let samples = record(model, &design.motor, &design.trajectory, &traj, &mut ctrl)?;
     Ok(ClosedLoopRun {
         samples,
         end,
-        allocation_calls: ctrl.calls,
-        allocation_violations: ctrl.bound_violations,
+        allocation_calls: calls,
+        allocation_violations: violations,
         torque_bounds: c.torque_bounds,
         voltage_limit: design.motor.voltage_limit,
         rhs_evals: traj.stats.rhs_evals,
@@ -260,6 +340,7 @@ fn record(
     motor: &DcMotor,
     reference: &Trajectory,
     traj: &agon_plant::sim::Trajectory,
+    ctrl: &mut StiffTendonController<'_>,
 ) -> Result<Vec<LoopSample>> {
     let mut out = Vec::with_capacity(traj.len());
     for i in 0..traj.len() {
@@ -286,6 +367,7 @@ fn record(
             Trajectory::Circle { .. } => reference.radial_error(q),
             _ => tracking_error,
         };
+        let bias_torques = ctrl.bias_baseline(t, q, qd)?;
         out.push(LoopSample {
             t,
             q: [q[0], q[1]],
@@ -294,6 +376,7 @@ fn record(
             radial_error,
             tracking_error,
             torques: u.to_vec(),
+            bias_torques,
             tensions,
             voltages,
         });

@@ -122,10 +122,16 @@ pub struct ControllerSpec {
     pub kp: Option<f64>,
     /// Velocity gain (1/s), instead of `wn`/`zeta`.
     pub kv: Option<f64>,
-    /// Torque allocation: `bias` (the thesis's closed form [Y97 (3.6)]).
+    /// Torque allocation: `clarabel` (the bounded minimum-norm QP, MODELS.md 4.3),
+    /// `fast` (the same QP solved exactly for 4 tendons) or `bias` (the thesis's
+    /// closed form [Y97 (3.6)]).
     pub allocation: Option<String>,
-    /// Bias torque N (N m) of the `bias` allocation.
+    /// Bias torque N (N m) of the `bias` allocation; also the baseline the report
+    /// compares a QP allocation with.
     pub bias_torque: Option<f64>,
+    /// QP allocations: minimize `|T - T_ref|^2` with this `T_ref` (N m) for every
+    /// motor; absent: minimize `|T|^2`.
+    pub torque_ref: Option<f64>,
     /// Smallest torque a motor may give (N m): tendons must stay taut.
     pub torque_min: Option<f64>,
     /// Largest torque a motor may give (N m).
@@ -178,6 +184,24 @@ pub struct SimulationSpec {
     pub atol: Option<f64>,
 }
 
+/// `[workspace]`: the wrench set of the wrench-feasible workspace map.
+#[derive(Debug, Clone, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct WorkspaceSpec {
+    /// `box`, `disk` or `trajectory` (the forces `m qdd_d(t)` the reference needs).
+    pub wrench: Option<String>,
+    /// Box: `[fx_min, fx_max]` (N).
+    pub fx: Option<[f64; 2]>,
+    /// Box: `[fy_min, fy_max]` (N).
+    pub fy: Option<[f64; 2]>,
+    /// Disk: centre (N).
+    pub center: Option<[f64; 2]>,
+    /// Disk: radius (N).
+    pub radius: Option<f64>,
+    /// Grid points per axis over the workspace's bounding box.
+    pub grid: Option<usize>,
+}
+
 /// The raw contents of a design file.
 #[derive(Debug, Clone, Default, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
@@ -204,6 +228,18 @@ pub struct DesignFile {
     /// `[simulation]`.
     #[serde(default)]
     pub simulation: SimulationSpec,
+    /// `[workspace]`.
+    #[serde(default)]
+    pub workspace: WorkspaceSpec,
+}
+
+/// A checked wrench-feasible-workspace request.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WorkspaceDesign {
+    /// The net forces every grid point must be able to produce.
+    pub wrench: crate::workspace_map::WrenchSet,
+    /// Grid points per axis.
+    pub grid: usize,
 }
 
 /// The plant a design describes.
@@ -326,6 +362,14 @@ pub enum AllocationKind {
         /// N (N m).
         bias_torque: f64,
     },
+    /// The bounded QP [`crate::Allocator`] (MODELS.md 4.3), solved by Clarabel
+    /// (`fast = false`) or by the exact 4-tendon active-set method (`fast = true`).
+    Qp {
+        /// Use the 4-tendon fast path.
+        fast: bool,
+        /// `T_ref` of `|T - T_ref|^2`, or `None` for `|T|^2`.
+        torque_ref: Option<f64>,
+    },
 }
 
 /// A checked controller.
@@ -339,6 +383,8 @@ pub struct ControllerDesign {
     pub allocation: AllocationKind,
     /// Torque bounds `[T_min, T_max]` (N m) the allocation must respect.
     pub torque_bounds: [f64; 2],
+    /// The bias torque N of the thesis's method, the baseline a report compares with.
+    pub bias_torque: f64,
 }
 
 /// Integrator of a design's simulation.
@@ -392,6 +438,8 @@ pub struct Design {
     pub qd0: Vec<f64>,
     /// Simulation.
     pub simulation: SimulationDesign,
+    /// The wrench-feasible workspace request.
+    pub workspace: WorkspaceDesign,
     /// The raw file, for reference in reports.
     pub raw: DesignFile,
     /// Directory that relative paths in the file are resolved against.
@@ -560,6 +608,7 @@ fn build(raw: DesignFile, ctx: &Ctx<'_>, base_dir: &Path) -> Result<Design, Desi
         other => other,
     };
     let simulation = build_simulation(&raw.simulation, ctx)?;
+    let workspace = build_workspace(&raw.workspace, &plant, &trajectory, ctx)?;
     Ok(Design {
         source: ctx.file.to_string(),
         name: raw.name.clone().unwrap_or_else(|| "design".into()),
@@ -571,6 +620,7 @@ fn build(raw: DesignFile, ctx: &Ctx<'_>, base_dir: &Path) -> Result<Design, Desi
         q0,
         qd0,
         simulation,
+        workspace,
         raw,
         base_dir: base_dir.to_path_buf(),
     })
@@ -974,26 +1024,47 @@ fn build_controller(c: &ControllerSpec, ctx: &Ctx<'_>) -> Result<ControllerDesig
             ))
         }
     };
-    let allocation = match c.allocation.as_deref().unwrap_or("bias") {
-        "bias" => {
-            let n = c.bias_torque.unwrap_or(0.055);
-            if !n.is_finite() || n < 0.0 {
-                return Err(ctx.err(
-                    "controller",
-                    "bias_torque",
-                    format!("expected a finite number >= 0 (N m), got {n}"),
-                ));
-            }
-            AllocationKind::Bias { bias_torque: n }
-        }
-        other => {
+    let bias_torque = c.bias_torque.unwrap_or(0.055);
+    if !bias_torque.is_finite() || bias_torque < 0.0 {
+        return Err(ctx.err(
+            "controller",
+            "bias_torque",
+            format!("expected a finite number >= 0 (N m), got {bias_torque}"),
+        ));
+    }
+    if let Some(t) = c.torque_ref {
+        if !t.is_finite() {
             return Err(ctx.err(
                 "controller",
-                "allocation",
-                format!("unknown allocation \"{other}\": expected \"bias\""),
-            ))
+                "torque_ref",
+                format!("expected a finite number (N m), got {t}"),
+            ));
         }
-    };
+    }
+    let allocation =
+        match c.allocation.as_deref().unwrap_or("bias") {
+            "bias" => {
+                if c.torque_ref.is_some() {
+                    return Err(ctx.err(
+                        "controller",
+                        "torque_ref",
+                        "only for allocation = \"clarabel\" or \"fast\"",
+                    ));
+                }
+                AllocationKind::Bias { bias_torque }
+            }
+            kind @ ("clarabel" | "fast") => AllocationKind::Qp {
+                fast: kind == "fast",
+                torque_ref: c.torque_ref,
+            },
+            other => return Err(ctx.err(
+                "controller",
+                "allocation",
+                format!(
+                    "unknown allocation \"{other}\": expected \"clarabel\", \"fast\" or \"bias\""
+                ),
+            )),
+        };
     let t_min = c.torque_min.unwrap_or(0.0);
     let t_max = c.torque_max.unwrap_or(f64::INFINITY);
     if !t_min.is_finite() || t_min < 0.0 {
@@ -1015,6 +1086,7 @@ fn build_controller(c: &ControllerSpec, ctx: &Ctx<'_>) -> Result<ControllerDesig
         gains,
         allocation,
         torque_bounds: [t_min, t_max],
+        bias_torque,
     })
 }
 
@@ -1094,4 +1166,86 @@ fn build_simulation(s: &SimulationSpec, ctx: &Ctx<'_>) -> Result<SimulationDesig
         output_step,
         integrator,
     })
+}
+
+fn build_workspace(
+    w: &WorkspaceSpec,
+    plant: &PlantModel,
+    trajectory: &Trajectory,
+    ctx: &Ctx<'_>,
+) -> Result<WorkspaceDesign, DesignError> {
+    use crate::workspace_map::WrenchSet;
+    let grid = w.grid.unwrap_or(81);
+    if !(2..=2001).contains(&grid) {
+        return Err(ctx.err(
+            "workspace",
+            "grid",
+            format!("expected 2..=2001 points per axis, got {grid}"),
+        ));
+    }
+    let range = |key: &str, r: Option<[f64; 2]>| -> Result<[f64; 2], DesignError> {
+        let r = r.unwrap_or([-1.0, 1.0]);
+        checked_vec(ctx, "workspace", key, &r, 2)?;
+        if r[0] > r[1] {
+            return Err(ctx.err(
+                "workspace",
+                key,
+                format!("expected [min, max] with min <= max, got {r:?}"),
+            ));
+        }
+        Ok(r)
+    };
+    let wrench = match w.wrench.as_deref().unwrap_or("box") {
+        "box" => WrenchSet::Box {
+            fx: range("fx", w.fx)?,
+            fy: range("fy", w.fy)?,
+        },
+        "disk" => {
+            let center = w.center.unwrap_or([0.0, 0.0]);
+            checked_vec(ctx, "workspace", "center", &center, 2)?;
+            let radius = w.radius.unwrap_or(1.0);
+            if !radius.is_finite() || radius < 0.0 {
+                return Err(ctx.err(
+                    "workspace",
+                    "radius",
+                    format!("expected a finite number >= 0 (N), got {radius}"),
+                ));
+            }
+            WrenchSet::Disk { center, radius }
+        }
+        "trajectory" => {
+            let mass = match plant {
+                PlantModel::TendonStiff(p) => p.params.mass,
+                PlantModel::TendonElastic(p) => p.params.mass,
+                PlantModel::Chain { .. } => {
+                    return Err(ctx.err("workspace", "wrench", "\"trajectory\" needs a tendon rig"))
+                }
+            };
+            // The net force the workpiece needs along the reference: m qdd_d(t),
+            // sampled over one period (a circle) or at the set point.
+            let period = match trajectory {
+                Trajectory::Circle { omega, .. } if *omega != 0.0 => {
+                    2.0 * std::f64::consts::PI / omega.abs()
+                }
+                _ => 0.0,
+            };
+            let list = (0..64)
+                .map(|k| {
+                    let a = trajectory.at(period * k as f64 / 64.0).qdd;
+                    [mass * a[0], mass * a[1]]
+                })
+                .collect();
+            WrenchSet::List(list)
+        }
+        other => {
+            return Err(ctx.err(
+                "workspace",
+                "wrench",
+                format!(
+                    "unknown wrench set \"{other}\": expected \"box\", \"disk\" or \"trajectory\""
+                ),
+            ))
+        }
+    };
+    Ok(WorkspaceDesign { wrench, grid })
 }

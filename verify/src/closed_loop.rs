@@ -46,6 +46,9 @@ pub struct TrackingSummary {
     pub steady_tracking_error: f64,
     /// Smallest and largest motor torque (N m).
     pub torque_range: [f64; 2],
+    /// Smallest and largest torque the thesis's bias allocation [Y97 (3.6)] would
+    /// have given for the same wrenches at the same states (N m).
+    pub bias_torque_range: [f64; 2],
     /// Smallest tendon tension (N).
     pub min_tension: f64,
     /// Largest `|voltage|` (V).
@@ -122,12 +125,17 @@ pub fn check_run(run: &ClosedLoopRun, settle_band: f64) -> LoopCheck {
     let second = &s[half..];
     let [t_min, t_max] = run.torque_bounds;
     let mut torque_range = [f64::INFINITY, f64::NEG_INFINITY];
+    let mut bias_torque_range = [f64::INFINITY, f64::NEG_INFINITY];
     let mut min_tension = f64::INFINITY;
     let mut max_abs_voltage: f64 = 0.0;
     for x in s {
         for &t in &x.torques {
             torque_range[0] = torque_range[0].min(t);
             torque_range[1] = torque_range[1].max(t);
+        }
+        for &t in &x.bias_torques {
+            bias_torque_range[0] = bias_torque_range[0].min(t);
+            bias_torque_range[1] = bias_torque_range[1].max(t);
         }
         for &f in &x.tensions {
             min_tension = min_tension.min(f);
@@ -156,6 +164,7 @@ pub fn check_run(run: &ClosedLoopRun, settle_band: f64) -> LoopCheck {
         },
         steady_tracking_error: second.iter().map(|x| x.tracking_error).fold(0.0, f64::max),
         torque_range,
+        bias_torque_range,
         min_tension,
         max_abs_voltage,
     };
@@ -202,6 +211,18 @@ pub fn check_run(run: &ClosedLoopRun, settle_band: f64) -> LoopCheck {
             |x, k| x.torques[k],
         ));
     }
+    properties.push(PropertyCheck {
+        name: "allocation_feasible".into(),
+        statement: format!(
+            "every allocation produced the law's wrench within [T_min, T_max] ({} of {} calls did not)",
+            run.allocation_violations, run.allocation_calls
+        ),
+        holds: run.allocation_violations == 0,
+        worst: run.allocation_violations as f64,
+        at_t: f64::NAN,
+        index: 0,
+        at_q: [f64::NAN; 2],
+    });
     let last = s.last();
     properties.push(PropertyCheck {
         name: "run_completed".into(),

@@ -85,13 +85,25 @@ pub fn y1_comparison(main: &LoopCheck, step: Option<&LoopCheck>) -> Vec<PaperCom
         let t = &st.summary;
         rows.push(PaperComparison {
             id: "Y1".into(),
-            quantity: "smallest motor torque (from the centre)".into(),
+            quantity: "smallest motor torque applied (from the centre)".into(),
+            paper: "all torques positive".into(),
+            ours: format!("{:.4} N m", t.torque_range[0]),
+            agrees: t.torque_range[0] > 0.0,
+        });
+        rows.push(PaperComparison {
+            id: "Y1".into(),
+            quantity: "smallest torque of the thesis's bias allocation [Y97 (3.6)] for the same wrenches (from the centre)".into(),
             paper: "all torques positive".into(),
             ours: format!(
-                "{:.4} N m: the bias allocation [Y97 (3.6)] goes negative in the first instant of the step",
-                t.torque_range[0]
+                "{:.4} N m{}",
+                t.bias_torque_range[0],
+                if t.bias_torque_range[0] < 0.0 {
+                    ": the bias method goes negative in the first instant of the step"
+                } else {
+                    ""
+                }
             ),
-            agrees: t.torque_range[0] > 0.0,
+            agrees: t.bias_torque_range[0] > 0.0,
         });
         rows.push(PaperComparison {
             id: "Y1".into(),

@@ -1,10 +1,12 @@
 //! One module per subcommand.
 
+pub mod allocate;
 pub mod gains;
 pub mod linear;
 pub mod observer;
 pub mod plant_eval;
 pub mod report;
+pub mod workspace;
 
 /// Writes `text` to stdout; a closed pipe (`agon ... | head`) ends output quietly.
 pub fn out(text: &str) -> anyhow::Result<()> {

@@ -1,0 +1,34 @@
+//! `agon workspace`: the wrench-feasible workspace grid as CSV and PNG.
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+use super::out;
+use crate::Outcome;
+
+/// Arguments of `agon workspace`.
+#[derive(Debug, Args)]
+pub struct WorkspaceArgs {
+    /// Design file (default: the built-in thesis rig); its [workspace] table gives the wrench set.
+    #[arg(long)]
+    design: Option<PathBuf>,
+    /// Output folder for workspace.csv and workspace.png.
+    #[arg(long, default_value = "agon-workspace")]
+    out: PathBuf,
+}
+
+/// Runs the command.
+pub fn run(args: &WorkspaceArgs) -> anyhow::Result<Outcome> {
+    let design = match &args.design {
+        Some(p) => agon_synth::Design::from_file(p)?,
+        None => agon_synth::Design::thesis_rig()?,
+    };
+    let dir = agon_reports::write_workspace_map(&design, &args.out)?;
+    out(&format!(
+        "wrench-feasible workspace of {} written to {}\n",
+        design.name,
+        dir.display()
+    ))?;
+    Ok(Outcome::Ok)
+}
