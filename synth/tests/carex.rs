@@ -1,0 +1,281 @@
+//! The CAREX benchmark collection (Benner, Laub, Mehrmann, SPC 95_22; SLICOT BB01AD)
+//! against [`care`]: status, relative residual and, where the collection gives the exact
+//! solution, the relative error `|X - X_exact|_F / |X_exact|_F`.
+//!
+//! `cargo test -p agon-synth --test carex -- --nocapture --test-threads=1` prints the
+//! table. Bounds are the accuracy measured with this solver (debug build, x86-64) times
+//! a margin of about 10, or the documented outcome for problems by design without a
+//! stabilizing solution.
+
+mod common;
+
+use agon_synth::riccati::{care, RiccatiOptions, RiccatiStatus};
+use common::benchmarks::{carex, carex_problem, Problem};
+
+/// What one solve gave.
+#[derive(Debug)]
+struct Row {
+    status: Result<RiccatiStatus, String>,
+    residual: f64,
+    error: Option<f64>,
+}
+
+fn solve(p: &Problem) -> Row {
+    let opts = RiccatiOptions::default();
+    match care(
+        p.a.as_ref(),
+        p.b.as_ref(),
+        p.q.as_ref(),
+        p.r.as_ref(),
+        &opts,
+    ) {
+        Ok(sol) => {
+            let error = p.x.as_ref().map(|x| (&sol.x - x).norm_l2() / x.norm_l2());
+            if sol.status != RiccatiStatus::Ok {
+                let n = sol.x.nrows();
+                let all_nan = (0..n).all(|i| (0..n).all(|j| sol.x[(i, j)].is_nan()));
+                assert!(all_nan, "{}: X must be NaN-filled without Ok", p.id);
+            }
+            Row {
+                status: Ok(sol.status),
+                residual: sol.residual,
+                error,
+            }
+        }
+        Err(e) => Row {
+            status: Err(e.to_string()),
+            residual: f64::NAN,
+            error: None,
+        },
+    }
+}
+
+fn status_name(s: &Result<RiccatiStatus, String>) -> String {
+    match s {
+        Ok(RiccatiStatus::Ok) => "Ok".into(),
+        Ok(RiccatiStatus::NoStabilizingSolution { .. }) => "NoStabilizingSolution".into(),
+        Ok(RiccatiStatus::NotStabilizable { .. }) => "NotStabilizable".into(),
+        Ok(RiccatiStatus::NotDetectable { .. }) => "NotDetectable".into(),
+        Ok(RiccatiStatus::IterationLimit { .. }) => "IterationLimit".into(),
+        Ok(other) => format!("{other:?}"),
+        Err(e) => format!("Err({e})"),
+    }
+}
+
+fn print_row(p: &Problem, r: &Row) {
+    let err = r.error.map_or("-".to_string(), |e| format!("{e:.2e}"));
+    println!(
+        "CAREX {:<5} n={:<3} m={:<3} residual={:<9.2e} error={:<9} status={}",
+        p.id,
+        p.n(),
+        p.m(),
+        r.residual,
+        err,
+        status_name(&r.status)
+    );
+}
+
+/// Runs `id`, prints its row and checks `Ok` with the given residual / error bounds.
+fn check_ok(id: &str, max_residual: f64, max_error: Option<f64>) -> Row {
+    let p = carex_problem(id);
+    let r = solve(&p);
+    print_row(&p, &r);
+    assert_eq!(r.status, Ok(RiccatiStatus::Ok), "CAREX {id}: {r:?}");
+    assert!(
+        r.residual <= max_residual,
+        "CAREX {id}: residual {:e}",
+        r.residual
+    );
+    if let Some(max) = max_error {
+        let e = r.error.expect("exact solution known");
+        assert!(e <= max, "CAREX {id}: error {e:e}");
+    }
+    r
+}
+
+#[test]
+fn table() {
+    println!("CAREX (BB01AD defaults): id, n, m, relative residual, error vs exact, status");
+    for p in carex() {
+        // A panic inside the solver is a finding (4.2), not the end of the table.
+        match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| solve(&p))) {
+            Ok(r) => print_row(&p, &r),
+            Err(_) => println!(
+                "CAREX {:<5} n={:<3} m={:<3} PANIC inside care (see test ex_4_2)",
+                p.id,
+                p.n(),
+                p.m()
+            ),
+        }
+    }
+}
+
+/// Runs `id`, prints its row and checks the outcome `want` (a non-`Ok` status: the
+/// problem has no stabilizing solution; X is then NaN, checked in `solve`).
+fn check_outcome(id: &str, want: fn(&RiccatiStatus) -> bool) {
+    let p = carex_problem(id);
+    let r = solve(&p);
+    print_row(&p, &r);
+    match &r.status {
+        Ok(s) => assert!(want(s), "CAREX {id}: {s:?}"),
+        Err(e) => panic!("CAREX {id}: error {e}"),
+    }
+}
+
+// Bounds: measured value (debug build) times about 10, floored at 1e-14 for the
+// residual and 1e-13 for the error.
+
+#[test]
+fn ex_1_1() {
+    // measured: residual 9.7e-17, error 1.2e-16
+    check_ok("1.1", 1e-14, Some(1e-13));
+}
+
+#[test]
+fn ex_1_2() {
+    // measured: residual 5.2e-17, error 1.9e-15
+    check_ok("1.2", 1e-14, Some(1e-13));
+}
+
+#[test]
+fn ex_1_3() {
+    // measured: residual 2.1e-16
+    check_ok("1.3", 1e-14, None);
+}
+
+#[test]
+fn ex_1_4() {
+    // measured: residual 7.7e-16
+    check_ok("1.4", 1e-14, None);
+}
+
+#[test]
+fn ex_1_5() {
+    // measured: residual 4.0e-16
+    check_ok("1.5", 1e-14, None);
+}
+
+#[test]
+fn ex_1_6() {
+    // measured: residual 6.4e-17 (SciPy's test asks only 6 decimals of the residual)
+    check_ok("1.6", 1e-14, None);
+}
+
+#[test]
+fn ex_2_1() {
+    // measured: residual 1.2e-16, error 2.4e-16. SciPy xfails this case ("Bad residual
+    // accuracy", carex #7): |X| ~ 2e12 makes its absolute residual test fail.
+    check_ok("2.1", 1e-14, Some(1e-13));
+}
+
+#[test]
+fn ex_2_2() {
+    // BB01AD default eps = 1e-8: "control weighting matrix singular as EPS -> 0"
+    // (BB01AD NOTES / [BLM95] Ex. 2.2); cond(R) ~ 4e8 and the residual is limited by it.
+    // measured: residual 8.3e-10 (still below accept_residual = 1e-8, status Ok).
+    check_ok("2.2", 1e-8, None);
+}
+
+#[test]
+fn ex_2_2_scipy() {
+    // SciPy carex #8 (eps = 1e-6, SciPy asks 5 decimals). measured: residual 7.7e-12
+    check_ok("2.2s", 1e-10, None);
+}
+
+#[test]
+fn ex_2_3() {
+    // measured: residual 1.2e-16, error 1.6e-16
+    check_ok("2.3", 1e-14, Some(1e-13));
+}
+
+#[test]
+fn ex_2_4() {
+    // "Bai/Qian 1994: ill-conditioned Hamiltonian for EPS -> 0" (BB01AD NOTES), eps = 1e-7:
+    // Q = eps^2 I, the small eigenvalue of X is (1 + sqrt 2) eps with closed-loop pole
+    // -sqrt 2 eps, so the forward error is ~ u |X| / (sqrt 2 eps) ~ 3e-9 for a backward
+    // stable solve. measured: residual 8.8e-17, error 1.4e-9.
+    check_ok("2.4", 1e-14, Some(1e-8));
+}
+
+#[test]
+fn ex_2_4_scipy() {
+    // SciPy carex #10 (Q = I). measured: residual 1.8e-16, error 2.5e-16
+    check_ok("2.4s", 1e-14, Some(1e-13));
+}
+
+#[test]
+fn ex_2_5() {
+    // "Laub 1992: H-infinity problem, eigenvalues +/- EPS +/- i" (BB01AD NOTES) with the
+    // BB01AD default eps = 0: the Hamiltonian eigenvalues are +/- i, on the imaginary
+    // axis. BB01AD's X = [[2, 1], [1, 1]] gives A - B B^T X = [[0, -1], [1, 0]] (poles
+    // +/- i), not stable: no stabilizing solution, the boundary case. (SciPy's carex #11
+    // accepts the residual of that X; it does not check stability.)
+    check_outcome("2.5", |s| {
+        matches!(s, RiccatiStatus::NoStabilizingSolution { min_abs_real_part_hamiltonian_eig, .. }
+            if *min_abs_real_part_hamiltonian_eig < 1e-6)
+    });
+}
+
+#[test]
+fn ex_2_6() {
+    // "Petkov et al. 1987: increasingly badly scaled Hamiltonian as EPS -> oo", eps = 1e6.
+    // SciPy xfails it (carex #12, "Bad Residual Accuracy"). measured: residual 1.0e-16,
+    // error 2.6e-16
+    check_ok("2.6", 1e-14, Some(1e-13));
+}
+
+#[test]
+fn ex_2_7() {
+    // measured: residual 1.3e-16
+    check_ok("2.7", 1e-14, None);
+}
+
+#[test]
+fn ex_2_8() {
+    // measured: residual 8.4e-17
+    check_ok("2.8", 1e-14, None);
+}
+
+#[test]
+fn ex_2_9() {
+    // measured: residual 2.6e-16
+    check_ok("2.9", 1e-14, None);
+}
+
+#[test]
+fn ex_3_1() {
+    // measured: residual 9.7e-17
+    check_ok("3.1", 1e-14, None);
+}
+
+#[test]
+fn ex_3_2() {
+    // measured: residual 8.3e-17, error 7.4e-15
+    check_ok("3.2", 1e-14, Some(1e-13));
+}
+
+#[test]
+fn ex_4_1() {
+    // "Laub 1979, Ex.6: ill-conditioned Riccati equation"; SciPy xfails it (carex #17,
+    // "Bad Residual Accuracy"). measured: residual 1.4e-16
+    check_ok("4.1", 1e-14, None);
+}
+
+#[test]
+#[ignore = "solver bug: care panics (subtract overflow in faer QZ aggressive_early_deflation, \
+            called from lyapunov::schur::real_schur in Newton refinement) on CAREX 4.2"]
+fn ex_4_2() {
+    // Rosen/Wang 1992 heat flow, n = 100, m = 1: care panics with "attempt to subtract
+    // with overflow" at faer-0.24.4 src/linalg/gevd/qz_real/mod.rs:2287
+    // (aggressive_early_deflation <- hessenberg_to_qz_blocked), reached from
+    // agon_synth::lyapunov::schur::real_schur <- riccati::newton::refine_care <-
+    // care::solve_g. Expected (SciPy carex #18 passes with 12 decimals): Ok.
+    check_ok("4.2", 1e-12, None);
+}
+
+#[test]
+fn ex_4_3() {
+    // "Hench et al. 1995: coupled springs, dashpots and masses"; SciPy xfails it
+    // (carex #19, "Bad Residual Accuracy"). measured: residual 7.5e-16
+    check_ok("4.3", 1e-14, None);
+}

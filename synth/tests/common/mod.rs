@@ -1,0 +1,4 @@
+//! Shared code of the integration tests (`mod common;`).
+#![allow(dead_code)]
+
+pub mod benchmarks;
