@@ -614,3 +614,356 @@ pub fn carex_problem(id: &str) -> Problem {
         .find(|p| p.id == id)
         .unwrap_or_else(|| panic!("no CAREX {id}"))
 }
+
+/// DAREX problems: SciPy `TestSolveDiscreteAre.cases` (darex #1-#15, file
+/// `scipy/linalg/tests/test_solvers.py`), labelled with their SLICOT BB02AD numbers;
+/// where SciPy deviates from the BB02AD defaults the SciPy variant carries the suffix
+/// `s` and the BB02AD default is added. Example 1.12 is added from BB02AD (no data
+/// file); 1.4, 1.11 and 1.13 are not generated (1.4 has singular R; 1.11 and 1.13 need
+/// data files not copied here).
+pub fn darex() -> Vec<Problem> {
+    let mut v = Vec::new();
+    let phi = |r: f64| (1.0 + (1.0 + 4.0 * r).sqrt()) / 2.0;
+    // 1.1 Van Dooren 1981, Ex. II (SciPy darex #3): A = [[2, -1], [1, 0]], B = [1; 0],
+    // Q = C^T C with C = [0, 1], R = 0 (singular); BB02AD X = I.
+    v.push(
+        Problem::new(
+            "1.1",
+            "Van Dooren 1981, Ex. II: singular R",
+            rows(2, 2, &[2., -1., 1., 0.]),
+            rows(2, 1, &[1., 0.]),
+        )
+        .q(diag(&[0., 1.]))
+        .r(rows(1, 1, &[0.]))
+        .x(eye(2)),
+    );
+    // 1.2 Ionescu/Weiss 1992 (SciPy darex #4, "skipped the gen. Ric. term S"):
+    // A = [[0, 1], [0, -1]], B = [[1, 0], [2, 1]], Q = [[-4, -4], [-4, 7]] / 11,
+    // R = [[9, 3], [3, 1]] (singular).
+    v.push(
+        Problem::new(
+            "1.2s",
+            "Ionescu/Weiss 1992: singular R (S omitted as in SciPy)",
+            rows(2, 2, &[0., 1., 0., -1.]),
+            rows(2, 2, &[1., 0., 2., 1.]),
+        )
+        .q(rows(2, 2, &[-4. / 11., -4. / 11., -4. / 11., 7. / 11.]))
+        .r(rows(2, 2, &[9., 3., 3., 1.])),
+    );
+    // 1.3 Jonckheere 1981 (SciPy darex #5): A = [[0, 1], [0, 0]], B = [0; 1],
+    // Q = [[1, 2], [2, 4]], R = 1; BB02AD X = [[1, 2], [2, 2 + sqrt 5]].
+    v.push(
+        Problem::new(
+            "1.3",
+            "Jonckheere 1981: (A,B) controllable, no solution X <= 0",
+            rows(2, 2, &[0., 1., 0., 0.]),
+            rows(2, 1, &[0., 1.]),
+        )
+        .q(rows(2, 2, &[1., 2., 2., 4.]))
+        .x(rows(2, 2, &[1., 2., 2., 2. + 5f64.sqrt()])),
+    );
+    // 1.5 Ackerson/Fu 1970, satellite control (SciPy darex #6).
+    #[rustfmt::skip]
+    let a = rows(4, 4, &[
+        0.998, 0.067, 0., 0.,
+        -0.067, 0.998, 0., 0.,
+        0., 0., 0.998, 0.153,
+        0., 0., -0.153, 0.998,
+    ]);
+    #[rustfmt::skip]
+    let q = rows(4, 4, &[
+        1.87, 0., 0., -0.244,
+        0., 0.744, 0.205, 0.,
+        0., 0.205, 0.589, 0.,
+        -0.244, 0., 0., 1.048,
+    ]);
+    v.push(
+        Problem::new(
+            "1.5",
+            "Ackerson/Fu 1970: satellite control",
+            a,
+            rows(
+                4,
+                2,
+                &[0.0033, 0.02, 0.1, -0.0007, 0.04, 0.0073, -0.0028, 0.1],
+            ),
+        )
+        .q(q),
+    );
+    // 1.6 Litkouhi 1983, slow and fast modes (SciPy darex #7): Q = 0.01 I, R = I.
+    #[rustfmt::skip]
+    let a = rows(4, 4, &[
+        0.984750, -0.079903, 0.0009054, -0.0010765,
+        0.041588, 0.998990, -0.0358550, 0.0126840,
+        -0.546620, 0.044916, -0.3299100, 0.1931800,
+        2.662400, -0.100450, -0.9245500, -0.2632500,
+    ]);
+    #[rustfmt::skip]
+    let b = rows(4, 2, &[
+        0.0037112, 0.0007361,
+        -0.0870510, 9.3411e-6,
+        -1.198440, -4.1378e-4,
+        -3.192700, 9.2535e-4,
+    ]);
+    v.push(
+        Problem::new("1.6", "Litkouhi 1983: slow and fast modes", a, b)
+            .q(diag(&[0.01, 0.01, 0.01, 0.01])),
+    );
+    // 1.7 Lu/Lin 1993, Ex. 4.3 (SciPy darex #8).
+    #[rustfmt::skip]
+    let a = rows(4, 4, &[
+        -0.6, -2.2, -3.6, -5.4000180,
+        1.0, 0.6, 0.8, 3.3999820,
+        0.0, 1.0, 1.8, 3.7999820,
+        0.0, 0.0, 0.0, -0.9999820,
+    ]);
+    #[rustfmt::skip]
+    let b = rows(4, 4, &[
+        1., -1., -1., -1.,
+        0., 1., -1., -1.,
+        0., 0., 1., -1.,
+        0., 0., 0., 1.,
+    ]);
+    #[rustfmt::skip]
+    let q = rows(4, 4, &[
+        2., 1., 3., 6.,
+        1., 2., 2., 5.,
+        3., 2., 6., 11.,
+        6., 5., 11., 22.,
+    ]);
+    v.push(Problem::new("1.7", "Lu/Lin 1993, Ex. 4.3", a, b).q(q));
+    // 1.8 Gajic/Shen 1993, Sec. 2.7.4, chemical plant (SciPy darex #9): Q = I, R = I.
+    #[rustfmt::skip]
+    let a = rows(5, 5, &[
+        95.4070, 1.9643, 0.3597, 0.0673, 0.0190,
+        40.8490, 41.3170, 16.0840, 4.4679, 1.1971,
+        12.2170, 26.3260, 36.1490, 15.9300, 12.3830,
+        4.1118, 12.8580, 27.2090, 21.4420, 40.9760,
+        0.1305, 0.5808, 1.8750, 3.6162, 94.2800,
+    ]);
+    #[rustfmt::skip]
+    let b = rows(5, 2, &[
+        0.0434, -0.0122,
+        2.6606, -1.0453,
+        3.7530, -5.5100,
+        3.6076, -6.6000,
+        0.4617, -0.9148,
+    ]);
+    let a = Mat::from_fn(5, 5, |i, j| 0.01 * a[(i, j)]);
+    let b = Mat::from_fn(5, 2, |i, j| 0.01 * b[(i, j)]);
+    v.push(Problem::new("1.8", "Gajic/Shen 1993: chemical plant", a, b));
+    // 1.9 Davison/Wang 1974 (SciPy darex #10 without S): A = kron(I2, shift3),
+    // B = kron(I2, e3), C = [[1, 1, 0, 0, 0, 0], [0, 0, 0, 1, -1, 0]], Q = C^T C,
+    // R = diag(3, 1); BB02AD S(1,1) = S(2,1) = S(4,1) = 1, S(5,1) = -1.
+    let mut a = Mat::zeros(6, 6);
+    a[(0, 1)] = 1.0;
+    a[(1, 2)] = 1.0;
+    a[(3, 4)] = 1.0;
+    a[(4, 5)] = 1.0;
+    let mut b = Mat::zeros(6, 2);
+    b[(2, 0)] = 1.0;
+    b[(5, 1)] = 1.0;
+    let c = rows(2, 6, &[1., 1., 0., 0., 0., 0., 0., 0., 0., 1., -1., 0.]);
+    let base = Problem::new("1.9s", "Davison/Wang 1974 (S omitted as in SciPy)", a, b)
+        .q(ctc(&c))
+        .r(diag(&[3., 1.]));
+    let mut s = Mat::zeros(6, 2);
+    s[(0, 0)] = 1.0;
+    s[(1, 0)] = 1.0;
+    s[(3, 0)] = 1.0;
+    s[(4, 0)] = -1.0;
+    let mut with_s = base.clone().s(s);
+    with_s.id = "1.9";
+    with_s.note = "Davison/Wang 1974: nonzero S matrix";
+    v.push(with_s);
+    v.push(base);
+    // 1.10 Patnaik et al. 1980, tubular ammonia reactor (SciPy darex #11):
+    // Q = diag(50, 0, 0, 0, 50, 0, 0, 0, 0), R = I.
+    #[rustfmt::skip]
+    let a = rows(9, 9, &[
+        870.1, 135.0, 11.59, 0.5014, -37.22, 0.3484, 0., 4.242, 7.249,
+        76.55, 897.4, 12.72, 0.5504, -40.16, 0.3743, 0., 4.53, 7.499,
+        -127.2, 357.5, 817., 1.455, -102.8, 0.987, 0., 11.85, 18.72,
+        -363.5, 633.9, 74.91, 796.6, -273.5, 2.653, 0., 31.72, 48.82,
+        -960., 1645.9, -128.9, -5.597, 71.42, 7.108, 0., 84.52, 125.9,
+        -664.4, 112.96, -88.89, -3.854, 84.47, 13.6, 0., 144.3, 101.6,
+        -410.2, 693., -54.71, -2.371, 66.49, 12.49, 0.1063, 99.97, 69.67,
+        -179.9, 301.7, -23.93, -1.035, 60.59, 22.16, 0., 213.9, 35.54,
+        -345.1, 580.4, -45.96, -1.989, 105.6, 19.86, 0., 219.1, 215.2,
+    ]);
+    #[rustfmt::skip]
+    let b = rows(9, 3, &[
+        4.7600, -0.5701, -83.6800,
+        0.8790, -4.7730, -2.7300,
+        1.4820, -13.1200, 8.8760,
+        3.8920, -35.1300, 24.8000,
+        10.3400, -92.7500, 66.8000,
+        7.2030, -61.5900, 38.3400,
+        4.4540, -36.8300, 20.2900,
+        1.9710, -15.5400, 6.9370,
+        3.7730, -30.2800, 14.6900,
+    ]);
+    let a = Mat::from_fn(9, 9, |i, j| 0.001 * a[(i, j)]);
+    let b = Mat::from_fn(9, 3, |i, j| 0.001 * b[(i, j)]);
+    v.push(
+        Problem::new("1.10", "Patnaik et al. 1980: tubular ammonia reactor", a, b)
+            .q(diag(&[50., 0., 0., 0., 50., 0., 0., 0., 0.])),
+    );
+    // 1.12 Sima 1996, Ex. 2.6, paper machine with disturbances (BB02AD, no data file):
+    // n = 13, m = 2, p = 4; W = diag(0.5, 5, 0.5, 5), R = diag(400, 700).
+    let mut a = Mat::zeros(13, 13);
+    for i in 0..10 {
+        a[(i, i + 1)] = 1.0; // A(I,I+1) = 1, I = 1..10
+    }
+    a[(5, 6)] = 0.0; // A(6,7)
+    a[(7, 8)] = 0.0; // A(8,9)
+    a[(11, 11)] = 1.0;
+    a[(12, 12)] = 1.0;
+    a[(11, 0)] = -3.318;
+    a[(12, 0)] = -1.5484;
+    a[(5, 5)] = 0.7788;
+    a[(7, 6)] = -0.4724;
+    a[(12, 6)] = 0.3981;
+    a[(7, 7)] = 1.3746;
+    a[(12, 7)] = 0.5113;
+    a[(12, 8)] = 5.7865;
+    a[(10, 10)] = 0.8071;
+    let mut b = Mat::zeros(13, 2);
+    b[(5, 0)] = 1.0;
+    b[(7, 1)] = 1.0;
+    let mut c = Mat::zeros(4, 13);
+    c[(0, 0)] = 3.318;
+    c[(1, 0)] = 1.5484;
+    c[(1, 6)] = -0.3981;
+    c[(1, 7)] = -0.5113;
+    c[(1, 8)] = -5.7865;
+    c[(2, 11)] = 1.0;
+    c[(3, 12)] = 1.0;
+    let q = c.transpose() * diag(&[0.5, 5., 0.5, 5.]) * &c;
+    let q = Mat::from_fn(13, 13, |i, j| 0.5 * (q[(i, j)] + q[(j, i)]));
+    v.push(
+        Problem::new(
+            "1.12",
+            "Sima 1996, Ex. 2.6: paper machine with disturbances",
+            a,
+            b,
+        )
+        .q(q)
+        .r(diag(&[400., 700.])),
+    );
+    // 2.1 Laub 1979, Ex. 2: A = [[4, 3], [-4.5, -3.5]], B = [1; -1], Q = [[9, 6], [6, 4]],
+    // R = r; X = (1 + sqrt(1 + 4 r)) / 2 Q. BB02AD default r = 1e6; SciPy darex #1 r = 1.
+    let a21 = rows(2, 2, &[4., 3., -4.5, -3.5]);
+    let q21 = rows(2, 2, &[9., 6., 6., 4.]);
+    for (id, r) in [("2.1", 1e6), ("2.1s", 1.0)] {
+        let t = phi(r);
+        v.push(
+            Problem::new(
+                id,
+                "Laub 1979, Ex. 2: uncontrollable-unobservable data",
+                a21.clone(),
+                rows(2, 1, &[1., -1.]),
+            )
+            .q(q21.clone())
+            .r(rows(1, 1, &[r]))
+            .x(Mat::from_fn(2, 2, |i, j| t * q21[(i, j)])),
+        );
+    }
+    // 2.2 Laub 1979, Ex. 3: A = diag(0.9512, 0.9048), B = [[4.877, 4.877],
+    // [-1.1895, 3.569]], Q = diag(0.005, 0.02), R = diag(1 / (3 eps), 3 eps).
+    // BB02AD default eps = 1e6; SciPy darex #2 eps = 1.
+    for (id, e) in [("2.2", 1e6), ("2.2s", 1.0)] {
+        v.push(
+            Problem::new(
+                id,
+                "Laub 1979, Ex. 3: increasingly ill-conditioned R",
+                diag(&[0.9512, 0.9048]),
+                rows(2, 2, &[4.877, 4.877, -1.1895, 3.569]),
+            )
+            .q(diag(&[0.005, 0.02]))
+            .r(diag(&[1. / (3. * e), 3. * e])),
+        );
+    }
+    // 2.3 increasingly badly scaled system, eps = 1e6 (SciPy darex #12, "numerically
+    // least accurate example"): A = [[0, eps], [0, 0]], B = [0; 1], Q = I, R = 1;
+    // X = diag(1, 1 + eps^2).
+    let e: f64 = 1e6;
+    v.push(
+        Problem::new(
+            "2.3",
+            "increasingly badly scaled system as eps -> oo; eps = 1e6",
+            rows(2, 2, &[0., e, 0., 0.]),
+            rows(2, 1, &[0., 1.]),
+        )
+        .x(diag(&[1., 1. + e * e])),
+    );
+    // 2.4 Petkov et al. 1989, eps = 1e6 (SciPy darex #13): V = I - (2/3) 1 1^T,
+    // A = V diag(0, 1, 3) V, B = I, Q = R = eps I;
+    // X = V diag(eps, eps (1 + sqrt 5) / 2, eps (9 + sqrt 85) / 2) V.
+    let vv = Mat::from_fn(3, 3, |i, j| if i == j { 1.0 / 3.0 } else { -2.0 / 3.0 });
+    v.push(
+        Problem::new(
+            "2.4",
+            "Petkov et al. 1989: increasingly bad scaling as eps -> oo; eps = 1e6",
+            sandwich(&vv, &[0., 1., 3.]),
+            eye(3),
+        )
+        .q(diag(&[e, e, e]))
+        .r(diag(&[e, e, e]))
+        .x(sandwich(
+            &vv,
+            &[e, e * (1. + 5f64.sqrt()) / 2., e * (9. + 85f64.sqrt()) / 2.],
+        )),
+    );
+    // 2.5 Pappas et al. 1980, paper machine (SciPy darex #14), defaults eps = 1e8,
+    // tau = 1, k = 1, r = 0.25: alpha = 1 - 1/eps, beta = 1/eps, A(1,1) = alpha,
+    // A(2:4, 1:3) = I, B = beta e_1, Q = e_4 e_4^T, R = r; X = I except
+    // x11 = (t + sqrt(t^2 + 4 beta^2 r)) / (2 beta^2), t = r (alpha^2 - 1) + beta^2.
+    let (alpha, beta, r): (f64, f64, f64) = (1.0 - 1.0 / 1e8, 1e-8, 0.25);
+    let mut a = Mat::zeros(4, 4);
+    a[(0, 0)] = alpha;
+    for i in 1..4 {
+        a[(i, i - 1)] = 1.0;
+    }
+    let t = r * (alpha + 1.0) * (alpha - 1.0) + beta * beta;
+    let mut x = eye(4);
+    x[(0, 0)] = (t + (t * t + 4.0 * beta * beta * r).sqrt()) / 2.0 / (beta * beta);
+    v.push(
+        Problem::new(
+            "2.5",
+            "Pappas et al. 1980: process control of paper machine",
+            a,
+            rows(4, 1, &[beta, 0., 0., 0.]),
+        )
+        .q(diag(&[0., 0., 0., 1.]))
+        .r(rows(1, 1, &[r]))
+        .x(x),
+    );
+    // 4.1 Pappas et al. 1980, Ex. 3, n = 100 (SciPy darex #15): A = shift (ones on the
+    // superdiagonal), B = e_n, Q = I, R = 1; X = diag(1, 2, ..., n).
+    let n = 100;
+    v.push(
+        Problem::new(
+            "4.1",
+            "Pappas et al. 1980, Ex. 3, n = 100",
+            Mat::from_fn(n, n, |i, j| if j == i + 1 { 1.0 } else { 0.0 }),
+            Mat::from_fn(n, 1, |i, _| if i == n - 1 { 1.0 } else { 0.0 }),
+        )
+        .x(Mat::from_fn(n, n, |i, j| {
+            if i == j {
+                (i + 1) as f64
+            } else {
+                0.0
+            }
+        })),
+    );
+    v
+}
+
+/// The DAREX problem `id`.
+pub fn darex_problem(id: &str) -> Problem {
+    darex()
+        .into_iter()
+        .find(|p| p.id == id)
+        .unwrap_or_else(|| panic!("no DAREX {id}"))
+}
