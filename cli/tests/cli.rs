@@ -235,7 +235,7 @@ fn problem(name: &str, json: &str) -> PathBuf {
     p
 }
 
-fn solve(cmd: &str, p: &PathBuf, extra: &[&str]) -> (Option<i32>, serde_json::Value) {
+fn solve(cmd: &str, p: &std::path::Path, extra: &[&str]) -> (Option<i32>, serde_json::Value) {
     let mut args = vec![cmd, "--input", p.to_str().unwrap(), "--json"];
     args.extend_from_slice(extra);
     let o = agon(&args);
