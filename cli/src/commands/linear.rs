@@ -160,7 +160,7 @@ fn solve_once(solver: Solver, m: &Matrices, file: &str) -> anyhow::Result<(Value
             "refinement_steps": sol.refinement_steps,
         })
     };
-    let ctx = || format!("{file}");
+    let ctx = || file.to_string();
     match solver {
         Solver::Care | Solver::Dare => {
             forbid(
