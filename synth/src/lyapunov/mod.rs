@@ -5,7 +5,8 @@
 //! - [`dlyap`]: `A X A^T - X + Q = 0`; [`dlyap_t`]: `A^T X A - X + Q = 0`.
 //! - [`sylvester`]: `A X + X B = C` (SciPy's `solve_sylvester` convention).
 //!
-//! Each reduces `A` (and `B`) to real Schur form with faer's multishift QR, solves the
+//! Each reduces `A` (and `B`) to real Schur form ([`real_schur`]: Hessenberg reduction
+//! and the Francis double-shift QR iteration), solves the
 //! quasi-triangular equation by block back substitution and transforms back.
 //! A singular equation (an eigenvalue of `A` equal to one of `-B`, or for the Stein
 //! equation a reciprocal pair) is an outcome, [`LyapunovStatus::Singular`], not an error.
@@ -24,6 +25,7 @@ pub mod sylvester;
 
 pub use dlyap::{dlyap, dlyap_t};
 pub use lyap::{lyap, lyap_t};
+pub use schur::{real_schur, RealSchur};
 pub use sylvester::sylvester;
 
 use faer::{Mat, MatRef};

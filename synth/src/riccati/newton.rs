@@ -18,6 +18,15 @@ pub(crate) struct Refined {
 /// Below this relative residual a further step cannot help.
 const DONE: f64 = 4.0 * f64::EPSILON;
 
+/// CARE: below this relative residual a Newton step (a Schur decomposition and a
+/// Lyapunov solve) gains nothing measurable; the residual of a rounded `X` is of this
+/// order already.
+const CARE_DONE: f64 = 1e-14;
+
+/// CARE: once the residual is below this, a step that does not at least halve it shows
+/// the rounding floor has been reached (Newton converges quadratically nearby).
+const CARE_FLOOR: f64 = 1e-12;
+
 /// Minimizes `f(t) = |(1 - t) R - t^2 V|_F^2` over `t` in `[0, 2]` ([BB98] eq. (9)):
 /// `f(t) = alpha (1-t)^2 - 2 beta (1-t) t^2 + gamma t^4`.
 fn line_search(r: MatRef<'_, f64>, v: MatRef<'_, f64>) -> f64 {
@@ -60,7 +69,8 @@ fn line_search(r: MatRef<'_, f64>, v: MatRef<'_, f64>) -> f64 {
 
 /// Newton-Kleinman refinement of `A^T X + X A - X G X + Q = 0` from `x`: each step
 /// solves `(A - G X)^T D + D (A - G X) + R(X) = 0` by Bartels-Stewart and moves to
-/// `X + t D` with the exact line search ([K68]; [BB98] Algorithm 1).
+/// `X + t D` with the exact line search ([K68]; [BB98] Algorithm 1). Stops when the
+/// residual is below `1e-14`, stops decreasing, or (below `1e-12`) fails to halve.
 pub(crate) fn refine_care(
     a: MatRef<'_, f64>,
     g: MatRef<'_, f64>,
@@ -75,7 +85,7 @@ pub(crate) fn refine_care(
         residual: res,
     };
     for _ in 0..max_steps {
-        if res.is_nan() || res <= DONE {
+        if res.is_nan() || res <= CARE_DONE {
             break;
         }
         let ac = a - g * &out.x;
@@ -98,7 +108,11 @@ pub(crate) fn refine_care(
         out.x = xn;
         out.steps += 1;
         r = rn;
+        let stalled = resn < CARE_FLOOR && resn > 0.5 * res;
         res = resn;
+        if stalled {
+            break;
+        }
     }
     out.residual = res;
     out
