@@ -1041,30 +1041,31 @@ fn build_controller(c: &ControllerSpec, ctx: &Ctx<'_>) -> Result<ControllerDesig
             ));
         }
     }
-    let allocation =
-        match c.allocation.as_deref().unwrap_or("bias") {
-            "bias" => {
-                if c.torque_ref.is_some() {
-                    return Err(ctx.err(
-                        "controller",
-                        "torque_ref",
-                        "only for allocation = \"clarabel\" or \"fast\"",
-                    ));
-                }
-                AllocationKind::Bias { bias_torque }
+    let allocation = match c.allocation.as_deref().unwrap_or("bias") {
+        "bias" => {
+            if c.torque_ref.is_some() {
+                return Err(ctx.err(
+                    "controller",
+                    "torque_ref",
+                    "only for allocation = \"clarabel\" or \"fast\"",
+                ));
             }
-            kind @ ("clarabel" | "fast") => AllocationKind::Qp {
-                fast: kind == "fast",
-                torque_ref: c.torque_ref,
-            },
-            other => return Err(ctx.err(
+            AllocationKind::Bias { bias_torque }
+        }
+        kind @ ("clarabel" | "fast") => AllocationKind::Qp {
+            fast: kind == "fast",
+            torque_ref: c.torque_ref,
+        },
+        other => {
+            return Err(ctx.err(
                 "controller",
                 "allocation",
                 format!(
                     "unknown allocation \"{other}\": expected \"clarabel\", \"fast\" or \"bias\""
                 ),
-            )),
-        };
+            ))
+        }
+    };
     let t_min = c.torque_min.unwrap_or(0.0);
     let t_max = c.torque_max.unwrap_or(f64::INFINITY);
     if !t_min.is_finite() || t_min < 0.0 {

@@ -262,15 +262,12 @@ fn ex_4_1() {
 }
 
 #[test]
-#[ignore = "solver bug: care panics (subtract overflow in faer QZ aggressive_early_deflation, \
-            called from lyapunov::schur::real_schur in Newton refinement) on CAREX 4.2"]
 fn ex_4_2() {
-    // Rosen/Wang 1992 heat flow, n = 100, m = 1: care panics with "attempt to subtract
-    // with overflow" at faer-0.24.4 src/linalg/gevd/qz_real/mod.rs:2287
-    // (aggressive_early_deflation <- hessenberg_to_qz_blocked), reached from
-    // agon_synth::lyapunov::schur::real_schur <- riccati::newton::refine_care <-
-    // care::solve_g. Expected (SciPy carex #18 passes with 12 decimals): Ok.
-    check_ok("4.2", 1e-12, None);
+    // Rosen/Wang 1992 heat flow, n = 100, m = 1 (SciPy carex #18 passes with 12 decimals).
+    // This problem made faer's QZ (then used for the Schur form in Newton refinement)
+    // panic with a subtract overflow; the own Francis QR of lyapunov::schur fixed it.
+    // measured: residual 4.5e-17.
+    check_ok("4.2", 1e-14, None);
 }
 
 #[test]
