@@ -80,11 +80,7 @@ pub fn lqr(
     r: MatRef<'_, f64>,
     s: Option<MatRef<'_, f64>>,
 ) -> Result<LqrSolution> {
-    let opts = RiccatiOptions {
-        s,
-        ..RiccatiOptions::default()
-    };
-    Ok(regulator(care(a, b, q, r, &opts)?))
+    Ok(regulator(care(a, b, q, r, &with_cross(s))?))
 }
 
 /// Discrete-time LQR for `x+ = A x + B u`: `K = (R + B^T X B)^-1 (B^T X A + S^T)`
@@ -112,11 +108,7 @@ pub fn dlqr(
     r: MatRef<'_, f64>,
     s: Option<MatRef<'_, f64>>,
 ) -> Result<LqrSolution> {
-    let opts = RiccatiOptions {
-        s,
-        ..RiccatiOptions::default()
-    };
-    Ok(regulator(dare(a, b, q, r, &opts)?))
+    Ok(regulator(dare(a, b, q, r, &with_cross(s))?))
 }
 
 /// Continuous-time Kalman-Bucy estimator for `xd = A x + B u + G w`, `y = C x + v`
@@ -146,18 +138,7 @@ pub fn lqe(
     rn: MatRef<'_, f64>,
     nn: Option<MatRef<'_, f64>>,
 ) -> Result<LqeSolution> {
-    let (at, ct, gq, s) = dual(a, g, c, qn, nn)?;
-    let opts = RiccatiOptions {
-        s: s.as_ref().map(|s| s.as_ref()),
-        ..RiccatiOptions::default()
-    };
-    Ok(estimator(care(
-        at.as_ref(),
-        ct.as_ref(),
-        gq.as_ref(),
-        rn,
-        &opts,
-    )?))
+    estimate(care, a, g, c, qn, rn, nn)
 }
 
 /// [`lqe`] under its other name.
@@ -192,12 +173,40 @@ pub fn dlqe(
     rn: MatRef<'_, f64>,
     nn: Option<MatRef<'_, f64>>,
 ) -> Result<LqeSolution> {
-    let (at, ct, gq, s) = dual(a, g, c, qn, nn)?;
-    let opts = RiccatiOptions {
-        s: s.as_ref().map(|s| s.as_ref()),
+    estimate(dare, a, g, c, qn, rn, nn)
+}
+
+type Dual = (Mat<f64>, Mat<f64>, Mat<f64>, Option<Mat<f64>>);
+
+/// A continuous or discrete Riccati solver ([`care`] or [`dare`]).
+type Riccati = fn(
+    MatRef<'_, f64>,
+    MatRef<'_, f64>,
+    MatRef<'_, f64>,
+    MatRef<'_, f64>,
+    &RiccatiOptions<'_>,
+) -> Result<RiccatiSolution>;
+
+fn with_cross(s: Option<MatRef<'_, f64>>) -> RiccatiOptions<'_> {
+    RiccatiOptions {
+        s,
         ..RiccatiOptions::default()
-    };
-    Ok(estimator(dare(
+    }
+}
+
+/// The estimator as the regulator of the dual problem, solved by `solver`.
+fn estimate(
+    solver: Riccati,
+    a: MatRef<'_, f64>,
+    g: MatRef<'_, f64>,
+    c: MatRef<'_, f64>,
+    qn: MatRef<'_, f64>,
+    rn: MatRef<'_, f64>,
+    nn: Option<MatRef<'_, f64>>,
+) -> Result<LqeSolution> {
+    let (at, ct, gq, s) = dual(a, g, c, qn, nn)?;
+    let opts = with_cross(s.as_ref().map(|s| s.as_ref()));
+    Ok(estimator(solver(
         at.as_ref(),
         ct.as_ref(),
         gq.as_ref(),
@@ -205,8 +214,6 @@ pub fn dlqe(
         &opts,
     )?))
 }
-
-type Dual = (Mat<f64>, Mat<f64>, Mat<f64>, Option<Mat<f64>>);
 
 fn dual(
     a: MatRef<'_, f64>,

@@ -9,105 +9,28 @@
 
 mod common;
 
-use agon_synth::riccati::{care, RiccatiOptions, RiccatiStatus};
+use agon_synth::riccati::{care, RiccatiOptions, RiccatiSolution, RiccatiStatus};
 use common::benchmarks::{carex, carex_problem, Problem};
+use common::harness::{self, Row};
 
-/// What one solve gave.
-#[derive(Debug)]
-struct Row {
-    status: Result<RiccatiStatus, String>,
-    residual: f64,
-    error: Option<f64>,
+/// The solver under test.
+fn solver(p: &Problem, opts: &RiccatiOptions<'_>) -> agon_synth::Result<RiccatiSolution> {
+    care(p.a.as_ref(), p.b.as_ref(), p.q.as_ref(), p.r.as_ref(), opts)
 }
 
 fn solve(p: &Problem) -> Row {
-    let opts = RiccatiOptions::default();
-    match care(
-        p.a.as_ref(),
-        p.b.as_ref(),
-        p.q.as_ref(),
-        p.r.as_ref(),
-        &opts,
-    ) {
-        Ok(sol) => {
-            let error = p.x.as_ref().map(|x| (&sol.x - x).norm_l2() / x.norm_l2());
-            if sol.status != RiccatiStatus::Ok {
-                let n = sol.x.nrows();
-                let all_nan = (0..n).all(|i| (0..n).all(|j| sol.x[(i, j)].is_nan()));
-                assert!(all_nan, "{}: X must be NaN-filled without Ok", p.id);
-            }
-            Row {
-                status: Ok(sol.status),
-                residual: sol.residual,
-                error,
-            }
-        }
-        Err(e) => Row {
-            status: Err(e.to_string()),
-            residual: f64::NAN,
-            error: None,
-        },
-    }
-}
-
-fn status_name(s: &Result<RiccatiStatus, String>) -> String {
-    match s {
-        Ok(RiccatiStatus::Ok) => "Ok".into(),
-        Ok(RiccatiStatus::NoStabilizingSolution { .. }) => "NoStabilizingSolution".into(),
-        Ok(RiccatiStatus::NotStabilizable { .. }) => "NotStabilizable".into(),
-        Ok(RiccatiStatus::NotDetectable { .. }) => "NotDetectable".into(),
-        Ok(RiccatiStatus::IterationLimit { .. }) => "IterationLimit".into(),
-        Ok(other) => format!("{other:?}"),
-        Err(e) => format!("Err({e})"),
-    }
-}
-
-fn print_row(p: &Problem, r: &Row) {
-    let err = r.error.map_or("-".to_string(), |e| format!("{e:.2e}"));
-    println!(
-        "CAREX {:<5} n={:<3} m={:<3} residual={:<9.2e} error={:<9} status={}",
-        p.id,
-        p.n(),
-        p.m(),
-        r.residual,
-        err,
-        status_name(&r.status)
-    );
+    harness::solve(solver, p)
 }
 
 /// Runs `id`, prints its row and checks `Ok` with the given residual / error bounds.
 fn check_ok(id: &str, max_residual: f64, max_error: Option<f64>) -> Row {
-    let p = carex_problem(id);
-    let r = solve(&p);
-    print_row(&p, &r);
-    assert_eq!(r.status, Ok(RiccatiStatus::Ok), "CAREX {id}: {r:?}");
-    assert!(
-        r.residual <= max_residual,
-        "CAREX {id}: residual {:e}",
-        r.residual
-    );
-    if let Some(max) = max_error {
-        let e = r.error.expect("exact solution known");
-        assert!(e <= max, "CAREX {id}: error {e:e}");
-    }
-    r
+    harness::check_ok("CAREX", solver, &carex_problem(id), max_residual, max_error)
 }
 
 #[test]
 fn table() {
     println!("CAREX (BB01AD defaults): id, n, m, relative residual, error vs exact, status");
-    for p in carex() {
-        // A panic inside the solver is a finding (4.2), not the end of the table.
-        match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| solve(&p))) {
-            Ok(r) => print_row(&p, &r),
-            Err(_) => println!(
-                "CAREX {:<5} n={:<3} m={:<3} PANIC inside care (see test ex_4_2)",
-                p.id,
-                p.n(),
-                p.m()
-            ),
-        }
-    }
+    harness::print_table("CAREX", &carex(), solver);
 }
 
 /// Runs `id`, prints its row and checks the outcome `want` (a non-`Ok` status: the
@@ -115,7 +38,7 @@ fn table() {
 fn check_outcome(id: &str, want: fn(&RiccatiStatus) -> bool) {
     let p = carex_problem(id);
     let r = solve(&p);
-    print_row(&p, &r);
+    harness::print_row("CAREX", &p, &r);
     match &r.status {
         Ok(s) => assert!(want(s), "CAREX {id}: {s:?}"),
         Err(e) => panic!("CAREX {id}: error {e}"),
