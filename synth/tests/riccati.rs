@@ -129,10 +129,10 @@ fn cross_term_matches_transformed_problem() {
 
 #[test]
 fn slicot_sb02md_example() {
-    // SB02MD documentation example (SLICOT-Reference doc/SB02MD.html, TSB02MD data):
-    // N = 2, A = [[0, 1], [0, 0]], Q = [[1, 0], [0, 2]], G = [[0, 0], [0, 1]].
-    // Continuous (DICO = 'C'): published X = [[2, 1], [1, 2]] (checked by hand:
-    // A^T X + X A - X G X + Q = 0). Same data is CAREX example 1 (BB01AD 1.1, [Laub79] ex. 1).
+    // SB02MD documentation example: N = 2, A = [[0, 1], [0, 0]], Q = [[1, 0], [0, 2]],
+    // G = [[0, 0], [0, 1]]. Continuous (DICO = 'C'): X = [[2, 1], [1, 2]] as published in
+    // SLICOT-Reference examples/SB02MD.res ("The solution matrix X is 2 1 / 1 2", RCOND 0.31),
+    // and checked by hand: A^T X + X A - X G X + Q = 0. Same data is CAREX example 1 (BB01AD 1.1, [Laub79] ex. 1).
     let a = mat![[0.0, 1.0], [0.0, 0.0]];
     let g = mat![[0.0, 0.0], [0.0, 1.0]];
     let q = mat![[1.0, 0.0], [0.0, 2.0]];
