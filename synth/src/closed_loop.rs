@@ -116,14 +116,26 @@ impl<'a> StiffTendonController<'a> {
     /// # Errors
     /// The model's errors for a bad state.
     pub fn torques(&mut self, t: f64, q: &[f64], qd: &[f64]) -> Result<(Vec<f64>, bool)> {
+        let mut out = vec![0.0; self.model.n_tendons()];
+        let ok = self.torques_into(t, q, qd, &mut out)?;
+        Ok((out, ok))
+    }
+
+    /// As [`StiffTendonController::torques`], into `out`: the QP path allocates
+    /// nothing per call (the allocator's problem and buffers are reused).
+    ///
+    /// # Errors
+    /// The model's errors for a bad state.
+    pub fn torques_into(&mut self, t: f64, q: &[f64], qd: &[f64], out: &mut [f64]) -> Result<bool> {
         self.law_wrench(t, q, qd)?;
-        let b = self.model.geometry.structure_matrix(q)? * self.model.params.pulley_radius;
         match self.allocation {
             AllocationKind::Bias { bias_torque } => {
+                let b = self.model.geometry.structure_matrix(q)? * self.model.params.pulley_radius;
                 let bias = vec![bias_torque; self.model.n_tendons()];
                 let a =
                     bias_allocation(&b, self.w.as_slice(), &bias, self.bounds[0], self.bounds[1])?;
-                Ok((a.torques, a.violations.is_empty()))
+                out.copy_from_slice(&a.torques);
+                Ok(a.violations.is_empty())
             }
             AllocationKind::Qp { fast, .. } => {
                 let method = if fast {
@@ -146,13 +158,16 @@ impl<'a> StiffTendonController<'a> {
                     &w,
                     &mut self.alloc_out,
                 )?;
+                // An infeasible wrench applies the nearest feasible torques (within the
+                // bounds) and is counted, never silently clipped.
                 let torques = match &self.alloc_out.status {
                     AllocationStatus::Infeasible {
                         nearest_torques, ..
-                    } => nearest_torques.clone(),
-                    _ => self.alloc_out.torques.clone(),
+                    } => nearest_torques,
+                    _ => &self.alloc_out.torques,
                 };
-                Ok((torques, self.alloc_out.is_feasible()))
+                out.copy_from_slice(torques);
+                Ok(self.alloc_out.is_feasible())
             }
         }
     }
@@ -189,13 +204,12 @@ impl Controller for StiffTendonController<'_> {
     }
 
     fn control(&mut self, t: f64, x: &[f64], u: &mut [f64]) -> agon_plant::Result<()> {
-        match self.torques(t, &x[..2], &x[2..]) {
-            Ok((torques, ok)) => {
+        match self.torques_into(t, &x[..2], &x[2..], u) {
+            Ok(ok) => {
                 self.calls += 1;
                 if !ok {
                     self.bound_violations += 1;
                 }
-                u.copy_from_slice(&torques);
                 Ok(())
             }
             // Outside the workspace the law is undefined: a non-finite command
