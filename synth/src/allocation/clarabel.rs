@@ -43,7 +43,7 @@ pub(crate) fn internal(e: impl std::fmt::Display) -> SynthError {
 
 /// A representative structure matrix (unit vectors evenly around the circle),
 /// used to build the solver before the first `W(q)` is known.
-pub(crate) fn placeholder_column(j: usize, nt: usize) -> [f64; 2] {
+pub(crate) fn initial_structure_column(j: usize, nt: usize) -> [f64; 2] {
     let a = std::f64::consts::TAU * (j as f64 + 0.5) / nt as f64;
     [a.cos(), a.sin()]
 }
@@ -108,7 +108,7 @@ impl ClarabelQp {
         let mut a_nz = Vec::new();
         let mut w_pos = Vec::with_capacity(nt);
         for j in 0..nt {
-            let col = placeholder_column(j, nt);
+            let col = initial_structure_column(j, nt);
             w_pos.push(a_nz.len());
             rowval.extend_from_slice(&[0, 1, 2 + j]);
             a_nz.extend_from_slice(&[col[0], col[1], -1.0]);

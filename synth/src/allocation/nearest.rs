@@ -14,7 +14,7 @@ use ::clarabel::algebra::CscMatrix;
 use ::clarabel::solver::{DefaultSolver, IPSolver, SupportedConeT::NonnegativeConeT};
 use nalgebra::DMatrix;
 
-use super::clarabel::{internal, placeholder_column, settings};
+use super::clarabel::{initial_structure_column, internal, settings};
 use crate::error::Result;
 
 const EPS: f64 = 1e-9;
@@ -46,7 +46,7 @@ impl NearestQp {
         let nt = t_min.len();
         let scale = weights.iter().copied().fold(0.0, f64::max);
         let d: Vec<f64> = weights.iter().map(|x| x / scale).collect();
-        let cols: Vec<[f64; 2]> = (0..nt).map(|j| placeholder_column(j, nt)).collect();
+        let cols: Vec<[f64; 2]> = (0..nt).map(|j| initial_structure_column(j, nt)).collect();
         let mut colptr = vec![0];
         let mut rowval = Vec::new();
         for j in 0..nt {
