@@ -3,7 +3,7 @@
 use faer::{Mat, MatRef};
 
 use super::quasi::sylvester_quasi;
-use super::schur::{flip_cols, flip_rows, flip_transpose, real_schur, RealSchur};
+use super::schur::{real_schur, RealSchur};
 use super::{
     asymmetry, check_shape, check_square, min_gap, symmetrize, LyapunovSolution, LyapunovStatus,
     SYMMETRY_TOL,
@@ -122,21 +122,9 @@ pub(crate) fn solve_with_schur(
     q: MatRef<'_, f64>,
     transposed: bool,
 ) -> (Mat<f64>, bool) {
-    let z = schur.z.as_ref();
-    let f = z.transpose() * q * z;
-    let ft = flip_transpose(schur.t.as_ref());
-    let (y, singular) = if transposed {
-        // T^T Y + Y T = -F with Y = P W:  (P T^T P) W + W T = -P F.
-        let mut w = flip_rows((-&f).as_ref());
-        let s = sylvester_quasi(ft.as_ref(), schur.t.as_ref(), w.as_mut());
-        (flip_rows(w.as_ref()), s)
-    } else {
-        // T Y + Y T^T = -F with Y = W P:  T W + W (P T^T P) = -F P.
-        let mut w = flip_cols((-&f).as_ref());
-        let s = sylvester_quasi(schur.t.as_ref(), ft.as_ref(), w.as_mut());
-        (flip_cols(w.as_ref()), s)
-    };
-    (z * y * z.transpose(), singular)
+    // transposed: T^T Y + Y T = -F with Y = P W:  (P T^T P) W + W T = -P F.
+    // otherwise:  T Y + Y T^T = -F with Y = W P:  T W + W (P T^T P) = -F P.
+    super::schur::bartels_stewart(schur, q, transposed, sylvester_quasi)
 }
 
 fn residual(a: MatRef<'_, f64>, q: MatRef<'_, f64>, x: MatRef<'_, f64>, transposed: bool) -> f64 {

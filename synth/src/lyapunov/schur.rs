@@ -583,3 +583,36 @@ pub(crate) fn flip_cols(m: MatRef<'_, f64>) -> Mat<f64> {
     let c = m.ncols();
     Mat::from_fn(m.nrows(), c, |i, j| m[(i, c - 1 - j)])
 }
+
+/// A quasi-triangular kernel: solves `T_a W op T_b = F` in place (Sylvester or Stein
+/// form); returns whether the equation was singular to working precision.
+pub(crate) type QuasiKernel = fn(MatRef<'_, f64>, MatRef<'_, f64>, faer::MatMut<'_, f64>) -> bool;
+
+/// The Bartels-Stewart frame shared by the Lyapunov and Stein solvers: with
+/// `A = Z T Z^T`, transform `Q` to `F = Z^T Q Z`, solve the quasi-triangular equation
+/// with `kernel` (the second factor `T^T` written as `P T^T P`, `P` the flip, so that
+/// both factors are upper quasi-triangular), and transform back `X = Z Y Z^T`.
+/// `transposed` selects the `A^T`-first form. Returns `X` and the singularity flag.
+///
+/// # References
+/// Bartels, Stewart, "Solution of the matrix equation AX + XB = C", CACM 15, 1972.
+pub(crate) fn bartels_stewart(
+    schur: &RealSchur,
+    q: MatRef<'_, f64>,
+    transposed: bool,
+    kernel: QuasiKernel,
+) -> (Mat<f64>, bool) {
+    let z = schur.z.as_ref();
+    let f = z.transpose() * q * z;
+    let ft = flip_transpose(schur.t.as_ref());
+    let (y, singular) = if transposed {
+        let mut w = flip_rows((-&f).as_ref());
+        let s = kernel(ft.as_ref(), schur.t.as_ref(), w.as_mut());
+        (flip_rows(w.as_ref()), s)
+    } else {
+        let mut w = flip_cols((-&f).as_ref());
+        let s = kernel(schur.t.as_ref(), ft.as_ref(), w.as_mut());
+        (flip_cols(w.as_ref()), s)
+    };
+    (z * y * z.transpose(), singular)
+}

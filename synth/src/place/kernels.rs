@@ -116,34 +116,8 @@ pub(crate) fn fro(a: MatRef<'_, f64>) -> f64 {
     s.sqrt()
 }
 
-/// Checks that `a` is square with finite entries; returns its order.
-pub(crate) fn check_square(what: &str, a: MatRef<'_, f64>) -> Result<usize> {
-    if a.nrows() != a.ncols() {
-        return Err(SynthError::NotSquare {
-            what: what.to_string(),
-            rows: a.nrows(),
-            cols: a.ncols(),
-        });
-    }
-    check_finite(what, a)?;
-    Ok(a.nrows())
-}
-
-/// Checks that every entry of `a` is finite.
-pub(crate) fn check_finite(what: &str, a: MatRef<'_, f64>) -> Result<()> {
-    for j in 0..a.ncols() {
-        for i in 0..a.nrows() {
-            let value = a[(i, j)];
-            if !value.is_finite() {
-                return Err(SynthError::NonFinite {
-                    what: format!("{what}[({i}, {j})]"),
-                    value,
-                });
-            }
-        }
-    }
-    Ok(())
-}
+// The shared input checks of the dense solvers (one definition, in `lyapunov`).
+pub(crate) use crate::lyapunov::{check_finite, check_square};
 
 /// Checks that `b` has `n` rows (and finite entries).
 pub(crate) fn check_rows(what: &str, b: MatRef<'_, f64>, n: usize) -> Result<()> {

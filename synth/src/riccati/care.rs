@@ -166,22 +166,7 @@ pub fn care_g(
     q: MatRef<'_, f64>,
     opts: &CareOptions<'_>,
 ) -> Result<RiccatiSolution> {
-    let n = check_square("A", a)?;
-    check_shape("G", g, n, n)?;
-    check_symmetric("G", g)?;
-    check_shape("Q", q, n, n)?;
-    check_symmetric("Q", q)?;
-    if let Some(s) = opts.s {
-        return Err(SynthError::DimensionMismatch {
-            what: "S".into(),
-            expected: "none (the G form has no cross term)".into(),
-            got: format!("{}x{}", s.nrows(), s.ncols()),
-        });
-    }
-    let mut gs = g.to_owned();
-    crate::lyapunov::symmetrize(&mut gs);
-    let mut qs = q.to_owned();
-    crate::lyapunov::symmetrize(&mut qs);
+    let (gs, qs) = g_form_inputs(a, g, q, opts)?;
     Ok(solve_g(a, gs.as_ref(), qs.as_ref(), opts))
 }
 
@@ -255,4 +240,31 @@ fn fail_status(
             min_abs_real_part_hamiltonian_eig: min_re,
         },
     }
+}
+
+/// Checks the G-form inputs of [`care_g`] and [`super::dare_g`] (`A` square, `G` and `Q`
+/// `n x n` symmetric, finite, no cross term) and returns `G` and `Q` symmetrized.
+pub(super) fn g_form_inputs(
+    a: MatRef<'_, f64>,
+    g: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    opts: &CareOptions<'_>,
+) -> Result<(Mat<f64>, Mat<f64>)> {
+    let n = check_square("A", a)?;
+    check_shape("G", g, n, n)?;
+    check_symmetric("G", g)?;
+    check_shape("Q", q, n, n)?;
+    check_symmetric("Q", q)?;
+    if let Some(s) = opts.s {
+        return Err(SynthError::DimensionMismatch {
+            what: "S".into(),
+            expected: "none (the G form has no cross term)".into(),
+            got: format!("{}x{}", s.nrows(), s.ncols()),
+        });
+    }
+    let mut gs = g.to_owned();
+    crate::lyapunov::symmetrize(&mut gs);
+    let mut qs = q.to_owned();
+    crate::lyapunov::symmetrize(&mut qs);
+    Ok((gs, qs))
 }

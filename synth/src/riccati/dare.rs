@@ -3,13 +3,12 @@
 use faer::linalg::solvers::{DenseSolveCore, Solve};
 use faer::{Mat, MatRef};
 
-use super::care::reduce;
+use super::care::{g_form_inputs, reduce};
 use super::diagnostics::{classify_dare, dare_residual};
 use super::newton::refine_dare;
 use super::sda::sda_dare;
 use super::{DareOptions, RiccatiSolution, RiccatiStatus};
-use crate::error::{Result, SynthError};
-use crate::lyapunov::{check_shape, check_square, check_symmetric, symmetrize};
+use crate::error::Result;
 
 /// Solves `A^T X A - X - (A^T X B + S)(R + B^T X B)^-1 (B^T X A + S^T) + Q = 0` for the
 /// stabilizing `X` (`A - B K` Schur stable, `K = (R + B^T X B)^-1 (B^T X A + S^T)`).
@@ -91,22 +90,7 @@ pub fn dare_g(
     q: MatRef<'_, f64>,
     opts: &DareOptions<'_>,
 ) -> Result<RiccatiSolution> {
-    let n = check_square("A", a)?;
-    check_shape("G", g, n, n)?;
-    check_symmetric("G", g)?;
-    check_shape("Q", q, n, n)?;
-    check_symmetric("Q", q)?;
-    if let Some(s) = opts.s {
-        return Err(SynthError::DimensionMismatch {
-            what: "S".into(),
-            expected: "none (the G form has no cross term)".into(),
-            got: format!("{}x{}", s.nrows(), s.ncols()),
-        });
-    }
-    let mut gs = g.to_owned();
-    symmetrize(&mut gs);
-    let mut qs = q.to_owned();
-    symmetrize(&mut qs);
+    let (gs, qs) = g_form_inputs(a, g, q, opts)?;
     Ok(solve_g(a, gs.as_ref(), qs.as_ref(), opts))
 }
 
