@@ -1,1 +1,5 @@
-//! Workspace-level integration tests live in `tests/tests/`; this crate has no library code.
+//! Workspace-level integration tests live in `tests/tests/`; this crate holds what
+//! they share: [`cli`], a harness that runs the `agon` binary on bad or edge input
+//! and checks the exit-code and message contract of the README.
+
+pub mod cli;

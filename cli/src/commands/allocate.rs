@@ -138,13 +138,8 @@ pub fn run(args: &AllocateArgs) -> anyhow::Result<Outcome> {
     let n = geometry.n_tendons();
     let batch: Option<Batch> = match &args.batch {
         Some(p) => {
-            let file = p.display().to_string();
-            let text = std::fs::read_to_string(p)
-                .map_err(|e| anyhow::anyhow!("{file}: cannot read: {e}"))?;
-            Some(
-                serde_json::from_str(&text)
-                    .map_err(|e| anyhow::anyhow!("{file}:{}: {e}", e.line()))?,
-            )
+            let input = super::input::JsonFile::read(p)?;
+            Some(input.parse()?)
         }
         None => None,
     };

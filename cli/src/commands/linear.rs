@@ -293,11 +293,9 @@ fn solve_once(solver: Solver, m: &Matrices, file: &str) -> anyhow::Result<(Value
 }
 
 fn load(args: &LinearArgs) -> anyhow::Result<(Matrices, String)> {
-    let file = args.input.display().to_string();
-    let text = std::fs::read_to_string(&args.input)
-        .map_err(|e| anyhow::anyhow!("{file}: cannot read: {e}"))?;
-    let p: Problem =
-        serde_json::from_str(&text).map_err(|e| anyhow::anyhow!("{file}:{}: {e}", e.line()))?;
+    let input = super::input::JsonFile::read(&args.input)?;
+    let file = input.name.clone();
+    let p: Problem = input.parse()?;
     let poles = p
         .poles
         .unwrap_or_default()

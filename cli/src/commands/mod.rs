@@ -2,6 +2,7 @@
 
 pub mod allocate;
 pub mod gains;
+pub mod input;
 pub mod linear;
 pub mod observer;
 pub mod plant_eval;
@@ -18,6 +19,15 @@ pub fn out(text: &str) -> anyhow::Result<()> {
     {
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
         other => Ok(other?),
+    }
+}
+
+/// The cause of an I/O error, once: the OS text without Rust's `(os error N)` suffix.
+pub fn io_cause(e: &std::io::Error) -> String {
+    let s = e.to_string();
+    match s.find(" (os error ") {
+        Some(i) => s[..i].to_owned(),
+        None => s,
     }
 }
 

@@ -1,0 +1,8 @@
+//! Bad-input cases: allocate.
+
+use agon_tests::cli::Case;
+
+/// The table.
+pub fn cases() -> Vec<Case> {
+    vec![]
+}
