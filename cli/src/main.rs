@@ -75,15 +75,121 @@ pub enum Outcome {
     PropertyFails,
 }
 
+/// The argument list with every `--flag -3` (a value that is a negative number or a
+/// list starting with one, e.g. `--q -0.1,0`) joined into `--flag=-3`, so that clap
+/// reads it as the flag's value rather than as an unknown flag. agon has no short
+/// flags made of digits, so nothing else is affected.
+fn join_negative_values(args: Vec<std::ffi::OsString>) -> Vec<std::ffi::OsString> {
+    let mut out: Vec<std::ffi::OsString> = Vec::with_capacity(args.len());
+    let mut it = args.into_iter().peekable();
+    while let Some(a) = it.next() {
+        let is_long = a
+            .to_str()
+            .is_some_and(|s| s.starts_with("--") && s.len() > 2 && !s.contains('='));
+        let next_negative = it.peek().and_then(|n| n.to_str()).is_some_and(|n| {
+            let mut c = n.chars();
+            c.next() == Some('-') && c.next().is_some_and(|d| d.is_ascii_digit() || d == '.')
+        });
+        if is_long && next_negative {
+            let mut joined = a;
+            joined.push("=");
+            if let Some(v) = it.next() {
+                joined.push(v);
+            }
+            out.push(joined);
+        } else {
+            out.push(a);
+        }
+    }
+    out
+}
+
+/// A clap error as the README's one line (without the `agon: error: ` prefix): the
+/// message, its tip if any, and where to look for help.
+fn clap_one_line(e: &clap::Error) -> String {
+    use clap::error::ErrorKind;
+    if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
+        return "a command is required (plant, report, observer, care, dare, lqr, dlqr, lqe, dlqe, place, allocate, workspace, gains); see agon --help".into();
+    }
+    let text = e.to_string();
+    let mut lines = text
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .peekable();
+    let mut first = lines
+        .next()
+        .unwrap_or("invalid arguments")
+        .trim_start_matches("error: ")
+        .to_string();
+    if first.ends_with(':') {
+        // "the following required arguments were not provided:" and its list.
+        let mut items = Vec::new();
+        while let Some(l) = lines.next_if(|l| !l.starts_with("Usage:") && !l.starts_with("tip:")) {
+            items.push(l);
+        }
+        first.push(' ');
+        first.push_str(&items.join(", "));
+    }
+    let tip = lines
+        .find_map(|l| l.strip_prefix("tip: "))
+        .map(|t| format!(" ({t})"))
+        .unwrap_or_default();
+    format!("{first}{tip}; see agon --help")
+}
+
+/// An error and its causes on one line, each cause once: a cause whose text the
+/// message already contains is not repeated, and ` (os error N)` is dropped.
+fn one_line(e: &anyhow::Error) -> String {
+    let mut msg = String::new();
+    for cause in e.chain() {
+        let c = cause.to_string();
+        if msg.contains(&c) {
+            continue;
+        }
+        if !msg.is_empty() {
+            msg.push_str(": ");
+        }
+        msg.push_str(&c);
+    }
+    while let Some(i) = msg.find(" (os error ") {
+        let end = msg[i..].find(')').map_or(msg.len(), |j| i + j + 1);
+        msg.replace_range(i..end, "");
+    }
+    msg.replace(['\n', '\r'], " ")
+}
+
+/// On SIGINT, SIGTERM or SIGHUP: remove this run's staging folders, say so, and exit
+/// with 128 + the signal number, as a shell reports a process killed by it.
+fn install_signal_cleanup() {
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGTERM};
+    let Ok(mut signals) = signal_hook::iterator::Signals::new([SIGINT, SIGTERM, SIGHUP]) else {
+        return;
+    };
+    std::thread::spawn(move || {
+        if let Some(sig) = signals.forever().next() {
+            agon_reports::abandon_staging();
+            eprintln!("agon: interrupted by signal {sig}; no partial output was left");
+            std::process::exit(128 + sig);
+        }
+    });
+}
+
 fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
+    let args = join_negative_values(std::env::args_os().collect());
+    let cli = match Cli::try_parse_from(args) {
         Ok(cli) => cli,
-        Err(e) => {
-            let code = if e.use_stderr() { EXIT_BAD_INPUT } else { 0 };
+        Err(e) if !e.use_stderr() => {
+            // --help and --version: print as clap renders them, exit 0.
             let _ = e.print();
-            return ExitCode::from(code);
+            return ExitCode::SUCCESS;
+        }
+        Err(e) => {
+            eprintln!("agon: error: {}", clap_one_line(&e));
+            return ExitCode::from(EXIT_BAD_INPUT);
         }
     };
+    install_signal_cleanup();
     let result = match cli.command {
         Command::Plant {
             command: PlantCommand::Eval(args),
@@ -105,7 +211,7 @@ fn main() -> ExitCode {
         Ok(Outcome::Ok) => ExitCode::SUCCESS,
         Ok(Outcome::PropertyFails) => ExitCode::from(1),
         Err(e) => {
-            eprintln!("agon: error: {e:#}");
+            eprintln!("agon: error: {}", one_line(&e));
             ExitCode::from(EXIT_BAD_INPUT)
         }
     }

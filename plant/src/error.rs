@@ -2,6 +2,33 @@
 
 use thiserror::Error;
 
+/// A number as messages print it: the shortest text that reads back to the same
+/// `f64`, in exponent form outside `[1e-4, 1e15)` (so `1e300` is `1e300`, not 301
+/// digits).
+///
+/// # Examples
+/// ```
+/// use agon_plant::error::Num;
+/// assert_eq!(Num(1e300).to_string(), "1e300");
+/// assert_eq!(Num(-2.5e-7).to_string(), "-2.5e-7");
+/// assert_eq!(Num(0.125).to_string(), "0.125");
+/// assert_eq!(Num(f64::NAN).to_string(), "NaN");
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Num(pub f64);
+
+impl std::fmt::Display for Num {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let v = self.0;
+        let a = v.abs();
+        if v == 0.0 || !v.is_finite() || (1e-4..1e15).contains(&a) {
+            write!(f, "{v}")
+        } else {
+            write!(f, "{v:e}")
+        }
+    }
+}
+
 /// Malformed or non-physical input to a model or a simulation.
 ///
 /// Every variant names what was wrong (`what`) so that a caller can report the
@@ -20,7 +47,7 @@ pub enum PlantError {
         got: usize,
     },
     /// A value was NaN or infinite.
-    #[error("{what}: value {value} is not finite")]
+    #[error("{what}: value {} is not finite", Num(*value))]
     NonFinite {
         /// Which argument or field.
         what: String,
@@ -28,7 +55,7 @@ pub enum PlantError {
         value: f64,
     },
     /// A physical parameter that must be strictly positive was not.
-    #[error("{what}: must be positive, got {value}")]
+    #[error("{what}: must be positive, got {}", Num(*value))]
     NonPositive {
         /// Which parameter.
         what: String,
@@ -36,7 +63,7 @@ pub enum PlantError {
         value: f64,
     },
     /// A parameter that must be non-negative was negative.
-    #[error("{what}: must be non-negative, got {value}")]
+    #[error("{what}: must be non-negative, got {}", Num(*value))]
     Negative {
         /// Which parameter.
         what: String,

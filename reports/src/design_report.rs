@@ -1,6 +1,6 @@
 //! The design report of one closed-loop run: figures, tables and the index page.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use agon_synth::design::{LawKind, PlantModel};
 use agon_synth::{ClosedLoopRun, Design, Trajectory};
@@ -8,7 +8,7 @@ use agon_verify::{LoopCheck, PaperComparison};
 
 use crate::error::ReportError;
 use crate::index::{Index, Section};
-use crate::output::ReportDir;
+use crate::output::{Destination, ReportDir};
 use crate::plot::{LinePlot, LineStyle, PanelPlot, Series};
 use crate::table::{Cell, Table};
 
@@ -569,7 +569,10 @@ fn scenario_json(sc: &Scenario) -> serde_json::Value {
 ///
 /// # Errors
 /// [`ReportError`] for I/O or drawing failures, or a scenario without samples.
-pub fn write_design_report(out: &Path, report: &DesignReport<'_>) -> Result<PathBuf, ReportError> {
+pub fn write_design_report(
+    out: &Destination,
+    report: &DesignReport<'_>,
+) -> Result<PathBuf, ReportError> {
     let dir = ReportDir::create(out)?;
     let design_t = design_table(report.design)?;
     let comparisons = comparison_table(&report.comparisons)?;

@@ -10,7 +10,7 @@ use std::path::PathBuf;
 #[non_exhaustive]
 pub enum ReportError {
     /// A file-system operation failed.
-    #[error("I/O error on {}: {source}", path.display())]
+    #[error("{}: {}", path.display(), io_cause(source))]
     Io {
         /// The file or directory the operation was about.
         path: PathBuf,
@@ -32,6 +32,15 @@ pub enum ReportError {
         /// The font family name.
         family: String,
         /// Why it failed.
+        reason: String,
+    },
+    /// The output path holds something agon must not replace: a file, a device, a
+    /// link, or a folder that agon did not write (without `force`).
+    #[error("{}: {reason}", path.display())]
+    OutputExists {
+        /// The path the user gave.
+        path: PathBuf,
+        /// What is there and what to do.
         reason: String,
     },
     /// A plot was given no finite data point at all.
@@ -59,6 +68,15 @@ pub enum ReportError {
         /// What was expected.
         reason: String,
     },
+}
+
+/// The cause of an I/O error once, without Rust's ` (os error N)` suffix.
+pub fn io_cause(e: &std::io::Error) -> String {
+    let s = e.to_string();
+    match s.find(" (os error ") {
+        Some(i) => s[..i].to_owned(),
+        None => s,
+    }
 }
 
 impl ReportError {

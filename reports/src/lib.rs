@@ -22,11 +22,11 @@ mod plot;
 mod table;
 
 pub use design_report::{write_design_report, DesignReport, Scenario};
-pub use error::ReportError;
+pub use error::{io_cause, ReportError};
 pub use font::{ensure_fonts, FONT_FAMILY};
 pub use heatmap::{contour_segments, ColorMap, Contour, HeatMap, Segment, NOT_AVAILABLE};
 pub use index::{html_escape, Figure, Index, Section};
-pub use output::{write_atomic, ReportDir};
+pub use output::{abandon_staging, write_atomic, Destination, ReportDir, RUN_INFO};
 pub use pipeline::{report_design, workspace_map, write_workspace_map, ReportOutcome};
 pub use plot::{LinePlot, LineStyle, PanelPlot, RefLine, Rgb, Series, PALETTE};
 pub use table::{format_significant, Cell, Table, DEFAULT_DIGITS};

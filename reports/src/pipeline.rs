@@ -1,6 +1,6 @@
 //! The main job: run a design, check it, and write its report.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use agon_synth::{run_stiff_design, Design, Trajectory};
 use agon_verify::{check_run, experiments::Y1_SETTLE_BAND, y1_comparison, PaperComparison};
@@ -8,7 +8,7 @@ use agon_verify::{check_run, experiments::Y1_SETTLE_BAND, y1_comparison, PaperCo
 use crate::design_report::{workspace_section, write_design_report, DesignReport, Scenario};
 use crate::error::ReportError;
 use crate::index::Index;
-use crate::output::ReportDir;
+use crate::output::{Destination, ReportDir};
 
 /// What [`report_design`] found and where it wrote it.
 #[derive(Debug)]
@@ -40,7 +40,7 @@ impl ReportOutcome {
 /// # Errors
 /// [`ReportError::InvalidInput`] when the design cannot be simulated (the
 /// simulator's or model's error), and drawing or I/O failures.
-pub fn report_design(design: &Design, out: &Path) -> Result<ReportOutcome, ReportError> {
+pub fn report_design(design: &Design, out: &Destination) -> Result<ReportOutcome, ReportError> {
     let run = |d: &Design| {
         run_stiff_design(d).map_err(|e| ReportError::InvalidInput {
             what: format!("design {}", d.source),
@@ -157,7 +157,7 @@ fn describe(set: &agon_synth::WrenchSet) -> String {
 /// # Errors
 /// [`ReportError::InvalidInput`] when the plant is not a stiff tendon rig or the
 /// torque bounds are not finite; drawing and I/O failures.
-pub fn write_workspace_map(design: &Design, out: &Path) -> Result<PathBuf, ReportError> {
+pub fn write_workspace_map(design: &Design, out: &Destination) -> Result<PathBuf, ReportError> {
     let Some((map, what)) = workspace_map(design)? else {
         return Err(ReportError::InvalidInput {
             what: format!("{}: controller.torque_max", design.source),

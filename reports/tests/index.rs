@@ -64,7 +64,7 @@ fn whole_report_is_staged_and_committed() {
     let parent = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("agon-reports-index");
     let _ = std::fs::remove_dir_all(&parent);
     let out = parent.join("report");
-    let dir = ReportDir::create(&out).unwrap();
+    let dir = ReportDir::create(&agon_reports::Destination::new(&out, false).unwrap()).unwrap();
     let t: Vec<f64> = (0..50).map(|i| f64::from(i) * 0.02).collect();
     let plot = LinePlot::new("Step")
         .x_label("t [s]")
@@ -114,6 +114,7 @@ fn whole_report_is_staged_and_committed() {
             "index.html",
             "index.md",
             "margin.png",
+            "run-info.json",
             "step.png"
         ]
     );

@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use agon_reports::{write_atomic, LinePlot, ReportDir, ReportError, Series};
+use agon_reports::{write_atomic, Destination, LinePlot, ReportDir, ReportError, Series};
 
 fn scratch(name: &str) -> PathBuf {
     let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR"))
@@ -42,8 +42,10 @@ fn commit_replaces_old_report() {
     let out = parent.join("report");
     std::fs::create_dir(&out).unwrap();
     std::fs::write(out.join("stale.txt"), "old run").unwrap();
+    // The old report is agon's own (it has the marker), so no force is needed.
+    std::fs::write(out.join("run-info.json"), r#"{"tool": "agon"}"#).unwrap();
 
-    let dir = ReportDir::create(&out).unwrap();
+    let dir = ReportDir::create(&Destination::new(&out, false).unwrap()).unwrap();
     assert!(dir.path().starts_with(&parent));
     assert_ne!(dir.path(), out.as_path());
     dir.write("summary.md", b"# new\n").unwrap();
@@ -56,11 +58,11 @@ fn commit_replaces_old_report() {
         .unwrap();
     assert!(png.starts_with(dir.path()));
     // Nothing is visible at the final path before commit.
-    assert_eq!(names(&out), ["stale.txt"]);
+    assert_eq!(names(&out), ["run-info.json", "stale.txt"]);
     let final_path = dir.commit().unwrap();
 
     assert_eq!(final_path, out);
-    assert_eq!(names(&out), ["data", "fig", "summary.md"]);
+    assert_eq!(names(&out), ["data", "fig", "run-info.json", "summary.md"]);
     assert_eq!(
         std::fs::read_to_string(out.join("summary.md")).unwrap(),
         "# new\n"
@@ -74,7 +76,7 @@ fn commit_replaces_old_report() {
 fn commit_into_fresh_location_creates_parents() {
     let parent = scratch("fresh");
     let out = parent.join("a").join("b").join("report");
-    let dir = ReportDir::create(&out).unwrap();
+    let dir = ReportDir::create(&Destination::new(&out, false).unwrap()).unwrap();
     dir.write("x.txt", b"x").unwrap();
     dir.commit().unwrap();
     assert_eq!(std::fs::read(out.join("x.txt")).unwrap(), b"x");
@@ -89,7 +91,8 @@ fn drop_without_commit_keeps_old_report_and_removes_staging() {
     std::fs::write(out.join("keep.txt"), "previous").unwrap();
 
     let result: Result<(), ReportError> = (|| {
-        let dir = ReportDir::create(&out)?;
+        // A folder agon did not write: replaced only with force.
+        let dir = ReportDir::create(&Destination::new(&out, true)?)?;
         dir.write("half.md", b"partial")?;
         // A failing step: the series is malformed.
         dir.write_png_with("bad.png", |p| {
@@ -115,7 +118,7 @@ fn drop_without_commit_keeps_old_report_and_removes_staging() {
 #[test]
 fn file_names_must_stay_inside_the_report() {
     let parent = scratch("names");
-    let dir = ReportDir::create(parent.join("report")).unwrap();
+    let dir = ReportDir::create(&Destination::new(parent.join("report"), false).unwrap()).unwrap();
     for bad in ["", "../escape.txt", "/abs.txt", "a/../../b"] {
         let err = dir.write(bad, b"x").unwrap_err();
         assert!(

@@ -1,5 +1,6 @@
 //! The one error type of `agon-synth`: malformed input to a synthesis routine.
 
+use agon_plant::error::Num;
 use agon_plant::PlantError;
 use thiserror::Error;
 
@@ -24,7 +25,7 @@ pub enum SynthError {
         got: String,
     },
     /// A value was NaN or infinite.
-    #[error("{what}: value {value} is not finite")]
+    #[error("{what}: value {} is not finite", Num(*value))]
     NonFinite {
         /// Which argument.
         what: String,
@@ -60,7 +61,7 @@ pub enum SynthError {
         min_eigenvalue: f64,
     },
     /// A parameter was outside its admissible range.
-    #[error("{what}: expected {expected}, got {got}")]
+    #[error("{what}: expected {expected}, got {}", Num(*got))]
     OutOfRange {
         /// Which parameter.
         what: String,

@@ -25,7 +25,8 @@ pub struct PdGains {
 /// k_p = 15775.36 [Y97 3.1.1, EXPERIMENTS.md Y1].
 ///
 /// # Errors
-/// [`crate::SynthError::OutOfRange`] unless `wn > 0` and `zeta > 0` are finite.
+/// [`crate::SynthError::OutOfRange`] unless `wn > 0` and `zeta > 0` are finite and
+/// the gains they give are finite (`wn^2` overflows past `wn = 1.34e154`).
 ///
 /// # Examples
 /// ```
@@ -39,12 +40,25 @@ pub struct PdGains {
 pub fn pd_gains(wn: f64, zeta: f64) -> Result<PdGains> {
     check_positive("wn (natural frequency, rad/s)", wn)?;
     check_positive("zeta (damping ratio)", zeta)?;
-    Ok(PdGains {
-        kp: wn * wn,
-        kv: 2.0 * zeta * wn,
-        wn,
-        zeta,
-    })
+    let (kp, kv) = (wn * wn, 2.0 * zeta * wn);
+    if !kp.is_finite() {
+        return Err(crate::SynthError::OutOfRange {
+            what: "wn (natural frequency, rad/s)".into(),
+            expected: format!("wn^2 = kp finite, i.e. wn < {:.4e}", f64::MAX.sqrt()),
+            got: wn,
+        });
+    }
+    if !kv.is_finite() {
+        return Err(crate::SynthError::OutOfRange {
+            what: "zeta (damping ratio)".into(),
+            expected: format!(
+                "2 zeta wn = kv finite, i.e. zeta < {:.4e}",
+                f64::MAX / (2.0 * wn)
+            ),
+            got: zeta,
+        });
+    }
+    Ok(PdGains { kp, kv, wn, zeta })
 }
 
 /// Matrix gains `K_p = M(q0) k_p`, `K_v = M(q0) k_v` for the PD+ law, which

@@ -97,6 +97,8 @@ pub struct Case {
     /// On exit 2, paths (relative to the scratch folder) that must not exist after
     /// the run: no partial output.
     pub absent: Vec<String>,
+    /// Paths that must exist after the run.
+    pub present: Vec<String>,
 }
 
 impl Case {
@@ -111,6 +113,7 @@ impl Case {
             needles: Vec::new(),
             forbidden: Vec::new(),
             absent: Vec::new(),
+            present: Vec::new(),
         }
     }
 
@@ -147,6 +150,13 @@ impl Case {
     #[must_use]
     pub fn leaves_no(mut self, path: &str) -> Self {
         self.absent.push(path.to_owned());
+        self
+    }
+
+    /// Requires that `path` exists after the run.
+    #[must_use]
+    pub fn leaves(mut self, path: &str) -> Self {
+        self.present.push(path.to_owned());
         self
     }
 
@@ -201,6 +211,19 @@ impl Case {
         for a in &self.absent {
             if dir.join(a).exists() {
                 broken.push(format!("left {a}"));
+            }
+        }
+        for p in &self.present {
+            if !dir.join(p).exists() {
+                broken.push(format!("did not leave {p}"));
+            }
+        }
+        if code == 2 {
+            // Bad input changes nothing: every file the case wrote is as it was.
+            for (p, content) in &self.files {
+                if std::fs::read(dir.join(p)).ok().as_ref() != Some(content) {
+                    broken.push(format!("input file {p} was changed or removed"));
+                }
             }
         }
         if !broken.is_empty() {

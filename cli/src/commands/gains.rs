@@ -31,15 +31,16 @@ pub struct PdArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = TableFormat::Markdown)]
     format: TableFormat,
-    /// Shorthand for --format json.
-    #[arg(long)]
+    /// Shorthand for --format json (not together with --format).
+    #[arg(long, conflicts_with = "format")]
     json: bool,
 }
 
 /// Runs the command.
 pub fn run(cmd: &GainsCommand) -> anyhow::Result<Outcome> {
     let GainsCommand::Pd(args) = cmd;
-    let g = agon_synth::pd_gains(args.wn, args.zeta)?;
+    let g = agon_synth::pd_gains(args.wn, args.zeta)
+        .map_err(|e| anyhow::anyhow!("--wn/--zeta: {e}"))?;
     let mut rows: Vec<(String, String, String)> = vec![
         ("wn".into(), num(g.wn), "rad/s".into()),
         ("zeta".into(), num(g.zeta), "".into()),

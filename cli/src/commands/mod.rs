@@ -18,18 +18,15 @@ pub fn out(text: &str) -> anyhow::Result<()> {
         .and_then(|()| stdout.flush())
     {
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
-        other => Ok(other?),
+        Err(e) => Err(anyhow::anyhow!(
+            "standard output: cannot write ({}); the command's result was not printed",
+            io_cause(&e)
+        )),
+        Ok(()) => Ok(()),
     }
 }
 
-/// The cause of an I/O error, once: the OS text without Rust's `(os error N)` suffix.
-pub fn io_cause(e: &std::io::Error) -> String {
-    let s = e.to_string();
-    match s.find(" (os error ") {
-        Some(i) => s[..i].to_owned(),
-        None => s,
-    }
-}
+pub use agon_reports::io_cause;
 
 /// Formats a number for a human-readable table: 10 significant digits.
 pub fn num(v: f64) -> String {

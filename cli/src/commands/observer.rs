@@ -30,8 +30,8 @@ pub struct ObserverArgs {
     /// Output format.
     #[arg(long, value_enum, default_value_t = TableFormat::Markdown)]
     format: TableFormat,
-    /// Shorthand for --format json.
-    #[arg(long)]
+    /// Shorthand for --format json (not together with --format).
+    #[arg(long, conflicts_with = "format")]
     json: bool,
 }
 
@@ -93,6 +93,21 @@ pub fn run(args: &ObserverArgs) -> anyhow::Result<Outcome> {
             poles.len()
         );
     };
+    if let Some(&(re, im)) = p3.iter().find(|(re, _)| *re >= 0.0) {
+        anyhow::bail!(
+            "--poles: {} is not in the open left half plane (expected Re < 0: the observer's error must decay)",
+            if im == 0.0 { format!("{re}") } else { format!("{re}{im:+}i") }
+        );
+    }
+    if let Some(&(re, im)) = p3
+        .iter()
+        .find(|&&(re, im)| im != 0.0 && !p3.iter().any(|&(r2, i2)| r2 == re && i2 == -im))
+    {
+        anyhow::bail!(
+            "--poles: {re}{im:+}i has no conjugate {re}{:+}i (expected complex poles in conjugate pairs: the gains are real)",
+            -im
+        );
+    }
     let (r, j) = (params.pulley_radius, params.rotor_inertia);
     let g = agon_synth::disturbance_observer_gains(r, j, p3)?;
     let motors = design.n_motors();

@@ -12,18 +12,24 @@ pub struct ReportArgs {
     /// Design file (default: the built-in thesis rig, designs/thesis-rig.toml).
     #[arg(long)]
     design: Option<PathBuf>,
-    /// Output folder (replaced as a whole when the report is complete).
+    /// Output folder, replaced as a whole when the report is complete; only a folder
+    /// agon wrote (it holds run-info.json), an empty one, or a missing path.
     #[arg(long, default_value = "agon-report")]
     out: PathBuf,
+    /// Also replace a non-empty folder that agon did not write (never a file or device).
+    #[arg(long)]
+    force: bool,
 }
 
 /// Runs the command: simulate, check, write. Exit 1 when a checked property fails.
 pub fn run(args: &ReportArgs) -> anyhow::Result<Outcome> {
+    let dest = agon_reports::Destination::new(&args.out, args.force)
+        .map_err(|e| anyhow::anyhow!("--out {e}"))?;
     let design = match &args.design {
         Some(p) => agon_synth::Design::from_file(p)?,
         None => agon_synth::Design::thesis_rig()?,
     };
-    let outcome = agon_reports::report_design(&design, &args.out)?;
+    let outcome = agon_reports::report_design(&design, &dest)?;
     let mut text = String::new();
     macro_rules! line {
         ($($t:tt)*) => {{
@@ -49,15 +55,20 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<Outcome> {
         );
         for p in &sc.check.properties {
             let mark = if p.holds { "holds" } else { "FAILS" };
-            line!(
-                "  {mark}: {} (worst {:.6e} at t = {:.4} s, #{}, q = ({:.5}, {:.5}))",
-                p.statement,
-                p.worst,
-                p.at_t,
-                p.index + 1,
-                p.at_q[0],
-                p.at_q[1]
-            );
+            if p.worst.is_finite() && p.at_t.is_finite() {
+                line!(
+                    "  {mark}: {} (worst {:.6e} at t = {:.4} s, #{}, q = ({:.5}, {:.5}))",
+                    p.statement,
+                    p.worst,
+                    p.at_t,
+                    p.index + 1,
+                    p.at_q[0],
+                    p.at_q[1]
+                );
+            } else {
+                // Nothing was sampled for this property (e.g. no allocation calls).
+                line!("  {mark}: {} (no sample to evaluate)", p.statement);
+            }
         }
     }
     line!("paper vs ours:");

@@ -13,18 +13,24 @@ pub struct WorkspaceArgs {
     /// Design file (default: the built-in thesis rig); its [workspace] table gives the wrench set.
     #[arg(long)]
     design: Option<PathBuf>,
-    /// Output folder for workspace.csv and workspace.png.
+    /// Output folder for workspace.csv and workspace.png (replaced whole; only a folder
+    /// agon wrote, an empty one, or a missing path).
     #[arg(long, default_value = "agon-workspace")]
     out: PathBuf,
+    /// Also replace a non-empty folder that agon did not write (never a file or device).
+    #[arg(long)]
+    force: bool,
 }
 
 /// Runs the command.
 pub fn run(args: &WorkspaceArgs) -> anyhow::Result<Outcome> {
+    let dest = agon_reports::Destination::new(&args.out, args.force)
+        .map_err(|e| anyhow::anyhow!("--out {e}"))?;
     let design = match &args.design {
         Some(p) => agon_synth::Design::from_file(p)?,
         None => agon_synth::Design::thesis_rig()?,
     };
-    let dir = agon_reports::write_workspace_map(&design, &args.out)?;
+    let dir = agon_reports::write_workspace_map(&design, &dest)?;
     out(&format!(
         "wrench-feasible workspace of {} written to {}\n",
         design.name,
