@@ -144,14 +144,34 @@ fn property_table(check: &LoopCheck) -> Result<Table, ReportError> {
         .properties
         .iter()
         .map(|p| {
+            // A property with no sample to evaluate has no worst sample: say so
+            // rather than print NaN.
+            let none = || Cell::from("none");
+            let sampled = p.at_t.is_finite();
             vec![
                 Cell::from(p.name.as_str()),
                 Cell::from(p.statement.as_str()),
                 Cell::from(if p.holds { "holds" } else { "FAILS" }),
-                Cell::Number(p.worst),
-                Cell::Number(p.at_t),
-                Cell::Integer(p.index as i64 + 1),
-                Cell::Text(format!("({:.5}, {:.5})", p.at_q[0], p.at_q[1])),
+                if p.worst.is_finite() {
+                    Cell::Number(p.worst)
+                } else {
+                    none()
+                },
+                if sampled {
+                    Cell::Number(p.at_t)
+                } else {
+                    none()
+                },
+                if sampled {
+                    Cell::Integer(p.index as i64 + 1)
+                } else {
+                    none()
+                },
+                if sampled {
+                    Cell::Text(format!("({:.5}, {:.5})", p.at_q[0], p.at_q[1]))
+                } else {
+                    none()
+                },
             ]
         })
         .collect();

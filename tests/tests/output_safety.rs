@@ -32,7 +32,8 @@ fn signal_during_write(dir: &Path, signal: &str) -> Option<std::process::ExitSta
         .unwrap();
     let start = Instant::now();
     while start.elapsed() < Duration::from_secs(300) {
-        if let Some(_status) = child.try_wait().unwrap() {
+        if child.try_wait().unwrap().is_some() {
+            let _ = child.wait();
             return None;
         }
         if !staging(dir).is_empty() {
@@ -47,6 +48,7 @@ fn signal_during_write(dir: &Path, signal: &str) -> Option<std::process::ExitSta
         std::thread::sleep(Duration::from_millis(2));
     }
     let _ = child.kill();
+    let _ = child.wait();
     panic!("report did not reach its write phase in 300 s");
 }
 

@@ -38,6 +38,7 @@ impl JsonFile {
     }
 
     /// The 1-based line where `"key":` first appears (None if it does not).
+    #[allow(dead_code)] // removed when the solver front ends' shape checks land
     pub fn key_line(&self, key: &str) -> Option<usize> {
         let quoted = format!("\"{key}\"");
         let mut from = 0;
@@ -53,6 +54,7 @@ impl JsonFile {
     }
 
     /// `FILE:LINE: key: message` (or `FILE: key: message` when the key is not found).
+    #[allow(dead_code)] // removed when the solver front ends' shape checks land
     pub fn error(&self, key: &str, message: impl std::fmt::Display) -> anyhow::Error {
         match self.key_line(key) {
             Some(line) => anyhow::anyhow!("{}:{line}: {key}: {message}", self.name),
