@@ -41,6 +41,16 @@ pub fn pd_gains(wn: f64, zeta: f64) -> Result<PdGains> {
     check_positive("wn (natural frequency, rad/s)", wn)?;
     check_positive("zeta (damping ratio)", zeta)?;
     let (kp, kv) = (wn * wn, 2.0 * zeta * wn);
+    if kp < f64::MIN_POSITIVE {
+        return Err(crate::SynthError::OutOfRange {
+            what: "wn (natural frequency, rad/s)".into(),
+            expected: format!(
+                "wn^2 = kp a normal positive number, i.e. wn > {:.4e}",
+                f64::MIN_POSITIVE.sqrt()
+            ),
+            got: wn,
+        });
+    }
     if !kp.is_finite() {
         return Err(crate::SynthError::OutOfRange {
             what: "wn (natural frequency, rad/s)".into(),

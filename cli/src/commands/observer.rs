@@ -109,7 +109,8 @@ pub fn run(args: &ObserverArgs) -> anyhow::Result<Outcome> {
         );
     }
     let (r, j) = (params.pulley_radius, params.rotor_inertia);
-    let g = agon_synth::disturbance_observer_gains(r, j, p3)?;
+    let g = agon_synth::disturbance_observer_gains(r, j, p3)
+        .map_err(|e| anyhow::anyhow!("--poles: {e}"))?;
     let motors = design.n_motors();
     let rows: Vec<Vec<String>> = (1..=motors)
         .map(|i| vec![i.to_string(), num(g.k1), num(g.k2), num(g.k3)])

@@ -66,6 +66,24 @@ pub fn run(args: &EvalArgs) -> anyhow::Result<Outcome> {
         .output
         .jacobian_dot_qd(&q, &qd, &mut jdqd)
         .with_context(ctx)?;
+    let terms_list: [(&str, &[f64]); 7] = [
+        ("M", terms.m.as_slice()),
+        ("C", terms.c.as_slice()),
+        ("g", terms.g.as_slice()),
+        ("Mdot", terms.mdot.as_slice()),
+        ("h", h.as_slice()),
+        ("J", j.as_slice()),
+        ("Jdot qd", jdqd.as_slice()),
+    ];
+    if let Some((name, _)) = terms_list
+        .iter()
+        .find(|(_, v)| v.iter().any(|x| !x.is_finite()))
+    {
+        anyhow::bail!(
+            "--q/--qd: model {}: {name} overflows at this state (not finite); expected a state whose terms are representable in f64",
+            model.name
+        );
+    }
     if args.json {
         let v = json!({
             "model": model.name,

@@ -50,8 +50,8 @@ pub struct DecentralizedObserverGains {
 /// [`place::place_observer`] and the relative difference is reported.
 ///
 /// # Errors
-/// [`crate::SynthError::OutOfRange`] if `r` or `j` is not finite and positive, or a complex
-/// pole lacks its conjugate; [`crate::SynthError::NonFinite`] for a NaN or infinite pole;
+/// [`crate::SynthError::OutOfRange`] if `r` or `j` is not finite and positive, a complex
+/// pole lacks its conjugate, or the gains overflow; [`crate::SynthError::NonFinite`] for a NaN or infinite pole;
 /// [`crate::SynthError::Decomposition`] if an eigenvalue computation fails.
 ///
 /// # Examples
@@ -80,6 +80,13 @@ pub fn disturbance_observer_gains(
     let a1 = ps[0] * ps[1] + ps[0] * ps[2] + ps[1] * ps[2];
     let a0 = -(ps[0] * ps[1] * ps[2]);
     let (k1, k2, k3) = (a2.re, a1.re, -(j / r) * a0.re);
+    if !(k1.is_finite() && k2.is_finite() && k3.is_finite()) {
+        return Err(crate::SynthError::OutOfRange {
+            what: "poles".into(),
+            expected: "poles whose gains are representable in f64 (the gains grow as |p|^3)".into(),
+            got: ps.iter().map(|p| p.norm()).fold(0.0, f64::max),
+        });
+    }
 
     let a = faer::mat![[0.0, 1.0, 0.0], [0.0, 0.0, -r / j], [0.0, 0.0, 0.0]];
     let b = faer::mat![[0.0], [1.0 / j], [0.0]];
