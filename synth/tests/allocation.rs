@@ -406,3 +406,110 @@ proptest! {
         }
     }
 }
+
+/// The case of issue 7 (tension bounds [0.1, 10] N, r = 0.01 m): the interior-point
+/// iterate has f1 = 0.10001694 N, 1.7e-5 N above its bound, where the exact optimum
+/// (the `Fast` enumeration, and the KKT conditions checked here) has f1 = 0.1 N.
+#[test]
+fn clarabel_is_polished_onto_the_optimum_of_the_issue_case() {
+    let q = [0.03071516, -0.02043445];
+    let force = [-0.13029185, 0.39649312];
+    let w = [R * R * force[0], R * R * force[1]];
+    let wm = w_at(q);
+    let (lo, hi) = ([R * 0.1; 4], [R * 10.0; 4]);
+    let mut al = Allocator::new(4, R, &lo, &hi, Objective::MinNorm).unwrap();
+    let a = al.allocate(&wm, &w).unwrap();
+    let f = al.allocate_with(Method::Fast, &wm, &w).unwrap();
+    assert_eq!(a.status, AllocationStatus::Ok);
+    assert_eq!(f.status, AllocationStatus::Ok);
+    assert!((a.tensions[0] - 0.1).abs() <= 1e-12, "{:?}", a.tensions);
+    assert_eq!(a.active[0], BoundActivity::AtLower);
+    assert_eq!(a.active[1], BoundActivity::AtLower);
+    for j in 0..4 {
+        assert!(
+            (a.tensions[j] - f.tensions[j]).abs() <= 1e-9,
+            "tendon {}: clarabel {} fast {}",
+            j + 1,
+            a.tensions[j],
+            f.tensions[j]
+        );
+    }
+    check_kkt(&wm, w, &a, &lo, &hi, &[1.0; 4], &[0.0; 4]);
+}
+
+/// SplitMix64 (Steele, Lea & Flood, OOPSLA 2014): a seeded generator for the
+/// randomized comparison, so that CI always runs the same 10,000 cases.
+struct SplitMix(u64);
+
+impl SplitMix {
+    fn unit(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.unit()
+    }
+}
+
+/// Issue 7's setting: 10,000 random cases, q uniform in the thesis diamond (within
+/// 1 mm of its boundary), net force uniform in the 2 N disc, tension bounds
+/// [0.1, 10] N. The polished Clarabel allocation must equal the exact `Fast`
+/// enumeration to 1e-9 N in every tension, with status `Ok` (a certified KKT point),
+/// and both must agree on which cases are infeasible.
+#[test]
+fn clarabel_matches_the_exact_fast_path_on_10000_random_cases() {
+    let mut rng = SplitMix(0x5EED_0007);
+    let g = rig();
+    let (lo, hi) = ([R * 0.1; 4], [R * 10.0; 4]);
+    let mut al = Allocator::new(4, R, &lo, &hi, Objective::MinNorm).unwrap();
+    let (mut a, mut f) = (Allocation::empty(), Allocation::empty());
+    let (mut feasible, mut worst) = (0, 0.0_f64);
+    let start = std::time::Instant::now();
+    for case in 0..10_000 {
+        let q = loop {
+            let q = [rng.range(-A, A), rng.range(-A, A)];
+            if q[0].abs() + q[1].abs() < A - 1e-3 {
+                break q;
+            }
+        };
+        let force = loop {
+            let f = [rng.range(-2.0, 2.0), rng.range(-2.0, 2.0)];
+            if f[0].hypot(f[1]) <= 2.0 {
+                break f;
+            }
+        };
+        let w = [R * R * force[0], R * R * force[1]];
+        al.allocate_at_into(Method::Clarabel, &g, &q, &w, &mut a)
+            .unwrap();
+        al.allocate_at_into(Method::Fast, &g, &q, &w, &mut f).unwrap();
+        match (&a.status, &f.status) {
+            (AllocationStatus::Ok, AllocationStatus::Ok) => {
+                feasible += 1;
+                for j in 0..4 {
+                    let d = (a.tensions[j] - f.tensions[j]).abs();
+                    worst = worst.max(d);
+                    assert!(
+                        d <= 1e-9,
+                        "case {case}: q = {q:?}, F = {force:?}, tendon {}: clarabel {} N, fast {} N",
+                        j + 1,
+                        a.tensions[j],
+                        f.tensions[j]
+                    );
+                }
+            }
+            (AllocationStatus::Infeasible { .. }, AllocationStatus::Infeasible { .. }) => {}
+            (sa, sf) => panic!("case {case}: q = {q:?}, F = {force:?}: clarabel {sa:?}, fast {sf:?}"),
+        }
+    }
+    eprintln!(
+        "10000 cases ({feasible} feasible) in {:.2} s, largest tension difference {worst:.2e} N",
+        start.elapsed().as_secs_f64()
+    );
+    // Most of the disc is producible at most of the diamond: the comparison is not vacuous.
+    assert!(feasible > 5_000, "{feasible} feasible cases");
+}

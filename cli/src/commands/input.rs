@@ -39,13 +39,23 @@ impl JsonFile {
 
     /// The 1-based line where `"key":` first appears (None if it does not).
     pub fn key_line(&self, key: &str) -> Option<usize> {
+        self.key_line_nth(key, 0)
+    }
+
+    /// The 1-based line where `"key":` appears for the `n`-th time (0-based
+    /// `n`; e.g. the key of the `n`-th element of an array of objects).
+    pub fn key_line_nth(&self, key: &str, n: usize) -> Option<usize> {
         let quoted = format!("\"{key}\"");
         let mut from = 0;
+        let mut seen = 0;
         while let Some(i) = self.text[from..].find(&quoted) {
             let at = from + i;
             let rest = self.text[at + quoted.len()..].trim_start();
             if rest.starts_with(':') {
-                return Some(self.text[..at].matches('\n').count() + 1);
+                if seen == n {
+                    return Some(self.text[..at].matches('\n').count() + 1);
+                }
+                seen += 1;
             }
             from = at + quoted.len();
         }
@@ -54,9 +64,21 @@ impl JsonFile {
 
     /// `FILE:LINE: key: message` (or `FILE: key: message` when the key is not found).
     pub fn error(&self, key: &str, message: impl std::fmt::Display) -> anyhow::Error {
-        match self.key_line(key) {
-            Some(line) => anyhow::anyhow!("{}:{line}: {key}: {message}", self.name),
-            None => anyhow::anyhow!("{}: {key}: {message}", self.name),
+        self.error_nth(key, 0, key, message)
+    }
+
+    /// `FILE:LINE: label: message` with the line of the `n`-th `"key":` (see
+    /// [`JsonFile::key_line_nth`]); `label` names it, e.g. `cases[3].q`.
+    pub fn error_nth(
+        &self,
+        key: &str,
+        n: usize,
+        label: &str,
+        message: impl std::fmt::Display,
+    ) -> anyhow::Error {
+        match self.key_line_nth(key, n) {
+            Some(line) => anyhow::anyhow!("{}:{line}: {label}: {message}", self.name),
+            None => anyhow::anyhow!("{}: {label}: {message}", self.name),
         }
     }
 }

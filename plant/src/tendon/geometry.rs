@@ -4,9 +4,9 @@ use nalgebra::{DMatrix, Vector2};
 
 use crate::error::{check_finite, check_vec, PlantError, Result};
 
-/// Smallest distance (m) a workpiece may come to a passage point or to the
-/// workspace boundary before a state is refused: below it `b_i = d_i / l_i` is
-/// numerically meaningless.
+/// Smallest distance (m) a workpiece may come to a passage point before a state
+/// is refused: below it the tendon direction `b_i = d_i / l_i` is numerically
+/// meaningless.
 pub const MIN_TENDON_LENGTH: f64 = 1e-9;
 
 /// The fixed passage points `P_i` of a planar tendon positioner and the derived
@@ -123,47 +123,110 @@ impl TendonGeometry {
     }
 
     fn margin_unchecked(&self, q: Vector2<f64>) -> f64 {
-        let n = self.hull.len();
-        let mut margin = f64::INFINITY;
-        for k in 0..n {
-            let a = self.hull[k];
-            let b = self.hull[(k + 1) % n];
-            let e = b - a;
-            // Inward normal of a counter-clockwise edge is (-e_y, e_x).
-            let nrm = Vector2::new(-e.y, e.x) / e.norm();
-            margin = margin.min(nrm.dot(&(q - a)));
-        }
-        margin
+        self.margin_and_edge(q).0
     }
 
     /// Checks that `q` has length 2, is finite, lies strictly inside the
-    /// workspace and is not on a passage point.
+    /// workspace (the open convex hull of the passage points) and is farther
+    /// than [`MIN_TENDON_LENGTH`] from every passage point.
+    ///
+    /// The test, in this order: within [`MIN_TENDON_LENGTH`] of passage point
+    /// `i` (at it, or too close to define tendon `i`'s direction); then the
+    /// signed distance `m` to the hull's edges: `|m| <= 16 eps s` (`s` the
+    /// coordinates' scale, the rounding of `m`) is on the boundary, `m < 0`
+    /// outside (by the Euclidean distance to the hull), `m > 0` inside.
     ///
     /// # Errors
     /// [`PlantError::DimensionMismatch`], [`PlantError::NonFinite`],
-    /// [`PlantError::OutsideWorkspace`].
+    /// [`PlantError::OutsideWorkspace`] (the reason says which of the cases above,
+    /// with a positive distance).
     pub fn check_configuration(&self, q: &[f64]) -> Result<()> {
         check_vec("q", q, 2)?;
         let qv = Vector2::new(q[0], q[1]);
-        let margin = self.margin_unchecked(qv);
-        if margin <= MIN_TENDON_LENGTH {
-            return Err(PlantError::OutsideWorkspace {
+        let refuse = |reason: String| {
+            Err(PlantError::OutsideWorkspace {
                 q: q.to_vec(),
-                reason: format!(
-                    "{:.3e} m outside the convex hull of the passage points",
-                    -margin
-                ),
-            });
-        }
-        for (i, p) in self.passage.iter().enumerate() {
-            if (p - qv).norm() <= MIN_TENDON_LENGTH {
-                return Err(PlantError::OutsideWorkspace {
-                    q: q.to_vec(),
-                    reason: format!("on passage point {}", i + 1),
-                });
+                reason,
+            })
+        };
+        let scale = self
+            .hull
+            .iter()
+            .map(|p| p.amax())
+            .fold(qv.amax(), f64::max);
+        let tol = 16.0 * f64::EPSILON * scale;
+        let nearest = self
+            .passage
+            .iter()
+            .enumerate()
+            .map(|(i, p)| (i, (p - qv).norm()))
+            .min_by(|a, b| a.1.total_cmp(&b.1));
+        if let Some((i, d)) = nearest {
+            let p = self.passage[i];
+            if d <= tol {
+                return refuse(format!(
+                    "it is at passage point {} ({}, {}), where tendon {} has no direction",
+                    i + 1,
+                    p.x,
+                    p.y,
+                    i + 1
+                ));
+            }
+            if d <= MIN_TENDON_LENGTH {
+                return refuse(format!(
+                    "it is {} m from passage point {} ({}, {}), too close to define tendon {}'s \
+                     direction (closer than {MIN_TENDON_LENGTH:e} m)",
+                    length_text(d),
+                    i + 1,
+                    p.x,
+                    p.y,
+                    i + 1
+                ));
             }
         }
-        Ok(())
+        let (margin, edge) = self.margin_and_edge(qv);
+        if margin > tol {
+            return Ok(());
+        }
+        let n = self.hull.len();
+        let (a, b) = (self.hull[edge], self.hull[(edge + 1) % n]);
+        let index = |v: Vector2<f64>| {
+            self.passage
+                .iter()
+                .position(|p| *p == v)
+                .map_or(0, |i| i + 1)
+        };
+        if margin >= -tol {
+            return refuse(format!(
+                "it is on the workspace boundary, the edge from passage point {} to passage \
+                 point {} (the workspace is the interior of the passage points' convex hull)",
+                index(a),
+                index(b)
+            ));
+        }
+        let outside = (0..n)
+            .map(|k| segment_distance(qv, self.hull[k], self.hull[(k + 1) % n]))
+            .fold(f64::INFINITY, f64::min);
+        refuse(format!(
+            "it is {} m outside the convex hull of the passage points",
+            length_text(outside)
+        ))
+    }
+
+    /// The signed distance to the hull (positive inside) and the edge that attains it.
+    fn margin_and_edge(&self, q: Vector2<f64>) -> (f64, usize) {
+        let n = self.hull.len();
+        let mut best = (f64::INFINITY, 0);
+        for k in 0..n {
+            let a = self.hull[k];
+            let e = self.hull[(k + 1) % n] - a;
+            // Inward normal of a counter-clockwise edge is (-e_y, e_x).
+            let m = Vector2::new(-e.y, e.x).dot(&(q - a)) / e.norm();
+            if m < best.0 {
+                best = (m, k);
+            }
+        }
+        best
     }
 
     /// Tendon lengths `l_i = |P_i - q|` and unit directions `b_i`, without checks.
@@ -236,6 +299,36 @@ impl TendonGeometry {
     }
 }
 
+/// Distance (m) from `q` to the segment from `a` to `b`.
+fn segment_distance(q: Vector2<f64>, a: Vector2<f64>, b: Vector2<f64>) -> f64 {
+    let e = b - a;
+    let s = ((q - a).dot(&e) / e.norm_squared()).clamp(0.0, 1.0);
+    (q - (a + e * s)).norm()
+}
+
+/// A length for a message: 4 significant digits, fixed between 1 mm and 10 km
+/// (`0.02`, `12.5`), scientific otherwise (`7.071e-13`).
+fn length_text(d: f64) -> String {
+    if (1e-3..1e4).contains(&d) {
+        let decimals = (3 - d.log10().floor() as i32).max(0) as usize;
+        let s = format!("{d:.decimals$}");
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_owned()
+        } else {
+            s
+        }
+    } else {
+        let s = format!("{d:.3e}");
+        match s.split_once('e') {
+            Some((mantissa, exp)) if mantissa.contains('.') => {
+                let m = mantissa.trim_end_matches('0').trim_end_matches('.');
+                format!("{m}e{exp}")
+            }
+            _ => s,
+        }
+    }
+}
+
 /// Andrew's monotone chain: convex hull, counter-clockwise, collinear points dropped.
 fn convex_hull(points: &[Vector2<f64>]) -> Vec<Vector2<f64>> {
     let mut p: Vec<Vector2<f64>> = points.to_vec();
@@ -295,6 +388,39 @@ mod tests {
         assert!((m - 0.08 / 2f64.sqrt()).abs() < 1e-15);
         assert!(g.contains(&[0.03, 0.04]));
         assert!(!g.contains(&[0.05, 0.04]));
+    }
+
+    fn reason(g: &TendonGeometry, q: [f64; 2]) -> String {
+        match g.check_configuration(&q) {
+            Err(PlantError::OutsideWorkspace { reason, .. }) => reason,
+            other => panic!("{q:?}: {other:?}"),
+        }
+    }
+
+    /// Issue 7: `(0.08, 0)` said "-0.000e0 m outside" and `(0.079999999999, 0)`
+    /// "-7.071e-13 m outside"; the messages now say what is true, with positive distances.
+    #[test]
+    fn workspace_messages_tell_the_truth() {
+        let g = TendonGeometry::square(0.08).unwrap();
+        let r = reason(&g, [0.08, 0.0]);
+        assert!(r.contains("at passage point 3 (0.08, 0)"), "{r}");
+        let r = reason(&g, [0.079999999999, 0.0]);
+        assert!(r.contains("m from passage point 3") && r.contains("too close"), "{r}");
+        assert!(!r.contains('-'), "{r}");
+        // The midpoint of the edge from P3 = (a, 0) to P4 = (0, a) is on the boundary.
+        let r = reason(&g, [0.04, 0.04]);
+        assert!(r.contains("on the workspace boundary") && r.contains("3 to passage point 4"), "{r}");
+        // (0.1, 0) is 0.02 m from the nearest hull point P3 (Euclidean, not the edge lines' 0.0141).
+        let r = reason(&g, [0.1, 0.0]);
+        assert!(r.contains("it is 0.02 m outside"), "{r}");
+        let r = reason(&g, [0.05, 0.04]);
+        assert!(r.contains("it is 0.007071 m outside"), "{r}");
+        // Inside by 1e-12 m, far from every passage point: in the (open) workspace.
+        assert!(g.contains(&[0.04 - 1e-12, 0.04 - 1e-12]));
+        assert!(!g.contains(&[0.04 + 1e-12, 0.04 + 1e-12]));
+        assert_eq!(length_text(7.0710678e-13), "7.071e-13");
+        assert_eq!(length_text(12.5), "12.5");
+        assert_eq!(length_text(1e-12), "1e-12");
     }
 
     #[test]

@@ -57,6 +57,10 @@ pub(crate) enum OutcomeKind {
 pub(crate) struct Outcome {
     pub kind: OutcomeKind,
     pub iterations: u32,
+    /// Multipliers `lambda` of `W T = v` for the objective `1/2 (T - T_ref)^T P (T - T_ref)`
+    /// in the convention `P (T - T_ref) = W^T lambda + (bound terms)`: Clarabel's KKT
+    /// system `P x + c + A^T z = 0` gives `lambda = -z[0..2]`.
+    pub lambda: [f64; 2],
 }
 
 pub(crate) struct ClarabelQp {
@@ -168,9 +172,14 @@ impl ClarabelQp {
             }
             other => OutcomeKind::Failed(format!("{other:?}")),
         };
+        let lambda = match sol.z.as_slice() {
+            [z0, z1, ..] => [-z0, -z1],
+            _ => [0.0, 0.0],
+        };
         Ok(Outcome {
             kind,
             iterations: sol.iterations,
+            lambda,
         })
     }
 }

@@ -101,8 +101,20 @@ pub enum AllocationStatus {
         /// `|r W T* - w|`, the distance from `w` to the feasible set (N m).
         violation_norm: f64,
     },
+    /// Clarabel solved the QP but its solution could not be polished to a
+    /// certified optimum: the torques (its iterate, clamped into the bounds)
+    /// produce the wrench only approximately and may miss the optimum by about
+    /// the KKT residual. `Ok` from the QP paths means the KKT residual is at most
+    /// `1e-12` times the problem's torque scale.
+    Unpolished {
+        /// The natural KKT residual of the torques (N m): the largest of the
+        /// equality residual `|W T - w / r|`, the bound violation and the
+        /// complementarity/multiplier-sign residual `|T_j - clamp(T_j - mu_j)|`.
+        kkt_residual: f64,
+    },
     /// Clarabel stopped without a solution or an infeasibility certificate
-    /// (iteration limit, numerical trouble); the torques are its last iterate.
+    /// (iteration limit, numerical trouble), and its last iterate could not be
+    /// polished to a certified optimum; the torques are that iterate.
     NotSolved {
         /// Clarabel's `SolverStatus`, as text.
         solver_status: String,
@@ -143,10 +155,14 @@ impl Allocation {
         }
     }
 
-    /// Whether the wrench was produced within the bounds
-    /// (status `Ok` and no bound violations).
+    /// Whether the wrench was produced within the bounds: status `Ok` (or
+    /// `Unpolished`, whose torques are within the bounds and produce the wrench
+    /// to about the KKT residual) and no bound violations.
     pub fn is_feasible(&self) -> bool {
-        self.status == AllocationStatus::Ok && self.bound_violations.is_empty()
+        matches!(
+            self.status,
+            AllocationStatus::Ok | AllocationStatus::Unpolished { .. }
+        ) && self.bound_violations.is_empty()
     }
 }
 
@@ -161,8 +177,10 @@ impl Allocation {
 /// columns) and the objective by `1 / max D`; neither changes the minimizer.
 /// Clarabel's data are updated in place (`update_A`, `update_b`, `update_q`)
 /// with presolve disabled, so a call rebuilds nothing; the interior-point
-/// solution is then polished by one equality-constrained solve on its active
-/// set (checked against the KKT conditions, kept only if they hold).
+/// solution is then polished to the exact optimum by a semismooth Newton
+/// iteration on the two-variable dual, started from Clarabel's multipliers, and
+/// certified by its KKT residual (status `Ok`); a point that cannot be
+/// certified is [`AllocationStatus::Unpolished`] with that residual.
 ///
 /// # Errors
 /// See [`Allocator::new`] and [`Allocator::allocate`].
@@ -485,23 +503,27 @@ impl Allocator {
         let outcome = self.qp.solve(structure, v, &mut out.torques)?;
         out.solver_iterations = outcome.iterations;
         out.status = AllocationStatus::Ok;
-        match outcome.kind {
-            self::clarabel::OutcomeKind::Solved => {
-                kkt::polish(
-                    structure,
-                    v,
-                    &self.t_min,
-                    &self.t_max,
-                    &self.weights,
-                    &self.t_ref,
-                    &mut out.torques,
-                );
+        let failed = match outcome.kind {
+            self::clarabel::OutcomeKind::Infeasible => return self.nearest_into(structure, w, out),
+            self::clarabel::OutcomeKind::Solved => None,
+            self::clarabel::OutcomeKind::Failed(status) => Some(status),
+        };
+        // Solved or not, a certified KKT point is the optimum.
+        let qp = kkt::Qp {
+            structure,
+            v,
+            t_min: &self.t_min,
+            t_max: &self.t_max,
+            weights: &self.weights,
+            t_ref: &self.t_ref,
+        };
+        match (kkt::polish(&qp, outcome.lambda, &mut out.torques), failed) {
+            (kkt::Polished::Optimal, _) => {}
+            (kkt::Polished::Unpolished { kkt_residual }, None) => {
+                out.status = AllocationStatus::Unpolished { kkt_residual };
             }
-            self::clarabel::OutcomeKind::Infeasible => self.nearest_into(structure, w, out)?,
-            self::clarabel::OutcomeKind::Failed(status) => {
-                out.status = AllocationStatus::NotSolved {
-                    solver_status: status,
-                };
+            (kkt::Polished::Unpolished { .. }, Some(solver_status)) => {
+                out.status = AllocationStatus::NotSolved { solver_status };
             }
         }
         Ok(())
