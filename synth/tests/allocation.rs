@@ -486,7 +486,8 @@ fn clarabel_matches_the_exact_fast_path_on_10000_random_cases() {
         let w = [R * R * force[0], R * R * force[1]];
         al.allocate_at_into(Method::Clarabel, &g, &q, &w, &mut a)
             .unwrap();
-        al.allocate_at_into(Method::Fast, &g, &q, &w, &mut f).unwrap();
+        al.allocate_at_into(Method::Fast, &g, &q, &w, &mut f)
+            .unwrap();
         match (&a.status, &f.status) {
             (AllocationStatus::Ok, AllocationStatus::Ok) => {
                 feasible += 1;
@@ -503,7 +504,9 @@ fn clarabel_matches_the_exact_fast_path_on_10000_random_cases() {
                 }
             }
             (AllocationStatus::Infeasible { .. }, AllocationStatus::Infeasible { .. }) => {}
-            (sa, sf) => panic!("case {case}: q = {q:?}, F = {force:?}: clarabel {sa:?}, fast {sf:?}"),
+            (sa, sf) => {
+                panic!("case {case}: q = {q:?}, F = {force:?}: clarabel {sa:?}, fast {sf:?}")
+            }
         }
     }
     eprintln!(

@@ -376,7 +376,9 @@ pub fn run(args: &AllocateArgs) -> anyhow::Result<Outcome> {
             }
         }
     } else if args.repeat.is_some() {
-        anyhow::bail!("--repeat: only with --batch (it times the batch's cases), not with --q/--force");
+        anyhow::bail!(
+            "--repeat: only with --batch (it times the batch's cases), not with --q/--force"
+        );
     }
     if args.tref.is_some() && args.method == AllocMethod::Bias {
         anyhow::bail!(
@@ -554,8 +556,14 @@ pub fn run(args: &AllocateArgs) -> anyhow::Result<Outcome> {
     }
 
     let (Some(q), Some(f)) = (&args.q, &args.force) else {
-        let missing = if args.q.is_none() { "--q x,y" } else { "--force fx,fy" };
-        anyhow::bail!("allocate: expected {missing} (both --q x,y and --force fx,fy, or --batch cases.json)");
+        let missing = if args.q.is_none() {
+            "--q x,y"
+        } else {
+            "--force fx,fy"
+        };
+        anyhow::bail!(
+            "allocate: expected {missing} (both --q x,y and --force fx,fy, or --batch cases.json)"
+        );
     };
     let q = parse_list("--q", q)?;
     if q.len() != 2 {
@@ -604,7 +612,10 @@ pub fn run(args: &AllocateArgs) -> anyhow::Result<Outcome> {
             ));
         }
         if let Some(nf) = case_out(&a, r, None).nearest_force {
-            s.push_str(&format!("  nearest producible force: [{}, {}] N\n", nf[0], nf[1]));
+            s.push_str(&format!(
+                "  nearest producible force: [{}, {}] N\n",
+                nf[0], nf[1]
+            ));
         }
         out(&s)?;
     }

@@ -149,11 +149,7 @@ impl TendonGeometry {
                 reason,
             })
         };
-        let scale = self
-            .hull
-            .iter()
-            .map(|p| p.amax())
-            .fold(qv.amax(), f64::max);
+        let scale = self.hull.iter().map(|p| p.amax()).fold(qv.amax(), f64::max);
         let tol = 16.0 * f64::EPSILON * scale;
         let nearest = self
             .passage
@@ -405,11 +401,17 @@ mod tests {
         let r = reason(&g, [0.08, 0.0]);
         assert!(r.contains("at passage point 3 (0.08, 0)"), "{r}");
         let r = reason(&g, [0.079999999999, 0.0]);
-        assert!(r.contains("m from passage point 3") && r.contains("too close"), "{r}");
+        assert!(
+            r.contains("m from passage point 3") && r.contains("too close"),
+            "{r}"
+        );
         assert!(!r.contains('-'), "{r}");
         // The midpoint of the edge from P3 = (a, 0) to P4 = (0, a) is on the boundary.
         let r = reason(&g, [0.04, 0.04]);
-        assert!(r.contains("on the workspace boundary") && r.contains("3 to passage point 4"), "{r}");
+        assert!(
+            r.contains("on the workspace boundary") && r.contains("3 to passage point 4"),
+            "{r}"
+        );
         // (0.1, 0) is 0.02 m from the nearest hull point P3 (Euclidean, not the edge lines' 0.0141).
         let r = reason(&g, [0.1, 0.0]);
         assert!(r.contains("it is 0.02 m outside"), "{r}");

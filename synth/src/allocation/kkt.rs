@@ -132,9 +132,9 @@ impl Qp<'_> {
     /// `|T_max|`, `|T_ref|`, `|T|`.
     fn scale(&self, t: &[f64]) -> f64 {
         let mut s = self.v[0].hypot(self.v[1]);
-        for j in 0..t.len() {
+        for (j, tj) in t.iter().enumerate() {
             s = s.max(self.t_min[j].abs()).max(self.t_ref[j].abs());
-            s = s.max(t[j].abs());
+            s = s.max(tj.abs());
             if self.t_max[j].is_finite() {
                 s = s.max(self.t_max[j].abs());
             }
