@@ -405,7 +405,7 @@ mod tests {
             r.contains("m from passage point 3") && r.contains("too close"),
             "{r}"
         );
-        assert!(!r.contains('-'), "{r}");
+        assert!(r.contains("it is 1e-12 m from"), "{r}");
         // The midpoint of the edge from P3 = (a, 0) to P4 = (0, a) is on the boundary.
         let r = reason(&g, [0.04, 0.04]);
         assert!(

@@ -24,7 +24,11 @@
 //! lambda+ = lambda + alpha M_F^-1 r(lambda)
 //! ```
 //!
-//! started from Clarabel's equality multipliers lands exactly on the optimum
+//! (`M_F + delta I` when `M_F` is singular), with `alpha = 1` when the step
+//! lands on a stationary point of `g` along it and otherwise the exact line
+//! search `alpha = argmax g(lambda + alpha d)`, found where the nonincreasing,
+//! piecewise-linear `r(lambda + alpha d)^T d` crosses zero. Started from
+//! Clarabel's equality multipliers it lands exactly on the optimum
 //! once `lambda` is in a piece whose closure holds the optimal multipliers
 //! (the piece's linear model of `r` is then exact there). Any `lambda` with
 //! `r(lambda) = 0` gives the optimum `T(lambda)`: the clamped motors' bound
@@ -60,8 +64,11 @@ pub(crate) const KKT_TOL: f64 = 1e-12;
 /// Newton iterations before the polish gives up.
 const MAX_NEWTON: usize = 60;
 
-/// Halvings of the Newton step before the polish gives up.
-const MAX_HALVINGS: usize = 50;
+/// Doublings of the Newton step while the dual still rises along it.
+const MAX_DOUBLINGS: usize = 60;
+
+/// Bisections of the line search's bracket (to the last linear piece).
+const BISECTIONS: usize = 60;
 
 /// The allocation QP's data, as [`super::Allocator`] holds them (`weights` not normalized).
 pub(crate) struct Qp<'a> {
@@ -106,11 +113,10 @@ impl Qp<'_> {
         }
     }
 
-    /// `r(lambda)`, `M_F` as `[m00, m01, m11]` and `g(lambda)`.
-    fn dual(&self, lam: [f64; 2], dmax: f64) -> ([f64; 2], [f64; 3], f64) {
+    /// `r(lambda) = grad g(lambda)` and `M_F` as `[m00, m01, m11]`.
+    fn dual(&self, lam: [f64; 2], dmax: f64) -> ([f64; 2], [f64; 3]) {
         let mut r = self.v;
         let mut m = [0.0; 3];
-        let mut cost = 0.0;
         for j in 0..self.t_min.len() {
             let dj = self.weights[j] / dmax;
             let c = self.col(j);
@@ -122,10 +128,8 @@ impl Qp<'_> {
                 m[1] += c[0] * c[1] / dj;
                 m[2] += c[1] * c[1] / dj;
             }
-            cost += 0.5 * dj * (t - self.t_ref[j]) * (t - self.t_ref[j]);
         }
-        // g = cost - lambda^T (W T - v) = cost + lambda^T r.
-        (r, m, cost + lam[0] * r[0] + lam[1] * r[1])
+        (r, m)
     }
 
     /// The torque scale `s` of the tolerance: largest `|v|`, `|T_min|`, finite
@@ -186,7 +190,7 @@ pub(crate) fn polish(qp: &Qp, lambda0: [f64; 2], t: &mut [f64]) -> Polished {
         })
         .sum();
     let tol = KKT_TOL * qp.scale(t);
-    let (mut r, mut m, mut g) = qp.dual(lam, dmax);
+    let (mut r, mut m) = qp.dual(lam, dmax);
     for _ in 0..MAX_NEWTON {
         let rn = r[0].hypot(r[1]);
         if rn <= tol {
@@ -205,23 +209,55 @@ pub(crate) fn polish(qp: &Qp, lambda0: [f64; 2], t: &mut [f64]) -> Polished {
             break;
         }
         let d = [(c * r[0] - b * r[1]) / det, (a * r[1] - b * r[0]) / det];
-        let slope = r[0] * d[0] + r[1] * d[1];
-        let mut alpha = 1.0;
-        let mut accepted = false;
-        for _ in 0..MAX_HALVINGS {
+        // Exact line search on the concave dual: phi(alpha) = g(lambda + alpha d) has the
+        // nonincreasing, piecewise-linear derivative phi'(alpha) = r(lambda + alpha d)^T d,
+        // and its maximizer is where phi' crosses zero.
+        let slope = |alpha: f64| {
             let cand = [lam[0] + alpha * d[0], lam[1] + alpha * d[1]];
-            let (r2, m2, g2) = qp.dual(cand, dmax);
-            // Accept a step that lowers the residual or raises the concave dual enough.
-            if r2[0].hypot(r2[1]) < rn || g2 >= g + 1e-4 * alpha * slope {
-                (lam, r, m, g) = (cand, r2, m2, g2);
-                accepted = true;
-                break;
+            let (r2, m2) = qp.dual(cand, dmax);
+            (r2[0] * d[0] + r2[1] * d[1], cand, r2, m2)
+        };
+        let flat = tol * d[0].hypot(d[1]);
+        let unit = slope(1.0);
+        let step = if unit.0.abs() <= flat {
+            unit
+        } else {
+            // Bracket the zero of phi' ([lo, hi] with phi'(lo) > 0 >= phi'(hi)), bisect,
+            // then interpolate on the last (linear) piece.
+            let (mut lo, mut hi) = (0.0, 1.0);
+            let (mut s_lo, mut s_hi) = (r[0] * d[0] + r[1] * d[1], unit.0);
+            let mut doublings = 0;
+            while s_hi > flat && doublings < MAX_DOUBLINGS {
+                (lo, s_lo) = (hi, s_hi);
+                hi *= 2.0;
+                s_hi = slope(hi).0;
+                doublings += 1;
             }
-            alpha *= 0.5;
-        }
-        if !accepted {
+            if s_hi > flat {
+                slope(hi)
+            } else {
+                for _ in 0..BISECTIONS {
+                    let mid = 0.5 * (lo + hi);
+                    let s_mid = slope(mid).0;
+                    if s_mid > 0.0 {
+                        (lo, s_lo) = (mid, s_mid);
+                    } else {
+                        (hi, s_hi) = (mid, s_mid);
+                    }
+                }
+                let alpha = if s_lo - s_hi > 0.0 {
+                    lo + (hi - lo) * s_lo / (s_lo - s_hi)
+                } else {
+                    hi
+                };
+                slope(alpha)
+            }
+        };
+        let (_, cand, r2, m2) = step;
+        if !(cand[0].is_finite() && cand[1].is_finite()) || cand == lam {
             break;
         }
+        (lam, r, m) = (cand, r2, m2);
     }
     let t_of = |j: usize| qp.primal(j, lam, qp.weights[j] / dmax).0;
     // T(lambda) replaces the iterate only once its KKT residual is checked.
@@ -239,5 +275,60 @@ pub(crate) fn polish(qp: &Qp, lambda0: [f64; 2], t: &mut [f64]) -> Polished {
         kkt_residual: qp
             .kkt_residual(iterate, lambda0)
             .min(qp.kkt_residual(iterate, lam)),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The thesis rig at q = 0 [Y97 (2.2)-(2.5)]: `W = [[-1, 0, 1, 0], [0, -1, 0, 1]]`.
+    fn w0() -> DMatrix<f64> {
+        DMatrix::from_row_slice(2, 4, &[-1.0, 0.0, 1.0, 0.0, 0.0, -1.0, 0.0, 1.0])
+    }
+
+    #[test]
+    fn newton_reaches_the_closed_form_optimum_from_a_poor_start() {
+        // min |T|^2 s.t. T3 - T1 = 0.1, T4 - T2 = 0, T in [0.01, 1]: by hand,
+        // T1 = T2 = T4 = 0.01 (at the bound), T3 = 0.11.
+        let w = w0();
+        let (lo, hi, d, tr) = ([0.01; 4], [1.0; 4], [1.0; 4], [0.0; 4]);
+        let qp = Qp {
+            structure: &w,
+            v: [0.1, 0.0],
+            t_min: &lo,
+            t_max: &hi,
+            weights: &d,
+            t_ref: &tr,
+        };
+        let mut t = [0.5, 0.4, 0.3, 0.2];
+        assert_eq!(polish(&qp, [7.0, -3.0], &mut t), Polished::Optimal);
+        for (tj, e) in t.iter().zip([0.01, 0.01, 0.11, 0.01]) {
+            assert!((tj - e).abs() <= 1e-15, "{t:?}");
+        }
+        assert!(qp.kkt_residual(|j| t[j], [0.11, 0.01]) <= 1e-15);
+    }
+
+    #[test]
+    fn an_uncertifiable_point_is_unpolished_with_its_residual() {
+        // T3 - T1 <= 1 - 0.01 < 2: no T produces v = (2, 0), so no KKT point exists;
+        // the best equality residual is 2 - 0.99 = 1.01 (N m).
+        let w = w0();
+        let (lo, hi, d, tr) = ([0.01; 4], [1.0; 4], [1.0; 4], [0.0; 4]);
+        let qp = Qp {
+            structure: &w,
+            v: [2.0, 0.0],
+            t_min: &lo,
+            t_max: &hi,
+            weights: &d,
+            t_ref: &tr,
+        };
+        let mut t = [-0.5, 0.5, 1.5, 0.5];
+        let Polished::Unpolished { kkt_residual } = polish(&qp, [0.0, 0.0], &mut t) else {
+            panic!("certified an infeasible problem: {t:?}");
+        };
+        assert!(kkt_residual >= 1.01 - 1e-12, "{kkt_residual}");
+        // The iterate is kept, clamped into its bounds.
+        assert_eq!(t, [0.01, 0.5, 1.0, 0.5]);
     }
 }

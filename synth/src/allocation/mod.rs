@@ -43,7 +43,8 @@ pub const ACTIVE_TOL: f64 = 1e-9;
 /// Which algorithm computes the torques.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub enum Method {
-    /// The QP solved by Clarabel (any tendon count); polished on its active set.
+    /// The QP solved by Clarabel (any tendon count), polished to the exact
+    /// optimum and certified by its KKT residual (else [`AllocationStatus::Unpolished`]).
     Clarabel,
     /// The exact active-set enumeration for four tendons (2-D null space);
     /// same QP, same answer, allocation-free on feasible instances.
