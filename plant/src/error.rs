@@ -88,6 +88,19 @@ pub enum PlantError {
         /// What is wrong with it.
         reason: String,
     },
+    /// A URDF description is malformed: the file, the line of the offending
+    /// element (when known), the element and what is wrong.
+    #[error("{file}{}: {what}: {reason}", line.map(|l| format!(":{l}")).unwrap_or_default())]
+    Urdf {
+        /// The URDF file (or `<URDF text>`).
+        file: String,
+        /// 1-based line of the element.
+        line: Option<usize>,
+        /// The element and attribute, e.g. `joint 'j1' <limit>`.
+        what: String,
+        /// What is wrong and what was expected.
+        reason: String,
+    },
     /// Simulation or solver options that are individually valid but inconsistent
     /// (for example a fixed step that does not divide the output interval).
     #[error("{what}: {reason}")]

@@ -677,11 +677,11 @@ const J1: &str = r#"<joint name="j1" type="revolute"><parent link="base"/><child
 
 fn invalid_mentioning(r: agon_plant::Result<SerialChain>, needle: &str) {
     match r {
-        Err(PlantError::InvalidModel { what, reason }) => {
-            let msg = format!("{what}: {reason}");
+        Err(e @ PlantError::Urdf { .. }) => {
+            let msg = e.to_string();
             assert!(msg.contains(needle), "'{msg}' does not mention '{needle}'");
         }
-        other => panic!("expected InvalidModel mentioning '{needle}', got {other:?}"),
+        other => panic!("expected a URDF error mentioning '{needle}', got {other:?}"),
     }
 }
 
@@ -786,4 +786,35 @@ fn urdf_rejects_structural_errors() {
         SerialChain::from_urdf_file(&fixture("missing.urdf")),
         "missing.urdf",
     );
+}
+
+/// Issue 7: an inverted `<limit>` and a `<mimic>` joint are refused, at their line.
+#[test]
+fn urdf_rejects_inverted_limits_and_mimic_joints_at_their_line() {
+    let limited = "<robot name=\"t\">\n<link name=\"base\"/>\n<link name=\"a\"><inertial><mass value=\"1\"/><inertia ixx=\"0.1\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" iyz=\"0\" izz=\"0.1\"/></inertial></link>\n<joint name=\"j1\" type=\"revolute\"><parent link=\"base\"/><child link=\"a\"/><axis xyz=\"0 0 1\"/>\n<limit lower=\"1\" upper=\"-1\" effort=\"1\" velocity=\"1\"/></joint>\n</robot>";
+    let e = SerialChain::from_urdf_str(limited).unwrap_err().to_string();
+    assert!(
+        e.starts_with("<URDF text>:5: URDF joint 'j1' <limit>:"),
+        "{e}"
+    );
+    assert!(e.contains("lower = 1 is above upper = -1"), "{e}");
+    let mimic = limited.replace(
+        "<limit lower=\"1\" upper=\"-1\" effort=\"1\" velocity=\"1\"/>",
+        "<mimic joint=\"j0\"/>",
+    );
+    let e = SerialChain::from_urdf_str(&mimic).unwrap_err().to_string();
+    assert!(
+        e.starts_with("<URDF text>:5: URDF joint 'j1' <mimic>:"),
+        "{e}"
+    );
+    assert!(e.contains("not supported"), "{e}");
+}
+
+/// Issue 7: a bad inertia is described once, at the `<inertia>` element's line.
+#[test]
+fn urdf_inertia_error_names_the_element_once() {
+    let text = "<robot name=\"t\">\n<link name=\"base\"/>\n<link name=\"a\"><inertial><mass value=\"1\"/>\n<inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" iyz=\"0\" izz=\"0.1\"/></inertial></link>\n<joint name=\"j1\" type=\"revolute\"><parent link=\"base\"/><child link=\"a\"/><axis xyz=\"0 0 1\"/></joint>\n</robot>";
+    let e = SerialChain::from_urdf_str(text).unwrap_err().to_string();
+    assert!(e.starts_with("<URDF text>:4: "), "{e}");
+    assert_eq!(e.matches("<inertia>").count(), 1, "{e}");
 }

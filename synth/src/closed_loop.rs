@@ -128,6 +128,11 @@ impl<'a> StiffTendonController<'a> {
     /// The model's errors for a bad state.
     pub fn torques_into(&mut self, t: f64, q: &[f64], qd: &[f64], out: &mut [f64]) -> Result<bool> {
         self.law_wrench(t, q, qd)?;
+        if !self.w.iter().all(|v| v.is_finite()) {
+            // The law's wrench overflowed (a diverging run): no torques exist.
+            out.fill(f64::NAN);
+            return Ok(false);
+        }
         match self.allocation {
             AllocationKind::Bias { bias_torque } => {
                 let b = self.model.geometry.structure_matrix(q)? * self.model.params.pulley_radius;
@@ -207,7 +212,9 @@ impl Controller for StiffTendonController<'_> {
         match self.torques_into(t, &x[..2], &x[2..], u) {
             Ok(ok) => {
                 self.calls += 1;
-                if !ok {
+                // A non-finite command ends the run (it diverged); it is not an
+                // allocation's bound violation.
+                if !ok && u.iter().all(|v| v.is_finite()) {
                     self.bound_violations += 1;
                 }
                 Ok(())
@@ -325,7 +332,7 @@ pub fn run_stiff_design(design: &Design) -> Result<ClosedLoopRun> {
         },
         SimStatus::NonFinite { t } => RunEnd {
             completed: false,
-            reason: format!("stopped at t = {t:.4} s: non-finite state ({LEFT_WORKSPACE}?)"),
+            reason: diverged_at(*t, traj.x_final()),
         },
         other => RunEnd {
             completed: false,
@@ -333,7 +340,14 @@ pub fn run_stiff_design(design: &Design) -> Result<ClosedLoopRun> {
         },
     };
     let (calls, violations) = (ctrl.calls, ctrl.bound_violations);
-    let samples = record(model, &design.motor, &design.trajectory, &traj, &mut ctrl)?;
+    let samples = record(
+        model,
+        &design.motor,
+        &design.trajectory,
+        &traj,
+        &mut ctrl,
+        end.completed,
+    )?;
     Ok(ClosedLoopRun {
         samples,
         end,
@@ -349,51 +363,79 @@ pub fn run_stiff_design(design: &Design) -> Result<ClosedLoopRun> {
     })
 }
 
+/// How a diverged run ended: the time of the last finite state, and that state.
+fn diverged_at(t: f64, x: Option<&[f64]>) -> String {
+    match x {
+        Some([q0, q1, v0, v1, ..]) => format!(
+            "diverged at t = {t:.4} s: the state became non-finite after q = ({q0:.4e}, {q1:.4e}) m, qd = ({v0:.4e}, {v1:.4e}) m/s (gains, friction or initial speed too large for the step, or the workpiece {LEFT_WORKSPACE})"
+        ),
+        _ => format!("diverged at t = {t:.4} s: the state became non-finite"),
+    }
+}
+
+/// The samples of a run. A run that did not complete is recorded up to the first
+/// sample that can no longer be evaluated (its state had begun to diverge).
 fn record(
     model: &StiffTendonPositioner,
     motor: &DcMotor,
     reference: &Trajectory,
     traj: &agon_plant::sim::Trajectory,
     ctrl: &mut StiffTendonController<'_>,
+    completed: bool,
 ) -> Result<Vec<LoopSample>> {
     let mut out = Vec::with_capacity(traj.len());
     for i in 0..traj.len() {
-        let (Some(x), Some(u)) = (traj.x_at(i), traj.u_at(i)) else {
-            break;
-        };
-        if x.iter().chain(u).any(|v| !v.is_finite()) || model.check_configuration(&x[..2]).is_err()
-        {
-            break;
+        match sample(model, motor, reference, traj, ctrl, i) {
+            Ok(Some(s)) => out.push(s),
+            Ok(None) => break,
+            Err(_) if !completed => break,
+            Err(e) => return Err(e),
         }
-        let t = traj.t[i];
-        let (q, qd) = (&x[..2], &x[2..4]);
-        let qdd = model.acceleration(q, qd, u)?;
-        let tensions = model.tensions(q, qd, qdd.as_slice(), u)?;
-        let speeds = model.pulley_speeds(q, qd)?;
-        let voltages = u
-            .iter()
-            .zip(&speeds)
-            .map(|(&ti, &wi)| motor.voltage(ti, wi))
-            .collect();
-        let r = reference.at(t);
-        let tracking_error = ((q[0] - r.q[0]).powi(2) + (q[1] - r.q[1]).powi(2)).sqrt();
-        let radial_error = match reference {
-            Trajectory::Circle { .. } => reference.radial_error(q),
-            _ => tracking_error,
-        };
-        let bias_torques = ctrl.bias_baseline(t, q, qd)?;
-        out.push(LoopSample {
-            t,
-            q: [q[0], q[1]],
-            qd: [qd[0], qd[1]],
-            q_ref: [r.q[0], r.q[1]],
-            radial_error,
-            tracking_error,
-            torques: u.to_vec(),
-            bias_torques,
-            tensions,
-            voltages,
-        });
     }
     Ok(out)
+}
+
+fn sample(
+    model: &StiffTendonPositioner,
+    motor: &DcMotor,
+    reference: &Trajectory,
+    traj: &agon_plant::sim::Trajectory,
+    ctrl: &mut StiffTendonController<'_>,
+    i: usize,
+) -> Result<Option<LoopSample>> {
+    let (Some(x), Some(u)) = (traj.x_at(i), traj.u_at(i)) else {
+        return Ok(None);
+    };
+    if x.iter().chain(u).any(|v| !v.is_finite()) || model.check_configuration(&x[..2]).is_err() {
+        return Ok(None);
+    }
+    let t = traj.t[i];
+    let (q, qd) = (&x[..2], &x[2..4]);
+    let qdd = model.acceleration(q, qd, u)?;
+    let tensions = model.tensions(q, qd, qdd.as_slice(), u)?;
+    let speeds = model.pulley_speeds(q, qd)?;
+    let voltages = u
+        .iter()
+        .zip(&speeds)
+        .map(|(&ti, &wi)| motor.voltage(ti, wi))
+        .collect();
+    let r = reference.at(t);
+    let tracking_error = ((q[0] - r.q[0]).powi(2) + (q[1] - r.q[1]).powi(2)).sqrt();
+    let radial_error = match reference {
+        Trajectory::Circle { .. } => reference.radial_error(q),
+        _ => tracking_error,
+    };
+    let bias_torques = ctrl.bias_baseline(t, q, qd)?;
+    Ok(Some(LoopSample {
+        t,
+        q: [q[0], q[1]],
+        qd: [qd[0], qd[1]],
+        q_ref: [r.q[0], r.q[1]],
+        radial_error,
+        tracking_error,
+        torques: u.to_vec(),
+        bias_torques,
+        tensions,
+        voltages,
+    }))
 }

@@ -48,9 +48,41 @@ pub fn load_model(arg: &str) -> Result<LoadedModel, DesignError> {
             Ok(from_plant(arg, design.plant))
         }
         _ if arg.ends_with(".urdf") => {
-            let text = format!("[plant]\nurdf = {:?}\n", arg);
-            let design = Design::from_toml_str(&text, "--model", Path::new("."))?;
-            Ok(from_plant(arg, design.plant))
+            // Errors name the URDF file and line (PlantError::Urdf), not `--model`.
+            let chain =
+                agon_plant::SerialChain::from_urdf_file(Path::new(arg)).map_err(|e| match e {
+                    agon_plant::PlantError::Urdf {
+                        file,
+                        line,
+                        what,
+                        reason,
+                    } => DesignError {
+                        file,
+                        line,
+                        key: what,
+                        message: reason,
+                    },
+                    other => DesignError {
+                        file: arg.into(),
+                        line: None,
+                        key: "URDF".into(),
+                        message: other.to_string(),
+                    },
+                })?;
+            let output = agon_plant::chain::FramePointMap::new(&chain, nalgebra::Vector3::zeros())
+                .map_err(|e| DesignError {
+                    file: arg.into(),
+                    line: None,
+                    key: "URDF".into(),
+                    message: e.to_string(),
+                })?;
+            Ok(from_plant(
+                arg,
+                PlantModel::Chain {
+                    chain,
+                    output: crate::design::ChainOutput::Point(output),
+                },
+            ))
         }
         _ if arg.ends_with(".toml") => {
             let design = Design::from_file(Path::new(arg))?;

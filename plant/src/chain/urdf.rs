@@ -3,7 +3,9 @@
 //! Supported: `<link>` with `<inertial>` (`<origin xyz rpy>`, `<mass value>`,
 //! `<inertia ixx ixy ixz iyy iyz izz>`), `<joint>` of type `revolute`, `continuous`,
 //! `prismatic` or `fixed` with `<parent link>`, `<child link>`, `<origin xyz rpy>`,
-//! `<axis xyz>` (default `1 0 0`) and `<limit lower upper effort velocity>` (stored).
+//! `<axis xyz>` (default `1 0 0`) and `<limit lower upper effort velocity>` (stored;
+//! `lower <= upper`). `<mimic>` is refused, not ignored: coupled joints are not
+//! modelled yet. Errors name the file and the line of the offending element.
 //! Fixed joints are merged into the parent body (masses, COMs and inertias combined
 //! by the parallel-axis theorem); links before the first moving joint belong to the
 //! fixed base. The tree must be a single unbranched chain. Gravity is the default
@@ -21,10 +23,31 @@ use roxmltree::{Document, Node};
 use super::model::{check_inertia, Joint, JointLimits, Link, SerialChain};
 use crate::error::{PlantError, Result};
 
+/// A URDF error without its position yet ([`at`] and the file are added on the way up).
 fn invalid(what: impl Into<String>, reason: impl Into<String>) -> PlantError {
-    PlantError::InvalidModel {
+    PlantError::Urdf {
+        file: String::new(),
+        line: None,
         what: what.into(),
         reason: reason.into(),
+    }
+}
+
+/// Places a URDF error at `node`'s line, unless an inner element already placed it.
+fn at(e: PlantError, node: Node<'_, '_>) -> PlantError {
+    match e {
+        PlantError::Urdf {
+            file,
+            line: None,
+            what,
+            reason,
+        } => PlantError::Urdf {
+            file,
+            line: Some(node.document().text_pos_at(node.range().start).row as usize),
+            what,
+            reason,
+        },
+        other => other,
     }
 }
 
@@ -88,7 +111,7 @@ impl Body {
 
 fn attr<'a>(node: Node<'a, '_>, name: &str, what: &str) -> Result<&'a str> {
     node.attribute(name)
-        .ok_or_else(|| invalid(what, format!("missing attribute '{name}'")))
+        .ok_or_else(|| at(invalid(what, format!("missing attribute '{name}'")), node))
 }
 
 fn number(s: &str, what: &str) -> Result<f64> {
@@ -123,11 +146,11 @@ fn origin(node: Node<'_, '_>, what: &str) -> Result<Pose> {
         return Ok(Pose::identity());
     };
     let xyz = match o.attribute("xyz") {
-        Some(s) => vec3(s, &format!("{what} <origin> attribute 'xyz'"))?,
+        Some(s) => vec3(s, &format!("{what} <origin> attribute 'xyz'")).map_err(|e| at(e, o))?,
         None => Vector3::zeros(),
     };
     let rpy = match o.attribute("rpy") {
-        Some(s) => vec3(s, &format!("{what} <origin> attribute 'rpy'"))?,
+        Some(s) => vec3(s, &format!("{what} <origin> attribute 'rpy'")).map_err(|e| at(e, o))?,
         None => Vector3::zeros(),
     };
     Ok(Pose {
@@ -138,30 +161,48 @@ fn origin(node: Node<'_, '_>, what: &str) -> Result<Pose> {
 
 /// A link's inertial as (mass, COM, inertia) in the link frame.
 fn inertial(link: Node<'_, '_>, name: &str) -> Result<(f64, Vector3<f64>, Matrix3<f64>)> {
+    inertial_of(link, name).map_err(|e| at(e, link))
+}
+
+fn inertial_of(link: Node<'_, '_>, name: &str) -> Result<(f64, Vector3<f64>, Matrix3<f64>)> {
     let what = format!("URDF link '{name}' <inertial>");
     let Some(inl) = child(link, "inertial") else {
         return Ok((0.0, Vector3::zeros(), Matrix3::zeros()));
     };
-    let pose = origin(inl, &what)?;
-    let mass_node = child(inl, "mass").ok_or_else(|| invalid(&what, "missing <mass>"))?;
+    let pose = origin(inl, &what).map_err(|e| at(e, inl))?;
+    let mass_node = child(inl, "mass").ok_or_else(|| at(invalid(&what, "missing <mass>"), inl))?;
     let mass = number(
         attr(mass_node, "value", &format!("{what} <mass>"))?,
         &format!("{what} <mass> attribute 'value'"),
-    )?;
+    )
+    .map_err(|e| at(e, mass_node))?;
     if mass < 0.0 {
-        return Err(invalid(
-            format!("{what} <mass> attribute 'value'"),
-            format!("expected a non-negative mass, got {mass}"),
+        return Err(at(
+            invalid(
+                format!("{what} <mass> attribute 'value'"),
+                format!("expected a non-negative mass, got {mass}"),
+            ),
+            mass_node,
         ));
     }
-    let inode = child(inl, "inertia").ok_or_else(|| invalid(&what, "missing <inertia>"))?;
+    let inode =
+        child(inl, "inertia").ok_or_else(|| at(invalid(&what, "missing <inertia>"), inl))?;
     let iw = format!("{what} <inertia>");
     let mut v = [0.0; 6];
     for (x, key) in v.iter_mut().zip(["ixx", "ixy", "ixz", "iyy", "iyz", "izz"]) {
-        *x = number(attr(inode, key, &iw)?, &format!("{iw} attribute '{key}'"))?;
+        *x = number(attr(inode, key, &iw)?, &format!("{iw} attribute '{key}'"))
+            .map_err(|e| at(e, inode))?;
     }
     let i = Matrix3::new(v[0], v[1], v[2], v[1], v[3], v[4], v[2], v[4], v[5]);
-    check_inertia(&iw, &i).map_err(|e| invalid(&iw, format!("bad inertia: {e}")))?;
+    // The check names `iw` itself: say it once.
+    check_inertia(&iw, &i).map_err(|e| {
+        let full = e.to_string();
+        let reason = full
+            .strip_prefix(&format!("{iw}: "))
+            .unwrap_or(&full)
+            .to_string();
+        at(invalid(&iw, format!("bad inertia: {reason}")), inode)
+    })?;
     Ok((mass, pose.t, pose.r * i * pose.r.transpose()))
 }
 
@@ -176,21 +217,56 @@ impl SerialChain {
     /// supported subset).
     ///
     /// # Errors
-    /// [`PlantError::InvalidModel`] naming the element and attribute for malformed XML,
+    /// [`PlantError::Urdf`] naming the element, attribute and line for malformed XML,
     /// missing or non-numeric attributes, unknown joint types (`floating`, `planar`),
     /// bad inertias or negative masses, unknown links, branching trees, several roots,
-    /// unreachable links or no moving joint; then the errors of
-    /// [`SerialChain::with_gravity`].
+    /// unreachable links, no moving joint, a `<limit>` with `lower > upper`, or a
+    /// `<mimic>` joint (not supported yet); then the checks of
+    /// [`SerialChain::with_gravity`], as a [`PlantError::Urdf`] without a line.
     ///
     /// # References
     /// ROS URDF specification, <http://wiki.ros.org/urdf/XML>.
     pub fn from_urdf_str(text: &str) -> Result<Self> {
-        let doc = Document::parse(text).map_err(|e| invalid("URDF", format!("not XML: {e}")))?;
+        Self::from_urdf_named(text, "<URDF text>")
+    }
+
+    /// As [`SerialChain::from_urdf_str`], naming `file` in its errors.
+    fn from_urdf_named(text: &str, file: &str) -> Result<Self> {
+        let with_file = |e: PlantError| match e {
+            PlantError::Urdf {
+                line, what, reason, ..
+            } => PlantError::Urdf {
+                file: file.to_string(),
+                line,
+                what,
+                reason,
+            },
+            // The chain's own checks after parsing (no element to point at).
+            other => PlantError::Urdf {
+                file: file.to_string(),
+                line: None,
+                what: "URDF".into(),
+                reason: other.to_string(),
+            },
+        };
+        Self::parse_urdf(text).map_err(with_file)
+    }
+
+    fn parse_urdf(text: &str) -> Result<Self> {
+        let doc = Document::parse(text).map_err(|e| PlantError::Urdf {
+            file: String::new(),
+            line: Some(e.pos().row as usize),
+            what: "URDF".into(),
+            reason: format!("not XML: {e}"),
+        })?;
         let robot = doc.root_element();
         if !robot.has_tag_name("robot") {
-            return Err(invalid(
-                "URDF root element",
-                format!("expected <robot>, got <{}>", robot.tag_name().name()),
+            return Err(at(
+                invalid(
+                    "URDF root element",
+                    format!("expected <robot>, got <{}>", robot.tag_name().name()),
+                ),
+                robot,
             ));
         }
         let mut links: HashMap<String, Node> = HashMap::new();
@@ -198,9 +274,9 @@ impl SerialChain {
         for l in robot.children().filter(|c| c.has_tag_name("link")) {
             let name = attr(l, "name", "URDF <link>")?.to_string();
             if links.insert(name.clone(), l).is_some() {
-                return Err(invalid(
-                    format!("URDF link '{name}'"),
-                    "duplicate link name",
+                return Err(at(
+                    invalid(format!("URDF link '{name}'"), "duplicate link name"),
+                    l,
                 ));
             }
             link_order.push(name);
@@ -210,6 +286,9 @@ impl SerialChain {
         // parent link -> child links
         let mut children: HashMap<String, Vec<String>> = HashMap::new();
         for j in robot.children().filter(|c| c.has_tag_name("joint")) {
+            Self::check_joint_element(j)?;
+        }
+        for j in robot.children().filter(|c| c.has_tag_name("joint")) {
             let name = attr(j, "name", "URDF <joint>")?.to_string();
             let what = format!("URDF joint '{name}'");
             let kind = attr(j, "type", &what)?.to_string();
@@ -217,9 +296,12 @@ impl SerialChain {
                 kind.as_str(),
                 "revolute" | "continuous" | "prismatic" | "fixed"
             ) {
-                return Err(invalid(
-                    format!("{what} attribute 'type'"),
-                    format!("expected revolute, continuous, prismatic or fixed, got '{kind}'"),
+                return Err(at(
+                    invalid(
+                        format!("{what} attribute 'type'"),
+                        format!("expected revolute, continuous, prismatic or fixed, got '{kind}'"),
+                    ),
+                    j,
                 ));
             }
             let link_of = |tag: &str| -> Result<String> {
@@ -233,8 +315,8 @@ impl SerialChain {
                 }
                 Ok(l.to_string())
             };
-            let parent = link_of("parent")?;
-            let child_link = link_of("child")?;
+            let parent = link_of("parent").map_err(|e| at(e, j))?;
+            let child_link = link_of("child").map_err(|e| at(e, j))?;
             children.entry(parent).or_default().push(child_link.clone());
             let uj = UrdfJoint {
                 node: j,
@@ -242,9 +324,12 @@ impl SerialChain {
                 kind,
             };
             if by_child.insert(child_link.clone(), uj).is_some() {
-                return Err(invalid(
-                    format!("URDF link '{child_link}'"),
-                    "is the child of more than one joint",
+                return Err(at(
+                    invalid(
+                        format!("URDF link '{child_link}'"),
+                        "is the child of more than one joint",
+                    ),
+                    j,
                 ));
             }
         }
@@ -282,12 +367,15 @@ impl SerialChain {
                 None | Some([]) => break,
                 Some([one]) => one.clone(),
                 Some(many) => {
-                    return Err(invalid(
-                        format!("URDF link '{current}'"),
-                        format!(
-                            "has {} child joints; only unbranched serial chains are supported",
-                            many.len()
+                    return Err(at(
+                        invalid(
+                            format!("URDF link '{current}'"),
+                            format!(
+                                "has {} child joints; only unbranched serial chains are supported",
+                                many.len()
+                            ),
                         ),
+                        node,
                     ))
                 }
             };
@@ -295,7 +383,7 @@ impl SerialChain {
                 .get(&next)
                 .ok_or_else(|| invalid(format!("URDF link '{next}'"), "has no parent joint"))?;
             let what = format!("URDF joint '{}'", uj.name);
-            let pose = acc.then(&origin(uj.node, &what)?);
+            let pose = acc.then(&origin(uj.node, &what).map_err(|e| at(e, uj.node))?);
             if uj.kind == "fixed" {
                 acc = pose;
             } else {
@@ -306,7 +394,8 @@ impl SerialChain {
                     Some(a) => vec3(
                         attr(a, "xyz", &format!("{what} <axis>"))?,
                         &format!("{what} <axis> attribute 'xyz'"),
-                    )?,
+                    )
+                    .map_err(|e| at(e, a))?,
                     None => Vector3::x(),
                 };
                 let axis_parent = pose.r * axis;
@@ -324,10 +413,22 @@ impl SerialChain {
                             l.attribute(k)
                                 .map(|s| number(s, &format!("{lw} attribute '{k}'")))
                                 .transpose()
+                                .map_err(|e| at(e, l))
                         };
+                        let (lower, upper) =
+                            (opt("lower")?.unwrap_or(0.0), opt("upper")?.unwrap_or(0.0));
+                        if lower > upper {
+                            return Err(at(
+                                invalid(
+                                    lw,
+                                    format!("lower = {lower} is above upper = {upper}: expected lower <= upper"),
+                                ),
+                                l,
+                            ));
+                        }
                         joint = joint.with_limits(JointLimits {
-                            lower: opt("lower")?.unwrap_or(0.0),
-                            upper: opt("upper")?.unwrap_or(0.0),
+                            lower,
+                            upper,
                             effort: opt("effort")?,
                             velocity: opt("velocity")?,
                         });
@@ -365,11 +466,40 @@ impl SerialChain {
     /// Loads a serial chain from a URDF file.
     ///
     /// # Errors
-    /// [`PlantError::InvalidModel`] if the file cannot be read (naming the path), then
+    /// [`PlantError::Urdf`] naming the path if the file cannot be read, then
     /// as [`SerialChain::from_urdf_str`].
     pub fn from_urdf_file(path: &Path) -> Result<Self> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| invalid(format!("URDF file {}", path.display()), e.to_string()))?;
-        Self::from_urdf_str(&text)
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            let cause = e.to_string();
+            let cause = match cause.find(" (os error") {
+                Some(i) => cause[..i].to_string(),
+                None => cause,
+            };
+            PlantError::Urdf {
+                file: file.clone(),
+                line: None,
+                what: "(file)".into(),
+                reason: format!("cannot read: {cause}"),
+            }
+        })?;
+        let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+        Self::from_urdf_named(text, &file)
+    }
+
+    /// Refuses what this loader does not model rather than ignoring it: `<mimic>`
+    /// (coupled joints; a later version adds them).
+    fn check_joint_element(j: Node<'_, '_>) -> Result<()> {
+        if let Some(m) = child(j, "mimic") {
+            let name = j.attribute("name").unwrap_or("?");
+            return Err(at(
+                invalid(
+                    format!("URDF joint '{name}' <mimic>"),
+                    "mimic joints are not supported yet: remove <mimic> (the joint would move freely) or couple the joints outside agon",
+                ),
+                m,
+            ));
+        }
+        Ok(())
     }
 }

@@ -1,7 +1,7 @@
 //! What both integrators share: the RHS with its controller, the sample schedule,
 //! output on the grid, and event detection after each accepted step.
 
-use crate::error::Result;
+use crate::error::{PlantError, Result};
 
 use super::controller::{ControlMode, Controller};
 use super::dynamics::{Dynamics, EventAction, EventSpec};
@@ -47,13 +47,34 @@ impl<'a> Rhs<'a> {
     }
 
     /// `xd = f(t, x, u)`, calling the controller first in continuous mode.
+    ///
+    /// A stage state or command that is no longer finite, or a model that reports
+    /// a non-finite value while evaluating one (the inputs were checked before the
+    /// run, so this is the run diverging), gives a NaN derivative: the integrator
+    /// then ends the run with [`SimStatus::NonFinite`](super::SimStatus) at the last
+    /// finite state, an outcome rather than an error.
     pub fn eval(&mut self, t: f64, x: &[f64], xd: &mut [f64]) -> Result<()> {
+        self.stats.rhs_evals += 1;
+        if !all_finite(x) {
+            self.u.fill(f64::NAN);
+            xd.fill(f64::NAN);
+            return Ok(());
+        }
         if self.sampler.is_none() {
             self.ctrl.control(t, x, &mut self.u)?;
             self.stats.control_calls += 1;
         }
-        self.stats.rhs_evals += 1;
-        self.dynamics.rhs(t, x, &self.u, xd)
+        if !all_finite(&self.u) {
+            xd.fill(f64::NAN);
+            return Ok(());
+        }
+        match self.dynamics.rhs(t, x, &self.u, xd) {
+            Err(PlantError::NonFinite { .. }) => {
+                xd.fill(f64::NAN);
+                Ok(())
+            }
+            other => other,
+        }
     }
 
     /// The command to report at an output time.

@@ -16,8 +16,12 @@ use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, Vector3};
 use serde::Deserialize;
 use thiserror::Error;
 
+use crate::bias_allocation::bias_allocation;
 use crate::gains::{pd_gains, PdGains};
+
+mod spans;
 use crate::trajectory::Trajectory;
+use spans::{line_of, KeyIndex};
 
 /// A design file that could not be used: the file, the key, its line and why.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -41,22 +45,19 @@ pub struct LinkSpec {
     pub name: Option<String>,
     /// `revolute` or `prismatic`.
     pub joint: String,
-    /// Joint axis in the parent link's frame.
-    pub axis: [f64; 3],
-    /// Joint placement: translation from the parent link's frame (m).
-    #[serde(default)]
-    pub origin: [f64; 3],
-    /// Joint placement: rotation roll, pitch, yaw (rad), as in URDF.
-    #[serde(default)]
-    pub rpy: [f64; 3],
+    /// Joint axis in the parent link's frame (3 numbers, not zero).
+    pub axis: Vec<f64>,
+    /// Joint placement: translation from the parent link's frame (m), default zero.
+    pub origin: Option<Vec<f64>>,
+    /// Joint placement: rotation roll, pitch, yaw (rad), as in URDF, default zero.
+    pub rpy: Option<Vec<f64>>,
     /// Link mass (kg, >= 0).
     pub mass: f64,
-    /// Centre of mass in the link frame (m).
-    #[serde(default)]
-    pub com: [f64; 3],
-    /// Inertia about the COM in the link frame: `[ixx, iyy, izz, ixy, ixz, iyz]` (kg m^2).
-    #[serde(default)]
-    pub inertia: [f64; 6],
+    /// Centre of mass in the link frame (m), default the link origin.
+    pub com: Option<Vec<f64>>,
+    /// Inertia about the COM in the link frame: `[ixx, iyy, izz, ixy, ixz, iyz]`
+    /// (kg m^2), default zero.
+    pub inertia: Option<Vec<f64>>,
 }
 
 /// `[plant]`: a preset, optionally with parameters overridden, or explicit parameters.
@@ -70,13 +71,13 @@ pub struct PlantSpec {
     /// Chains: a URDF file, relative to the design file.
     pub urdf: Option<String>,
     /// Chains: gravity (m/s^2, world frame), default `(0, 0, -9.8)`.
-    pub gravity: Option<[f64; 3]>,
+    pub gravity: Option<Vec<f64>>,
     /// Chains: the output point on the last link (its frame, m), default its origin.
-    pub tip: Option<[f64; 3]>,
+    pub tip: Option<Vec<f64>>,
     /// Chains: explicit joints and links, base first.
     pub links: Option<Vec<LinkSpec>>,
     /// Passage points `[[x, y], ...]` (m), at least 3, enclosing the workspace.
-    pub passage_points: Option<Vec<[f64; 2]>>,
+    pub passage_points: Option<Vec<Vec<f64>>>,
     /// Workpiece mass (kg).
     pub mass: Option<f64>,
     /// Pulley radius (m).
@@ -145,7 +146,7 @@ pub struct TrajectorySpec {
     /// `circle` or `set-point`.
     pub kind: Option<String>,
     /// Circle centre (m).
-    pub center: Option<[f64; 2]>,
+    pub center: Option<Vec<f64>>,
     /// Circle radius (m).
     pub radius: Option<f64>,
     /// Angular rate (rad/s).
@@ -191,11 +192,11 @@ pub struct WorkspaceSpec {
     /// `box`, `disk` or `trajectory` (the forces `m qdd_d(t)` the reference needs).
     pub wrench: Option<String>,
     /// Box: `[fx_min, fx_max]` (N).
-    pub fx: Option<[f64; 2]>,
+    pub fx: Option<Vec<f64>>,
     /// Box: `[fy_min, fy_max]` (N).
-    pub fy: Option<[f64; 2]>,
+    pub fy: Option<Vec<f64>>,
     /// Disk: centre (N).
-    pub center: Option<[f64; 2]>,
+    pub center: Option<Vec<f64>>,
     /// Disk: radius (N).
     pub radius: Option<f64>,
     /// Grid points per axis over the workspace's bounding box.
@@ -447,7 +448,7 @@ pub struct Design {
 }
 
 /// The built-in default design: `designs/thesis-rig.toml`, compiled in.
-pub const THESIS_RIG_TOML: &str = include_str!("../../designs/thesis-rig.toml");
+pub const THESIS_RIG_TOML: &str = include_str!("../../../designs/thesis-rig.toml");
 
 impl Design {
     /// The built-in default: the thesis rig, stiff tendons, computed torque with
@@ -468,27 +469,23 @@ impl Design {
             file: path.display().to_string(),
             line: None,
             key: "(file)".into(),
-            message: format!("cannot read: {e}"),
+            message: format!("cannot read: {}", io_cause(&e)),
         })?;
         let base = path.parent().unwrap_or(Path::new(".")).to_path_buf();
         Self::from_toml_str(&text, &path.display().to_string(), &base)
     }
 
-    /// Parses and checks design-file text; `file` names it in errors.
+    /// Parses and checks design-file text; `file` names it in errors. A leading
+    /// UTF-8 byte-order mark is skipped.
     ///
     /// # Errors
     /// A [`DesignError`] naming the file, key, line and what was expected.
     pub fn from_toml_str(text: &str, file: &str, base_dir: &Path) -> Result<Self, DesignError> {
-        let raw: DesignFile = toml::from_str(text).map_err(|e| {
-            let line = e.span().map(|s| line_of(text, s.start));
-            DesignError {
-                file: file.to_string(),
-                line,
-                key: key_at(text, e.span().map(|s| s.start)),
-                message: e.message().trim().to_string(),
-            }
-        })?;
-        let ctx = Ctx { text, file };
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+        let keys = KeyIndex::new(text);
+        let raw: DesignFile =
+            toml::from_str(text).map_err(|e| toml_error(text, file, &keys, &e))?;
+        let ctx = Ctx { file, keys };
         build(raw, &ctx, base_dir)
     }
 
@@ -498,35 +495,142 @@ impl Design {
     }
 }
 
+/// An I/O error's cause once, without the "(os error N)" suffix.
+pub(crate) fn io_cause(e: &std::io::Error) -> String {
+    let s = e.to_string();
+    match s.find(" (os error") {
+        Some(i) => s[..i].to_string(),
+        None => s,
+    }
+}
+
+/// A TOML syntax or type error as a [`DesignError`]. Type errors are placed at the
+/// innermost key whose value holds the error's position. A syntax error is placed
+/// at the parser's position, except for an array that is never closed, which the
+/// parser notices only at the next key: that is blamed on the line where the
+/// array opened.
+fn toml_error(text: &str, file: &str, keys: &KeyIndex, e: &toml::de::Error) -> DesignError {
+    let start = e.span().map(|s| s.start);
+    if let Some((key, line)) = start.and_then(|at| keys.key_at(at)) {
+        return DesignError {
+            file: file.to_string(),
+            line: Some(line),
+            key: key.to_string(),
+            message: e.message().trim().to_string(),
+        };
+    }
+    if let Some((line, key)) = start.and_then(|at| unclosed_array(text, at)) {
+        return DesignError {
+            file: file.to_string(),
+            line: Some(line),
+            key,
+            message: "array opened here is not closed: expected `]`".into(),
+        };
+    }
+    DesignError {
+        file: file.to_string(),
+        line: start.map(|s| line_of(text, s)),
+        key: key_at(text, start),
+        message: e.message().trim().to_string(),
+    }
+}
+
+/// If a `key = [` before byte `at` opens an array that no `]` closes before `at`,
+/// its line and dotted key.
+fn unclosed_array(text: &str, at: usize) -> Option<(usize, String)> {
+    let before = &text[..at.min(text.len())];
+    let mut depth = 0i32;
+    let mut opened: Option<usize> = None;
+    let mut in_str = false;
+    let mut in_comment = false;
+    let mut line_start = true;
+    let bytes = before.as_bytes();
+    for (i, &c) in bytes.iter().enumerate() {
+        if in_comment {
+            if c == b'\n' {
+                in_comment = false;
+                line_start = true;
+            }
+            continue;
+        }
+        if in_str {
+            if c == b'"' {
+                in_str = false;
+            }
+            continue;
+        }
+        match c {
+            b'#' => in_comment = true,
+            b'"' => in_str = true,
+            // A table header at the start of a line is not an array.
+            b'[' if line_start && depth == 0 => {}
+            b'[' => {
+                if depth == 0 {
+                    opened = Some(i);
+                }
+                depth += 1;
+            }
+            b']' if depth > 0 => depth -= 1,
+            _ => {}
+        }
+        if c == b'\n' {
+            line_start = true;
+        } else if !c.is_ascii_whitespace() {
+            line_start = false;
+        }
+    }
+    let o = opened.filter(|_| depth > 0)?;
+    Some((line_of(text, o), key_at(text, Some(o))))
+}
+
 struct Ctx<'a> {
-    text: &'a str,
     file: &'a str,
+    keys: KeyIndex,
 }
 
 impl Ctx<'_> {
+    /// An error at `table.key`: at the key's own line when it is written, else at
+    /// the nearest written enclosing key or table.
     fn err(&self, table: &str, key: &str, message: impl Into<String>) -> DesignError {
+        let path = if table.is_empty() {
+            key.to_string()
+        } else {
+            format!("{table}.{key}")
+        };
         DesignError {
             file: self.file.to_string(),
-            line: find_key_line(self.text, table, key),
-            key: if table.is_empty() {
-                key.to_string()
-            } else {
-                format!("{table}.{key}")
-            },
+            line: self.line_near(&path),
+            key: path,
             message: message.into(),
+        }
+    }
+
+    fn line_near(&self, path: &str) -> Option<usize> {
+        let mut p = path;
+        loop {
+            if let Some(l) = self.keys.line(p) {
+                return Some(l);
+            }
+            let cut = p.rfind(['.', '['])?;
+            p = &p[..cut];
         }
     }
 
     fn plant_err(&self, key: &str, e: PlantError) -> DesignError {
         self.err("plant", key, e.to_string())
     }
+
+    /// Refuses each of `keys` that is present in `table`: `why` says for what it is.
+    fn refuse(&self, table: &str, keys: &[(&str, bool)], why: &str) -> Result<(), DesignError> {
+        match keys.iter().find(|(_, present)| *present) {
+            Some((k, _)) => Err(self.err(table, k, format!("does not apply here: {why}"))),
+            None => Ok(()),
+        }
+    }
 }
 
-fn line_of(text: &str, byte: usize) -> usize {
-    text[..byte.min(text.len())].matches('\n').count() + 1
-}
-
-/// The dotted key at a byte offset, from the table header above it and the key on its line.
+/// The dotted key at a byte offset, from the table header above it and the key on
+/// its line (for text the TOML parser rejected, so no key index exists).
 fn key_at(text: &str, byte: Option<usize>) -> String {
     let Some(byte) = byte else {
         return "(file)".into();
@@ -536,7 +640,7 @@ fn key_at(text: &str, byte: Option<usize>) -> String {
     let mut key = String::new();
     for (i, line) in text.lines().enumerate() {
         let t = line.trim();
-        if t.starts_with('[') {
+        if t.starts_with('[') && i + 1 <= line_no && !t.contains('=') {
             table = t.trim_matches(|c| c == '[' || c == ']').trim().to_string();
         }
         if i + 1 == line_no {
@@ -554,29 +658,14 @@ fn key_at(text: &str, byte: Option<usize>) -> String {
     }
 }
 
-/// Line of `key = ...` inside `[table]` (or at the top level for an empty table).
-fn find_key_line(text: &str, table: &str, key: &str) -> Option<usize> {
-    let mut current = String::new();
-    let mut header_line = None;
-    for (i, line) in text.lines().enumerate() {
-        let t = line.trim();
-        if t.starts_with('[') {
-            current = t.trim_matches(|c| c == '[' || c == ']').trim().to_string();
-            if current == table {
-                header_line = Some(i + 1);
-            }
-            continue;
-        }
-        if current == table {
-            if let Some((k, _)) = t.split_once('=') {
-                if k.trim() == key {
-                    return Some(i + 1);
-                }
-            }
-        }
-    }
-    header_line
-}
+/// Most RK4 steps a design's simulation may take, for a 4-motor rig (a plant with
+/// more actuators is allowed proportionally fewer): a step of the thesis rig with
+/// the Clarabel allocation costs about 0.1 ms in a release build, so this is a
+/// couple of minutes per run.
+pub const MAX_SIM_STEPS: f64 = 1e6;
+
+/// Most output samples a design's simulation may record (each is kept in memory).
+pub const MAX_SIM_SAMPLES: f64 = 1e6;
 
 fn build(raw: DesignFile, ctx: &Ctx<'_>, base_dir: &Path) -> Result<Design, DesignError> {
     let plant = build_plant(&raw, ctx, base_dir)?;
@@ -596,18 +685,31 @@ fn build(raw: DesignFile, ctx: &Ctx<'_>, base_dir: &Path) -> Result<Design, Desi
         None => vec![0.0; nq],
     };
     if let Some(geometry) = plant.tendon_geometry() {
-        geometry
-            .check_configuration(&q0)
-            .map_err(|e| ctx.err("initial", "q", e.to_string()))?;
+        geometry.check_configuration(&q0).map_err(|e| {
+            if raw.initial.q.is_some() {
+                ctx.err("initial", "q", e.to_string())
+            } else {
+                // q0 was not written: it is the reference at t = 0.
+                let key = match trajectory {
+                    Trajectory::SetPoint { .. } => "target",
+                    _ => "radius",
+                };
+                ctx.err(
+                    "trajectory",
+                    key,
+                    format!("the start (the reference at t = 0, as [initial] q is not given): {e}"),
+                )
+            }
+        })?;
     }
     // Elastic rigs are built at rest in equilibrium at q0 with the pretension.
     let plant = match plant {
         PlantModel::TendonElastic(p) => {
-            PlantModel::TendonElastic(elastic_at(&raw.plant, p, &q0, ctx)?)
+            PlantModel::TendonElastic(elastic_at(&raw.plant, p, &q0, controller.bias_torque, ctx)?)
         }
         other => other,
     };
-    let simulation = build_simulation(&raw.simulation, ctx)?;
+    let simulation = build_simulation(&raw.simulation, plant.n_actuators(), ctx)?;
     let workspace = build_workspace(&raw.workspace, &plant, &trajectory, ctx)?;
     Ok(Design {
         source: ctx.file.to_string(),
@@ -640,6 +742,40 @@ fn checked_vec(
         return Err(ctx.err(table, key, format!("expected finite numbers, got {x}")));
     }
     Ok(v.to_vec())
+}
+
+/// As [`checked_vec`], as a fixed-size array.
+fn checked_arr<const N: usize>(
+    ctx: &Ctx<'_>,
+    table: &str,
+    key: &str,
+    v: &[f64],
+) -> Result<[f64; N], DesignError> {
+    let v = checked_vec(ctx, table, key, v, N)?;
+    let mut out = [0.0; N];
+    out.copy_from_slice(&v);
+    Ok(out)
+}
+
+/// An optional fixed-size array, `default` when absent.
+fn opt_arr<const N: usize>(
+    ctx: &Ctx<'_>,
+    table: &str,
+    key: &str,
+    v: Option<&Vec<f64>>,
+    default: [f64; N],
+) -> Result<[f64; N], DesignError> {
+    match v {
+        Some(v) => checked_arr(ctx, table, key, v),
+        None => Ok(default),
+    }
+}
+
+fn finite(ctx: &Ctx<'_>, table: &str, key: &str, v: f64) -> Result<f64, DesignError> {
+    if !v.is_finite() {
+        return Err(ctx.err(table, key, format!("expected a finite number, got {v}")));
+    }
+    Ok(v)
 }
 
 fn positive(ctx: &Ctx<'_>, table: &str, key: &str, v: f64) -> Result<f64, DesignError> {
@@ -742,7 +878,16 @@ fn build_plant(
     }
     let geometry = match &p.passage_points {
         Some(points) => {
-            TendonGeometry::new(points).map_err(|e| ctx.plant_err("passage_points", e))?
+            let pts = points
+                .iter()
+                .enumerate()
+                .map(|(i, pt)| checked_arr::<2>(ctx, "plant", &format!("passage_points[{i}]"), pt))
+                .collect::<Result<Vec<_>, _>>()
+                .map_err(|e| DesignError {
+                    message: format!("a passage point is [x, y] (m): {}", e.message),
+                    ..e
+                })?;
+            TendonGeometry::new(&pts).map_err(|e| ctx.plant_err("passage_points", e))?
         }
         None if from_preset => TendonGeometry::square(agon_plant::tendon::THESIS_A)
             .map_err(|e| ctx.plant_err("passage_points", e))?,
@@ -827,11 +972,8 @@ fn build_chain(p: &PlantSpec, ctx: &Ctx<'_>, base_dir: &Path) -> Result<PlantMod
             "a chain needs exactly one of preset = \"ta81-arm\" | \"planar-2link\", urdf = \"file.urdf\", or [[plant.links]]",
         ));
     }
-    let gravity = match p.gravity {
-        Some(g) => {
-            checked_vec(ctx, "plant", "gravity", &g, 3)?;
-            Some(Vector3::from(g))
-        }
+    let gravity = match &p.gravity {
+        Some(g) => Some(Vector3::from(checked_arr::<3>(ctx, "plant", "gravity", g)?)),
         None => None,
     };
     let with_gravity = |c: SerialChain, key: &str| -> Result<SerialChain, DesignError> {
@@ -869,50 +1011,39 @@ fn build_chain(p: &PlantSpec, ctx: &Ctx<'_>, base_dir: &Path) -> Result<PlantMod
             }
         };
     }
-    let tip = match p.tip {
-        Some(t) => {
-            checked_vec(ctx, "plant", "tip", &t, 3)?;
-            Vector3::from(t)
-        }
-        None => Vector3::zeros(),
-    };
+    let tip = Vector3::from(opt_arr::<3>(ctx, "plant", "tip", p.tip.as_ref(), [0.0; 3])?);
     let chain = if let Some(file) = &p.urdf {
-        let path = base_dir.join(file);
-        let c = SerialChain::from_urdf_file(&path).map_err(|e| ctx.plant_err("urdf", e))?;
+        let path = if base_dir == Path::new(".") || Path::new(file).is_absolute() {
+            PathBuf::from(file)
+        } else {
+            base_dir.join(file)
+        };
+        let c = SerialChain::from_urdf_file(&path).map_err(|e| match e {
+            // The URDF's own file and line, not the design file's.
+            PlantError::Urdf {
+                file,
+                line,
+                what,
+                reason,
+            } => DesignError {
+                file,
+                line,
+                key: what,
+                message: reason,
+            },
+            other => ctx.plant_err("urdf", other),
+        })?;
         with_gravity(c, "urdf")?
     } else {
         let specs = p.links.as_deref().unwrap_or_default();
+        let g = gravity.unwrap_or(Vector3::new(0.0, 0.0, -9.8));
         let mut joints = Vec::with_capacity(specs.len());
         let mut links = Vec::with_capacity(specs.len());
         for (k, l) in specs.iter().enumerate() {
-            let key = format!("links[{k}]");
-            let name = l.name.clone().unwrap_or_else(|| format!("joint{}", k + 1));
-            let axis = Vector3::from(l.axis);
-            let joint = match l.joint.as_str() {
-                "revolute" => Joint::revolute(&name, axis),
-                "prismatic" => Joint::prismatic(&name, axis),
-                other => {
-                    return Err(ctx.err(
-                        "plant",
-                        &format!("{key}.joint"),
-                        format!(
-                            "unknown joint \"{other}\": expected \"revolute\" or \"prismatic\""
-                        ),
-                    ))
-                }
-            };
-            let rot = Rotation3::from_euler_angles(l.rpy[0], l.rpy[1], l.rpy[2]);
-            joints.push(joint.with_placement(rot, Vector3::from(l.origin)));
-            let [ixx, iyy, izz, ixy, ixz, iyz] = l.inertia;
-            let inertia = Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz);
-            links.push(Link::new(
-                &format!("link{}", k + 1),
-                l.mass,
-                Vector3::from(l.com),
-                inertia,
-            ));
+            let (joint, link) = link_spec(ctx, k, l, g)?;
+            joints.push(joint);
+            links.push(link);
         }
-        let g = gravity.unwrap_or(Vector3::new(0.0, 0.0, -9.8));
         SerialChain::with_gravity(joints, links, g).map_err(|e| ctx.plant_err("links", e))?
     };
     let output = FramePointMap::new(&chain, tip).map_err(|e| ctx.plant_err("tip", e))?;
@@ -922,16 +1053,92 @@ fn build_chain(p: &PlantSpec, ctx: &Ctx<'_>, base_dir: &Path) -> Result<PlantMod
     })
 }
 
+/// One `[[plant.links]]` entry as a joint and its link, each field checked and
+/// named `plant.links[k].field` at its own line.
+fn link_spec(
+    ctx: &Ctx<'_>,
+    k: usize,
+    l: &LinkSpec,
+    g: Vector3<f64>,
+) -> Result<(Joint, Link), DesignError> {
+    let key = |f: &str| format!("links[{k}].{f}");
+    let name = l.name.clone().unwrap_or_else(|| format!("joint{}", k + 1));
+    let axis = Vector3::from(checked_arr::<3>(ctx, "plant", &key("axis"), &l.axis)?);
+    if axis.norm() == 0.0 {
+        return Err(ctx.err("plant", &key("axis"), "expected a non-zero axis [x, y, z]"));
+    }
+    let joint = match l.joint.as_str() {
+        "revolute" => Joint::revolute(&name, axis),
+        "prismatic" => Joint::prismatic(&name, axis),
+        other => {
+            return Err(ctx.err(
+                "plant",
+                &key("joint"),
+                format!("unknown joint \"{other}\": expected \"revolute\" or \"prismatic\""),
+            ))
+        }
+    };
+    let origin = opt_arr::<3>(ctx, "plant", &key("origin"), l.origin.as_ref(), [0.0; 3])?;
+    let rpy = opt_arr::<3>(ctx, "plant", &key("rpy"), l.rpy.as_ref(), [0.0; 3])?;
+    let com = opt_arr::<3>(ctx, "plant", &key("com"), l.com.as_ref(), [0.0; 3])?;
+    let [ixx, iyy, izz, ixy, ixz, iyz] =
+        opt_arr::<6>(ctx, "plant", &key("inertia"), l.inertia.as_ref(), [0.0; 6])?;
+    if !l.mass.is_finite() || l.mass < 0.0 {
+        return Err(ctx.err(
+            "plant",
+            &key("mass"),
+            format!("expected a finite number >= 0 (kg), got {}", l.mass),
+        ));
+    }
+    let rot = Rotation3::from_euler_angles(rpy[0], rpy[1], rpy[2]);
+    let joint = joint.with_placement(rot, Vector3::from(origin));
+    let inertia = Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz);
+    let link = Link::new(
+        &format!("link{}", k + 1),
+        l.mass,
+        Vector3::from(com),
+        inertia,
+    );
+    // The link's own checks (inertia), on a one-link chain, so that the error
+    // names this entry.
+    SerialChain::with_gravity(vec![joint.clone()], vec![link.clone()], g)
+        .map_err(|e| ctx.err("plant", &key("inertia"), e.to_string()))?;
+    Ok((joint, link))
+}
+
+/// The elastic rig at rest in equilibrium at `q0` with its pretension: the user's
+/// `pretension`, or for a preset the bias allocation [Y97 (3.6)] of zero wrench
+/// (the gravity-free rig at rest), `T = (I - B^+ B) N` with `B = r W(q0)` and `N`
+/// the design's `bias_torque` for every motor, as tensions `f = T / r`.
 fn elastic_at(
     spec: &PlantSpec,
     p: ElasticTendonPositioner,
     q0: &[f64],
+    bias_torque: f64,
     ctx: &Ctx<'_>,
 ) -> Result<ElasticTendonPositioner, DesignError> {
     let n = p.n_tendons();
+    let r = p.params.pulley_radius;
     let pretension = match &spec.pretension {
         Some(f) => checked_vec(ctx, "plant", "pretension", f, n)?,
-        None if spec.preset.is_some() => vec![0.05 / p.params.pulley_radius; n],
+        None if spec.preset.is_some() => {
+            let b = p
+                .geometry
+                .structure_matrix(q0)
+                .map_err(|e| ctx.err("initial", "q", e.to_string()))?
+                * r;
+            let a = bias_allocation(&b, &[0.0, 0.0], &vec![bias_torque; n], 0.0, f64::INFINITY)
+                .map_err(|e| ctx.err("controller", "bias_torque", e.to_string()))?;
+            let f: Vec<f64> = a.torques.iter().map(|t| t / r).collect();
+            if f.iter().any(|&fi| !(fi > 0.0)) {
+                return Err(ctx.err(
+                    "plant",
+                    "pretension",
+                    format!("the preset's pretension (the bias allocation of zero wrench at q0) leaves a tendon slack, {f:?} N: give pretension explicitly"),
+                ));
+            }
+            f
+        }
         None => {
             return Err(ctx.err(
                 "plant",
@@ -1067,7 +1274,11 @@ fn build_controller(c: &ControllerSpec, ctx: &Ctx<'_>) -> Result<ControllerDesig
         }
     };
     let t_min = c.torque_min.unwrap_or(0.0);
-    let t_max = c.torque_max.unwrap_or(f64::INFINITY);
+    // Absent: unbounded; written: a finite number (TOML's `inf` is refused).
+    let t_max = match c.torque_max {
+        Some(t) => finite(ctx, "controller", "torque_max", t)?,
+        None => f64::INFINITY,
+    };
     if !t_min.is_finite() || t_min < 0.0 {
         return Err(ctx.err(
             "controller",
@@ -1094,17 +1305,29 @@ fn build_controller(c: &ControllerSpec, ctx: &Ctx<'_>) -> Result<ControllerDesig
 fn build_trajectory(t: &TrajectorySpec, ctx: &Ctx<'_>) -> Result<Trajectory, DesignError> {
     match t.kind.as_deref().unwrap_or("circle") {
         "circle" => {
-            let center = t.center.unwrap_or([0.0, 0.0]);
-            checked_vec(ctx, "trajectory", "center", &center, 2)?;
+            ctx.refuse(
+                "trajectory",
+                &[("target", t.target.is_some())],
+                "target is for kind = \"set-point\", not \"circle\"",
+            )?;
+            let center = opt_arr::<2>(ctx, "trajectory", "center", t.center.as_ref(), [0.0; 2])?;
             let radius = positive(ctx, "trajectory", "radius", t.radius.unwrap_or(0.04))?;
-            let omega = t.omega.unwrap_or(5.0);
-            let phase = t.phase.unwrap_or(0.0);
-            checked_vec(ctx, "trajectory", "omega", &[omega], 1)?;
-            checked_vec(ctx, "trajectory", "phase", &[phase], 1)?;
+            let omega = finite(ctx, "trajectory", "omega", t.omega.unwrap_or(5.0))?;
+            let phase = finite(ctx, "trajectory", "phase", t.phase.unwrap_or(0.0))?;
             Trajectory::circle(center, radius, omega, phase)
                 .map_err(|e| ctx.err("trajectory", "radius", e.to_string()))
         }
         "set-point" => {
+            ctx.refuse(
+                "trajectory",
+                &[
+                    ("center", t.center.is_some()),
+                    ("radius", t.radius.is_some()),
+                    ("omega", t.omega.is_some()),
+                    ("phase", t.phase.is_some()),
+                ],
+                "center, radius, omega and phase are for kind = \"circle\", not \"set-point\"",
+            )?;
             let target = t
                 .target
                 .as_ref()
@@ -1120,7 +1343,15 @@ fn build_trajectory(t: &TrajectorySpec, ctx: &Ctx<'_>) -> Result<Trajectory, Des
     }
 }
 
-fn build_simulation(s: &SimulationSpec, ctx: &Ctx<'_>) -> Result<SimulationDesign, DesignError> {
+/// The simulation setup, with the work estimated up front: an RK4 run takes
+/// `duration / step` steps, each costing about `n_actuators / 4` times a step of
+/// the 4-motor thesis rig; more than [`MAX_SIM_STEPS`] such steps, or more than
+/// [`MAX_SIM_SAMPLES`] output samples, is refused.
+fn build_simulation(
+    s: &SimulationSpec,
+    n_actuators: usize,
+    ctx: &Ctx<'_>,
+) -> Result<SimulationDesign, DesignError> {
     let duration = positive(ctx, "simulation", "duration", s.duration.unwrap_or(1.26))?;
     let output_step = positive(
         ctx,
@@ -1135,8 +1366,23 @@ fn build_simulation(s: &SimulationSpec, ctx: &Ctx<'_>) -> Result<SimulationDesig
             format!("expected at most duration = {duration} s, got {output_step}"),
         ));
     }
+    let samples = duration / output_step;
+    if samples > MAX_SIM_SAMPLES {
+        return Err(ctx.err(
+            "simulation",
+            "output_step",
+            format!(
+                "{output_step:e} s over duration = {duration} s is {samples:.1e} output samples; at most {MAX_SIM_SAMPLES:.1e} allowed"
+            ),
+        ));
+    }
     let integrator = match s.method.as_deref().unwrap_or("rk4") {
         "rk4" => {
+            ctx.refuse(
+                "simulation",
+                &[("rtol", s.rtol.is_some()), ("atol", s.atol.is_some())],
+                "rtol and atol are for method = \"dopri5\"; rk4 takes a fixed step",
+            )?;
             let step = positive(ctx, "simulation", "step", s.step.unwrap_or(1e-4))?;
             let ratio = output_step / step;
             if step > output_step || (ratio - ratio.round()).abs() > 1e-9 * ratio {
@@ -1148,12 +1394,31 @@ fn build_simulation(s: &SimulationSpec, ctx: &Ctx<'_>) -> Result<SimulationDesig
                     ),
                 ));
             }
+            let scale = (n_actuators as f64 / 4.0).max(1.0);
+            let steps = duration / step;
+            let limit = MAX_SIM_STEPS / scale;
+            if steps > limit {
+                return Err(ctx.err(
+                    "simulation",
+                    "step",
+                    format!(
+                        "{step:e} s over duration = {duration} s is {steps:.1e} steps; at most {limit:.1e} allowed for this plant"
+                    ),
+                ));
+            }
             IntegratorKind::Rk4 { step }
         }
-        "dopri5" => IntegratorKind::Dopri5 {
-            rtol: positive(ctx, "simulation", "rtol", s.rtol.unwrap_or(1e-8))?,
-            atol: positive(ctx, "simulation", "atol", s.atol.unwrap_or(1e-10))?,
-        },
+        "dopri5" => {
+            ctx.refuse(
+                "simulation",
+                &[("step", s.step.is_some())],
+                "dopri5 chooses its own steps from rtol and atol",
+            )?;
+            IntegratorKind::Dopri5 {
+                rtol: positive(ctx, "simulation", "rtol", s.rtol.unwrap_or(1e-8))?,
+                atol: positive(ctx, "simulation", "atol", s.atol.unwrap_or(1e-10))?,
+            }
+        }
         other => {
             return Err(ctx.err(
                 "simulation",
@@ -1169,6 +1434,9 @@ fn build_simulation(s: &SimulationSpec, ctx: &Ctx<'_>) -> Result<SimulationDesig
     })
 }
 
+/// The wrench set: `box` needs `fx` and `fy`, `disk` needs `center` and `radius`
+/// (no defaults), `trajectory` takes neither. A `[workspace]` without `wrench`
+/// is a box, by default `fx = fy = [-1, 1]` N.
 fn build_workspace(
     w: &WorkspaceSpec,
     plant: &PlantModel,
@@ -1184,9 +1452,19 @@ fn build_workspace(
             format!("expected 2..=2001 points per axis, got {grid}"),
         ));
     }
-    let range = |key: &str, r: Option<[f64; 2]>| -> Result<[f64; 2], DesignError> {
-        let r = r.unwrap_or([-1.0, 1.0]);
-        checked_vec(ctx, "workspace", key, &r, 2)?;
+    let written = w.wrench.is_some();
+    let range = |key: &str, r: Option<&Vec<f64>>| -> Result<[f64; 2], DesignError> {
+        let r = match r {
+            Some(r) => checked_arr::<2>(ctx, "workspace", key, r)?,
+            None if written => {
+                return Err(ctx.err(
+                    "workspace",
+                    key,
+                    format!("missing: wrench = \"box\" needs {key} = [min, max] (N)"),
+                ))
+            }
+            None => [-1.0, 1.0],
+        };
         if r[0] > r[1] {
             return Err(ctx.err(
                 "workspace",
@@ -1197,14 +1475,43 @@ fn build_workspace(
         Ok(r)
     };
     let wrench = match w.wrench.as_deref().unwrap_or("box") {
-        "box" => WrenchSet::Box {
-            fx: range("fx", w.fx)?,
-            fy: range("fy", w.fy)?,
-        },
+        "box" => {
+            ctx.refuse(
+                "workspace",
+                &[
+                    ("center", w.center.is_some()),
+                    ("radius", w.radius.is_some()),
+                ],
+                "center and radius are for wrench = \"disk\", not \"box\"",
+            )?;
+            WrenchSet::Box {
+                fx: range("fx", w.fx.as_ref())?,
+                fy: range("fy", w.fy.as_ref())?,
+            }
+        }
         "disk" => {
-            let center = w.center.unwrap_or([0.0, 0.0]);
-            checked_vec(ctx, "workspace", "center", &center, 2)?;
-            let radius = w.radius.unwrap_or(1.0);
+            ctx.refuse(
+                "workspace",
+                &[("fx", w.fx.is_some()), ("fy", w.fy.is_some())],
+                "fx and fy are for wrench = \"box\", not \"disk\"",
+            )?;
+            let center = match &w.center {
+                Some(c) => checked_arr::<2>(ctx, "workspace", "center", c)?,
+                None => {
+                    return Err(ctx.err(
+                        "workspace",
+                        "center",
+                        "missing: wrench = \"disk\" needs center = [fx, fy] (N)",
+                    ))
+                }
+            };
+            let radius = w.radius.ok_or_else(|| {
+                ctx.err(
+                    "workspace",
+                    "radius",
+                    "missing: wrench = \"disk\" needs radius (N)",
+                )
+            })?;
             if !radius.is_finite() || radius < 0.0 {
                 return Err(ctx.err(
                     "workspace",
@@ -1215,6 +1522,16 @@ fn build_workspace(
             WrenchSet::Disk { center, radius }
         }
         "trajectory" => {
+            ctx.refuse(
+                "workspace",
+                &[
+                    ("fx", w.fx.is_some()),
+                    ("fy", w.fy.is_some()),
+                    ("center", w.center.is_some()),
+                    ("radius", w.radius.is_some()),
+                ],
+                "wrench = \"trajectory\" takes its forces from the reference",
+            )?;
             let mass = match plant {
                 PlantModel::TendonStiff(p) => p.params.mass,
                 PlantModel::TendonElastic(p) => p.params.mass,
