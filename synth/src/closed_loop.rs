@@ -299,11 +299,10 @@ pub struct ClosedLoopRun {
 /// model's and the simulator's errors for malformed input.
 pub fn run_stiff_design(design: &Design) -> Result<ClosedLoopRun> {
     let PlantModel::TendonStiff(model) = &design.plant else {
-        return Err(SynthError::OutOfRange {
+        return Err(SynthError::Plant(PlantError::InvalidOptions {
             what: "plant.kind".into(),
-            expected: "\"tendon-stiff\": closed loops are simulated for stiff tendon rigs; elastic rigs and chains are models only (agon plant eval) in this version".into(),
-            got: f64::NAN,
-        });
+            reason: "closed loops are simulated for stiff tendon rigs (kind = \"tendon-stiff\"); elastic rigs and chains are models only (agon plant eval) in this version".into(),
+        }));
     };
     let c = &design.controller;
     let mut ctrl = StiffTendonController::new(model, c, &design.trajectory)?;

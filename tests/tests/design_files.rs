@@ -193,10 +193,115 @@ inertia = [0.0, 0.1, 0.1, 0.0, 0.0, 0.0]
         "inertia = [0.0, 0.1, 0.1, 0.0, 0.0, 0.0]",
         "inertia = [0.0, 0.1, 0.3, 0.0, 0.0, 0.0]",
     ));
-    assert_eq!(e.key, "plant.links");
+    // Issue 7: the entry and field, not just `plant.links`.
+    assert_eq!(e.key, "plant.links[0].inertia");
     assert!(e.message.contains("triangle"), "{e}");
     let e = err("[plant]\npreset = \"ta81-arm\"\nmass = 1.0\n");
     assert_eq!(e.key, "plant.mass");
     let e = err("[plant]\npreset = \"no-such\"\n");
     assert_eq!(e.key, "plant.preset");
+}
+
+// ------------------------------------------------------------------ issue 7
+
+/// Issue 7: the third number of a passage point was dropped silently.
+#[test]
+fn a_passage_point_of_three_numbers_is_refused_at_its_line() {
+    let e = err(&MINIMAL.replace("[[-0.08, 0.0],", "[[-0.08, 0.0, 7.0],"));
+    assert_eq!(e.key, "plant.passage_points[0]");
+    assert_eq!(e.line, Some(4));
+    assert!(e.message.contains("expected 2 numbers, got 3"), "{e}");
+}
+
+/// Issue 7: errors in the second `[[plant.links]]` were placed at `[plant]`.
+#[test]
+fn the_second_link_is_named_and_placed() {
+    let text = "[plant]\nkind = \"chain\"\n\n[[plant.links]]\njoint = \"revolute\"\naxis = [0.0, 0.0, 1.0]\nmass = 1.0\ncom = [0.5, 0.0, 0.0]\ninertia = [0.001, 0.1, 0.1, 0.0, 0.0, 0.0]\n\n[[plant.links]]\njoint = \"revolute\"\naxis = [0.0, 0.0, 1.0]\nmass = -1.0\n";
+    let e = err(text);
+    assert_eq!(e.key, "plant.links[1].mass");
+    assert_eq!(e.line, Some(14));
+}
+
+/// Issue 7: `step = 1e-9` ran for hours; the work is estimated up front.
+#[test]
+fn a_simulation_past_the_step_limit_is_refused() {
+    let e = err(&format!(
+        "{MINIMAL}[simulation]\nduration = 0.1\nstep = 1e-9\n"
+    ));
+    assert_eq!(e.key, "simulation.step");
+    assert_eq!(e.line, Some(10));
+    assert!(
+        e.message.contains("1.0e8 steps; at most 1.0e6 allowed"),
+        "{e}"
+    );
+    // 1e6 steps exactly is allowed: duration 100 s at 1e-4 s.
+    assert!(parse(&format!(
+        "{MINIMAL}[simulation]\nduration = 100.0\nstep = 1e-4\n"
+    ))
+    .is_ok());
+}
+
+/// Issue 7: keys of another variant were accepted and ignored.
+#[test]
+fn keys_of_another_variant_are_refused() {
+    let e = err(&format!(
+        "{MINIMAL}[simulation]\nmethod = \"rk4\"\nrtol = 1e-6\n"
+    ));
+    assert_eq!((e.key.as_str(), e.line), ("simulation.rtol", Some(10)));
+    let e = err(&format!(
+        "{MINIMAL}[trajectory]\nkind = \"set-point\"\ntarget = [0.0, 0.0]\nradius = 0.01\n"
+    ));
+    assert_eq!((e.key.as_str(), e.line), ("trajectory.radius", Some(11)));
+    let e = err(&format!(
+        "{MINIMAL}[workspace]\nwrench = \"disk\"\nradius = 1.0\n"
+    ));
+    assert_eq!(e.key, "workspace.center");
+    let e = err(&format!("{MINIMAL}[controller]\ntorque_max = inf\n"));
+    assert_eq!((e.key.as_str(), e.line), ("controller.torque_max", Some(9)));
+}
+
+/// Issue 7: `preset = "thesis-rig-elastic"` alone failed on a pretension the user
+/// never wrote. The preset's pretension is the bias allocation [Y97 (3.6)] of zero
+/// wrench at q0, which balances by construction: W(q0) f = 0.
+#[test]
+fn the_elastic_preset_balances_on_its_own() {
+    let d = parse("[plant]\npreset = \"thesis-rig-elastic\"\n").unwrap();
+    let PlantModel::TendonElastic(p) = &d.plant else {
+        panic!("elastic rig expected")
+    };
+    assert_eq!(d.q0, vec![0.04, 0.0]);
+    let w = p.geometry.structure_matrix(&d.q0).unwrap();
+    // Tensions at rest at q0: k e_i with e_i = l_i(q0) - l_i0 (theta = 0).
+    let l = p.geometry.lengths(&d.q0).unwrap();
+    let f: Vec<f64> = l
+        .iter()
+        .zip(p.free_lengths())
+        .map(|(li, l0)| p.stiffness * (li - l0))
+        .collect();
+    assert!(f.iter().all(|&fi| fi > 0.0), "{f:?}");
+    let net = &w * nalgebra::DVector::from_vec(f.clone());
+    assert!(net.norm() < 1e-9 * f.iter().sum::<f64>(), "net force {net}");
+    // A pretension the user writes is still checked, and blamed on its key.
+    let e = err("[plant]\npreset = \"thesis-rig-elastic\"\npretension = [5.0, 1.0, 5.0, 5.0]\n");
+    assert_eq!((e.key.as_str(), e.line), ("plant.pretension", Some(3)));
+}
+
+/// Issue 7: a diverging run was reported as bad input ("value NaN is not finite");
+/// it is an outcome that says when and where.
+#[test]
+fn a_diverging_run_is_an_outcome_with_time_and_state() {
+    let text = agon_tests::cli::short_rig().replace("qd = [0.0, 0.0]", "qd = [1e6, 0]");
+    let d = parse(&text).unwrap();
+    let run = agon_synth::run_stiff_design(&d).unwrap();
+    assert!(!run.end.completed);
+    assert!(
+        run.end.reason.starts_with("diverged at t = 0.0000 s"),
+        "{}",
+        run.end.reason
+    );
+    assert!(
+        run.end.reason.contains("qd = (1.0000e6, 0.0000e0) m/s"),
+        "{}",
+        run.end.reason
+    );
 }
