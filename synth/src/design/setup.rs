@@ -1,0 +1,428 @@
+//! `[motor]`, `[controller]`, `[trajectory]`, `[simulation]` and `[workspace]`.
+
+use agon_plant::DcMotor;
+
+use super::check::{checked_arr, checked_vec, finite, opt_arr, positive, Ctx};
+use super::{
+    AllocationKind, ControllerDesign, ControllerSpec, DesignError, IntegratorKind, LawKind,
+    MotorSpec, PlantModel, SimulationDesign, SimulationSpec, TrajectorySpec, WorkspaceDesign,
+    WorkspaceSpec, MAX_SIM_SAMPLES, MAX_SIM_STEPS,
+};
+use crate::gains::{pd_gains, PdGains};
+use crate::trajectory::Trajectory;
+
+pub(super) fn build_motor(m: &MotorSpec, ctx: &Ctx<'_>) -> Result<DcMotor, DesignError> {
+    let base = DcMotor::clifton_jdth_2250();
+    let r = positive(
+        ctx,
+        "motor",
+        "resistance",
+        m.resistance.unwrap_or(base.resistance),
+    )?;
+    let kt = positive(
+        ctx,
+        "motor",
+        "torque_constant",
+        m.torque_constant.unwrap_or(base.torque_constant),
+    )?;
+    let ke = positive(
+        ctx,
+        "motor",
+        "back_emf_constant",
+        m.back_emf_constant.unwrap_or(base.back_emf_constant),
+    )?;
+    let u = positive(
+        ctx,
+        "motor",
+        "voltage_limit",
+        m.voltage_limit.unwrap_or(base.voltage_limit),
+    )?;
+    DcMotor::new(r, kt, ke, u).map_err(|e| ctx.err("motor", "resistance", e.to_string()))
+}
+
+pub(super) fn build_controller(
+    c: &ControllerSpec,
+    ctx: &Ctx<'_>,
+) -> Result<ControllerDesign, DesignError> {
+    let law = match c.law.as_deref().unwrap_or("computed-torque") {
+        "computed-torque" => LawKind::ComputedTorque,
+        "pd-plus" => LawKind::PdPlus,
+        other => {
+            return Err(ctx.err(
+                "controller",
+                "law",
+                format!("unknown law \"{other}\": expected \"computed-torque\" or \"pd-plus\""),
+            ))
+        }
+    };
+    let gains = match (c.wn, c.zeta, c.kp, c.kv) {
+        (Some(wn), Some(zeta), None, None) => {
+            positive(ctx, "controller", "wn", wn)?;
+            positive(ctx, "controller", "zeta", zeta)?;
+            pd_gains(wn, zeta).map_err(|e| ctx.err("controller", "wn", e.to_string()))?
+        }
+        (None, None, Some(kp), Some(kv)) => {
+            positive(ctx, "controller", "kp", kp)?;
+            positive(ctx, "controller", "kv", kv)?;
+            let wn = kp.sqrt();
+            PdGains {
+                kp,
+                kv,
+                wn,
+                zeta: kv / (2.0 * wn),
+            }
+        }
+        (None, None, None, None) => {
+            pd_gains(125.6, 0.707).map_err(|e| ctx.err("controller", "wn", e.to_string()))?
+        }
+        _ => {
+            return Err(ctx.err(
+                "controller",
+                if c.kp.is_some() || c.kv.is_some() {
+                    "kp"
+                } else {
+                    "wn"
+                },
+                "expected either both wn and zeta, or both kp and kv",
+            ))
+        }
+    };
+    let bias_torque = c.bias_torque.unwrap_or(0.055);
+    if !bias_torque.is_finite() || bias_torque < 0.0 {
+        return Err(ctx.err(
+            "controller",
+            "bias_torque",
+            format!("expected a finite number >= 0 (N m), got {bias_torque}"),
+        ));
+    }
+    if let Some(t) = c.torque_ref {
+        if !t.is_finite() {
+            return Err(ctx.err(
+                "controller",
+                "torque_ref",
+                format!("expected a finite number (N m), got {t}"),
+            ));
+        }
+    }
+    let allocation = match c.allocation.as_deref().unwrap_or("bias") {
+        "bias" => {
+            if c.torque_ref.is_some() {
+                return Err(ctx.err(
+                    "controller",
+                    "torque_ref",
+                    "only for allocation = \"clarabel\" or \"fast\"",
+                ));
+            }
+            AllocationKind::Bias { bias_torque }
+        }
+        kind @ ("clarabel" | "fast") => AllocationKind::Qp {
+            fast: kind == "fast",
+            torque_ref: c.torque_ref,
+        },
+        other => {
+            return Err(ctx.err(
+                "controller",
+                "allocation",
+                format!(
+                    "unknown allocation \"{other}\": expected \"clarabel\", \"fast\" or \"bias\""
+                ),
+            ))
+        }
+    };
+    let t_min = c.torque_min.unwrap_or(0.0);
+    // Absent: unbounded; written: a finite number (TOML's `inf` is refused).
+    let t_max = match c.torque_max {
+        Some(t) => finite(ctx, "controller", "torque_max", t)?,
+        None => f64::INFINITY,
+    };
+    if !t_min.is_finite() || t_min < 0.0 {
+        return Err(ctx.err(
+            "controller",
+            "torque_min",
+            format!("expected a finite number >= 0 (N m; tendons only pull), got {t_min}"),
+        ));
+    }
+    if t_max.is_nan() || t_max <= t_min {
+        return Err(ctx.err(
+            "controller",
+            "torque_max",
+            format!("expected a number > torque_min = {t_min}, got {t_max}"),
+        ));
+    }
+    Ok(ControllerDesign {
+        law,
+        gains,
+        allocation,
+        torque_bounds: [t_min, t_max],
+        bias_torque,
+    })
+}
+
+pub(super) fn build_trajectory(
+    t: &TrajectorySpec,
+    ctx: &Ctx<'_>,
+) -> Result<Trajectory, DesignError> {
+    match t.kind.as_deref().unwrap_or("circle") {
+        "circle" => {
+            ctx.refuse(
+                "trajectory",
+                &[("target", t.target.is_some())],
+                "target is for kind = \"set-point\", not \"circle\"",
+            )?;
+            let center = opt_arr::<2>(ctx, "trajectory", "center", t.center.as_ref(), [0.0; 2])?;
+            let radius = positive(ctx, "trajectory", "radius", t.radius.unwrap_or(0.04))?;
+            let omega = finite(ctx, "trajectory", "omega", t.omega.unwrap_or(5.0))?;
+            let phase = finite(ctx, "trajectory", "phase", t.phase.unwrap_or(0.0))?;
+            Trajectory::circle(center, radius, omega, phase)
+                .map_err(|e| ctx.err("trajectory", "radius", e.to_string()))
+        }
+        "set-point" => {
+            ctx.refuse(
+                "trajectory",
+                &[
+                    ("center", t.center.is_some()),
+                    ("radius", t.radius.is_some()),
+                    ("omega", t.omega.is_some()),
+                    ("phase", t.phase.is_some()),
+                ],
+                "center, radius, omega and phase are for kind = \"circle\", not \"set-point\"",
+            )?;
+            let target = t
+                .target
+                .as_ref()
+                .ok_or_else(|| ctx.err("trajectory", "target", "missing: expected [x, y] (m)"))?;
+            let q = checked_vec(ctx, "trajectory", "target", target, 2)?;
+            Ok(Trajectory::SetPoint { q })
+        }
+        other => Err(ctx.err(
+            "trajectory",
+            "kind",
+            format!("unknown kind \"{other}\": expected \"circle\" or \"set-point\""),
+        )),
+    }
+}
+
+/// The simulation setup, with the work estimated up front: an RK4 run takes
+/// `duration / step` steps, each costing about `n_actuators / 4` times a step of
+/// the 4-motor thesis rig; more than [`MAX_SIM_STEPS`] such steps, or more than
+/// [`MAX_SIM_SAMPLES`] output samples, is refused.
+pub(super) fn build_simulation(
+    s: &SimulationSpec,
+    n_actuators: usize,
+    ctx: &Ctx<'_>,
+) -> Result<SimulationDesign, DesignError> {
+    let duration = positive(ctx, "simulation", "duration", s.duration.unwrap_or(1.26))?;
+    let output_step = positive(
+        ctx,
+        "simulation",
+        "output_step",
+        s.output_step.unwrap_or(1e-3),
+    )?;
+    if output_step > duration {
+        return Err(ctx.err(
+            "simulation",
+            "output_step",
+            format!("expected at most duration = {duration} s, got {output_step}"),
+        ));
+    }
+    let samples = duration / output_step;
+    if samples > MAX_SIM_SAMPLES {
+        return Err(ctx.err(
+            "simulation",
+            "output_step",
+            format!(
+                "{output_step:e} s over duration = {duration} s is {samples:.1e} output samples; at most {MAX_SIM_SAMPLES:.1e} allowed"
+            ),
+        ));
+    }
+    let integrator = match s.method.as_deref().unwrap_or("rk4") {
+        "rk4" => {
+            ctx.refuse(
+                "simulation",
+                &[("rtol", s.rtol.is_some()), ("atol", s.atol.is_some())],
+                "rtol and atol are for method = \"dopri5\"; rk4 takes a fixed step",
+            )?;
+            let step = positive(ctx, "simulation", "step", s.step.unwrap_or(1e-4))?;
+            let ratio = output_step / step;
+            if step > output_step || (ratio - ratio.round()).abs() > 1e-9 * ratio {
+                return Err(ctx.err(
+                    "simulation",
+                    "step",
+                    format!(
+                        "expected a step that divides output_step = {output_step} s, got {step}"
+                    ),
+                ));
+            }
+            let scale = (n_actuators as f64 / 4.0).max(1.0);
+            let steps = duration / step;
+            let limit = MAX_SIM_STEPS / scale;
+            if steps > limit {
+                return Err(ctx.err(
+                    "simulation",
+                    "step",
+                    format!(
+                        "{step:e} s over duration = {duration} s is {steps:.1e} steps; at most {limit:.1e} allowed for this plant"
+                    ),
+                ));
+            }
+            IntegratorKind::Rk4 { step }
+        }
+        "dopri5" => {
+            ctx.refuse(
+                "simulation",
+                &[("step", s.step.is_some())],
+                "dopri5 chooses its own steps from rtol and atol",
+            )?;
+            IntegratorKind::Dopri5 {
+                rtol: positive(ctx, "simulation", "rtol", s.rtol.unwrap_or(1e-8))?,
+                atol: positive(ctx, "simulation", "atol", s.atol.unwrap_or(1e-10))?,
+            }
+        }
+        other => {
+            return Err(ctx.err(
+                "simulation",
+                "method",
+                format!("unknown method \"{other}\": expected \"rk4\" or \"dopri5\""),
+            ))
+        }
+    };
+    Ok(SimulationDesign {
+        duration,
+        output_step,
+        integrator,
+    })
+}
+
+/// The wrench set: `box` needs `fx` and `fy`, `disk` needs `center` and `radius`
+/// (no defaults), `trajectory` takes neither. A `[workspace]` without `wrench`
+/// is a box, by default `fx = fy = [-1, 1]` N.
+pub(super) fn build_workspace(
+    w: &WorkspaceSpec,
+    plant: &PlantModel,
+    trajectory: &Trajectory,
+    ctx: &Ctx<'_>,
+) -> Result<WorkspaceDesign, DesignError> {
+    use crate::workspace_map::WrenchSet;
+    let grid = w.grid.unwrap_or(81);
+    if !(2..=2001).contains(&grid) {
+        return Err(ctx.err(
+            "workspace",
+            "grid",
+            format!("expected 2..=2001 points per axis, got {grid}"),
+        ));
+    }
+    let written = w.wrench.is_some();
+    let range = |key: &str, r: Option<&Vec<f64>>| -> Result<[f64; 2], DesignError> {
+        let r = match r {
+            Some(r) => checked_arr::<2>(ctx, "workspace", key, r)?,
+            None if written => {
+                return Err(ctx.err(
+                    "workspace",
+                    key,
+                    format!("missing: wrench = \"box\" needs {key} = [min, max] (N)"),
+                ))
+            }
+            None => [-1.0, 1.0],
+        };
+        if r[0] > r[1] {
+            return Err(ctx.err(
+                "workspace",
+                key,
+                format!("expected [min, max] with min <= max, got {r:?}"),
+            ));
+        }
+        Ok(r)
+    };
+    let wrench = match w.wrench.as_deref().unwrap_or("box") {
+        "box" => {
+            ctx.refuse(
+                "workspace",
+                &[
+                    ("center", w.center.is_some()),
+                    ("radius", w.radius.is_some()),
+                ],
+                "center and radius are for wrench = \"disk\", not \"box\"",
+            )?;
+            WrenchSet::Box {
+                fx: range("fx", w.fx.as_ref())?,
+                fy: range("fy", w.fy.as_ref())?,
+            }
+        }
+        "disk" => {
+            ctx.refuse(
+                "workspace",
+                &[("fx", w.fx.is_some()), ("fy", w.fy.is_some())],
+                "fx and fy are for wrench = \"box\", not \"disk\"",
+            )?;
+            let center = match &w.center {
+                Some(c) => checked_arr::<2>(ctx, "workspace", "center", c)?,
+                None => {
+                    return Err(ctx.err(
+                        "workspace",
+                        "center",
+                        "missing: wrench = \"disk\" needs center = [fx, fy] (N)",
+                    ))
+                }
+            };
+            let radius = w.radius.ok_or_else(|| {
+                ctx.err(
+                    "workspace",
+                    "radius",
+                    "missing: wrench = \"disk\" needs radius (N)",
+                )
+            })?;
+            if !radius.is_finite() || radius < 0.0 {
+                return Err(ctx.err(
+                    "workspace",
+                    "radius",
+                    format!("expected a finite number >= 0 (N), got {radius}"),
+                ));
+            }
+            WrenchSet::Disk { center, radius }
+        }
+        "trajectory" => {
+            ctx.refuse(
+                "workspace",
+                &[
+                    ("fx", w.fx.is_some()),
+                    ("fy", w.fy.is_some()),
+                    ("center", w.center.is_some()),
+                    ("radius", w.radius.is_some()),
+                ],
+                "wrench = \"trajectory\" takes its forces from the reference",
+            )?;
+            let mass = match plant {
+                PlantModel::TendonStiff(p) => p.params.mass,
+                PlantModel::TendonElastic(p) => p.params.mass,
+                PlantModel::Chain { .. } => {
+                    return Err(ctx.err("workspace", "wrench", "\"trajectory\" needs a tendon rig"))
+                }
+            };
+            // The net force the workpiece needs along the reference: m qdd_d(t),
+            // sampled over one period (a circle) or at the set point.
+            let period = match trajectory {
+                Trajectory::Circle { omega, .. } if *omega != 0.0 => {
+                    2.0 * std::f64::consts::PI / omega.abs()
+                }
+                _ => 0.0,
+            };
+            let list = (0..64)
+                .map(|k| {
+                    let a = trajectory.at(period * k as f64 / 64.0).qdd;
+                    [mass * a[0], mass * a[1]]
+                })
+                .collect();
+            WrenchSet::List(list)
+        }
+        other => {
+            return Err(ctx.err(
+                "workspace",
+                "wrench",
+                format!(
+                    "unknown wrench set \"{other}\": expected \"box\", \"disk\" or \"trajectory\""
+                ),
+            ))
+        }
+    };
+    Ok(WorkspaceDesign { wrench, grid })
+}
