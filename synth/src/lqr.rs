@@ -36,6 +36,101 @@ pub struct LqeSolution {
     pub status: RiccatiStatus,
 }
 
+/// Relative tolerance of the weight checks of the regulators and estimators: a weight
+/// `M` counts as positive semidefinite when `lambda_min(M) >= -WEIGHT_TOL |M|_F` (a few
+/// hundred roundings of the entries, enough for a `C^T C` formed in floating point).
+pub const WEIGHT_TOL: f64 = 1e-12;
+
+/// Checks what the optimal-control theory needs of the cost: `Q >= 0`, `R > 0` and,
+/// with a cross term `S`, `[[Q, S], [S^T, R]] >= 0`, each to [`WEIGHT_TOL`] relative to
+/// its Frobenius norm. Names are the user's keys (`q`, `r`, `s`). Shapes that do not fit
+/// are left to the Riccati solver's own checks.
+fn check_weights(
+    q: MatRef<'_, f64>,
+    r: MatRef<'_, f64>,
+    s: Option<MatRef<'_, f64>>,
+    names: [&str; 3],
+    cost: &str,
+) -> Result<()> {
+    use crate::error::SynthError;
+    use faer::Side;
+    let (n, m) = (q.nrows(), r.nrows());
+    if q.ncols() != n || r.ncols() != m {
+        return Ok(());
+    }
+    if let Some(s) = s {
+        if s.nrows() != n || s.ncols() != m {
+            return Ok(());
+        }
+    }
+    if !q.is_all_finite() || !r.is_all_finite() || s.is_some_and(|s| !s.is_all_finite()) {
+        return Ok(());
+    }
+    let min_eig = |mat: &Mat<f64>| -> f64 {
+        let sym = Mat::from_fn(mat.nrows(), mat.ncols(), |i, j| {
+            0.5 * (mat[(i, j)] + mat[(j, i)])
+        });
+        sym.self_adjoint_eigenvalues(Side::Lower)
+            .ok()
+            .and_then(|v| v.first().copied())
+            .unwrap_or(f64::NAN)
+    };
+    let fail = |what: &str, required: String, min_eigenvalue: f64| {
+        Err(SynthError::NotPositiveDefinite {
+            what: what.into(),
+            required,
+            min_eigenvalue,
+        })
+    };
+    let qm = q.to_owned();
+    let lq = min_eig(&qm);
+    if lq < -WEIGHT_TOL * qm.norm_l2() {
+        return fail(
+            names[0],
+            format!(
+                "positive semidefinite ({cost}; tolerance {WEIGHT_TOL:e} |{}|_F)",
+                names[0]
+            ),
+            lq,
+        );
+    }
+    let rm = r.to_owned();
+    let lr = min_eig(&rm);
+    if !(lr > WEIGHT_TOL * rm.norm_l2()) {
+        return fail(
+            names[1],
+            format!(
+                "positive definite ({cost}; tolerance {WEIGHT_TOL:e} |{}|_F)",
+                names[1]
+            ),
+            lr,
+        );
+    }
+    if let Some(s) = s {
+        let big = Mat::from_fn(n + m, n + m, |i, j| match (i < n, j < n) {
+            (true, true) => q[(i, j)],
+            (true, false) => s[(i, j - n)],
+            (false, true) => s[(j, i - n)],
+            (false, false) => r[(i - n, j - n)],
+        });
+        let lb = min_eig(&big);
+        if lb < -WEIGHT_TOL * big.norm_l2() {
+            return fail(
+                names[2],
+                format!(
+                    "such that [[{q}, {s}], [{s}^T, {r}]] is positive semidefinite ({cost}; \
+                     tolerance {WEIGHT_TOL:e} of its |.|_F)",
+                    q = names[0],
+                    s = names[2],
+                    r = names[1]
+                ),
+                lb,
+            );
+        }
+    }
+    Ok(())
+}
+
 fn regulator(sol: RiccatiSolution) -> LqrSolution {
     LqrSolution {
         k: sol.k,
@@ -60,8 +155,13 @@ fn estimator(sol: RiccatiSolution) -> LqeSolution {
 /// `xd = A x + B u` with `K = R^-1 (B^T X + S^T)`, `X` the stabilizing solution of
 /// `A^T X + X A - (X B + S) R^-1 (B^T X + S^T) + Q = 0`.
 ///
+/// The cost must be one a minimum exists for: `Q >= 0`, `R > 0` and, with `S`,
+/// `[[Q, S], [S^T, R]] >= 0`, each to [`WEIGHT_TOL`] relative to its Frobenius norm
+/// ([`care`] itself accepts an indefinite `Q`, as H-infinity problems need).
+///
 /// # Errors
-/// As [`care`].
+/// As [`care`], and [`SynthError::NotPositiveDefinite`](crate::SynthError) naming `Q`,
+/// `R` or `S` when the weights fail that check.
 ///
 /// # Examples
 /// ```
@@ -80,6 +180,7 @@ pub fn lqr(
     r: MatRef<'_, f64>,
     s: Option<MatRef<'_, f64>>,
 ) -> Result<LqrSolution> {
+    check_weights(q, r, s, ["Q", "R", "S"], REGULATOR_COST)?;
     Ok(regulator(care(a, b, q, r, &with_cross(s))?))
 }
 
@@ -87,8 +188,10 @@ pub fn lqr(
 /// with `X` the stabilizing solution of
 /// `A^T X A - X - (A^T X B + S)(R + B^T X B)^-1 (B^T X A + S^T) + Q = 0`.
 ///
+/// The weights are checked as for [`lqr`].
+///
 /// # Errors
-/// As [`dare`].
+/// As [`dare`], and [`SynthError::NotPositiveDefinite`](crate::SynthError) as for [`lqr`].
 ///
 /// # Examples
 /// ```
@@ -108,6 +211,7 @@ pub fn dlqr(
     r: MatRef<'_, f64>,
     s: Option<MatRef<'_, f64>>,
 ) -> Result<LqrSolution> {
+    check_weights(q, r, s, ["Q", "R", "S"], REGULATOR_COST)?;
     Ok(regulator(dare(a, b, q, r, &with_cross(s))?))
 }
 
@@ -117,8 +221,13 @@ pub fn dlqr(
 /// `A P + P A^T - (P C^T + G N_N) R_N^-1 (C P + N_N^T G^T) + G Q_N G^T = 0`,
 /// i.e. [`care`] on `(A^T, C^T, G Q_N G^T, R_N, S = G N_N)`.
 ///
+/// The noise statistics must be covariances: `Q_N >= 0`, `R_N > 0` and, with `N_N`,
+/// `[[Q_N, N_N], [N_N^T, R_N]] >= 0`, to [`WEIGHT_TOL`] as for [`lqr`].
+///
 /// # Errors
-/// As [`care`]; shape errors name the dual problem's matrices.
+/// As [`care`]; shape errors name the dual problem's matrices;
+/// [`SynthError::NotPositiveDefinite`](crate::SynthError) naming `Q`, `R` or `N` when
+/// the covariances fail that check.
 ///
 /// # Examples
 /// ```
@@ -160,8 +269,10 @@ pub fn kalman(
 /// `y = C x + v`: `L = (A P C^T + G N_N)(C P C^T + R_N)^-1` with `P` the stabilizing
 /// solution of the dual DARE (the predictor form: `xhat+ = A xhat + B u + L (y - C xhat)`).
 ///
+/// The covariances are checked as for [`lqe`].
+///
 /// # Errors
-/// As [`dare`].
+/// As [`dare`], and [`SynthError::NotPositiveDefinite`](crate::SynthError) as for [`lqe`].
 ///
 /// # References
 /// Anderson, Moore, "Optimal Filtering", 1979, ch. 4; python-control `dlqe`.
@@ -175,6 +286,9 @@ pub fn dlqe(
 ) -> Result<LqeSolution> {
     estimate(dare, a, g, c, qn, rn, nn)
 }
+
+const REGULATOR_COST: &str = "the regulator minimizes x^T Q x + 2 x^T S u + u^T R u";
+const ESTIMATOR_COST: &str = "Q, R and the cross term N are noise covariances";
 
 type Dual = (Mat<f64>, Mat<f64>, Mat<f64>, Option<Mat<f64>>);
 
@@ -205,6 +319,7 @@ fn estimate(
     nn: Option<MatRef<'_, f64>>,
 ) -> Result<LqeSolution> {
     let (at, ct, gq, s) = dual(a, g, c, qn, nn)?;
+    check_weights(qn, rn, nn, ["Q", "R", "N"], ESTIMATOR_COST)?;
     let opts = with_cross(s.as_ref().map(|s| s.as_ref()));
     Ok(estimator(solver(
         at.as_ref(),

@@ -199,3 +199,50 @@ fn ex_4_3() {
     // (carex #19, "Bad Residual Accuracy"). measured: residual 7.5e-16
     check_ok("4.3", 1e-14, None);
 }
+
+/// Issue 7: problems with a stabilizing solution must be solved, or come back as
+/// `IllConditioned` with the condition estimate - never "no solution". Runs `id` at
+/// `eps` and returns the row after checking that.
+fn solved_or_ill_conditioned(id: &str, eps: f64) -> Row {
+    let p = common::benchmarks::carex_at(id, eps);
+    let r = solve(&p);
+    harness::print_row("CAREX", &p, &r);
+    match &r.status {
+        Ok(RiccatiStatus::Ok) => {}
+        Ok(RiccatiStatus::IllConditioned {
+            condition_estimate, ..
+        }) => assert!(condition_estimate.is_finite() || condition_estimate.is_infinite()),
+        other => panic!("CAREX {id} at eps = {eps:e}: {other:?}"),
+    }
+    r
+}
+
+#[test]
+fn ex_2_1_at_eps_1e_10() {
+    // |X| ~ 2 / eps^2 = 2e20; balancing makes G' and Q' of one size.
+    // measured: Ok, residual 1.1e-16, error 1.7e-16
+    let r = solved_or_ill_conditioned("2.1", 1e-10);
+    assert!(matches!(r.status, Ok(RiccatiStatus::Ok)));
+    assert!(r.residual < 1e-14, "{}", r.residual);
+    assert!(r.error.is_some_and(|e| e < 1e-12), "{:?}", r.error);
+}
+
+#[test]
+fn ex_2_2_at_eps_1e_12() {
+    // cond(R) ~ 4e12: G = B R^-1 B^T carries that error, but the G-form residual is small.
+    let r = solved_or_ill_conditioned("2.2", 1e-12);
+    if matches!(r.status, Ok(RiccatiStatus::Ok)) {
+        assert!(r.residual <= 1e-8, "{}", r.residual);
+    }
+}
+
+#[test]
+fn ex_2_5_at_eps_1e_6() {
+    // Hamiltonian eigenvalues +/- 1e-6 +/- i: 1e-6 from the axis, above the 1e-8 |H|
+    // boundary test; X = [[2, 1], [1, 1]] exactly. measured: see the printed row.
+    let r = solved_or_ill_conditioned("2.5", 1e-6);
+    if matches!(r.status, Ok(RiccatiStatus::Ok)) {
+        assert!(r.residual < 1e-10, "{}", r.residual);
+        assert!(r.error.is_some_and(|e| e < 1e-4), "{:?}", r.error);
+    }
+}

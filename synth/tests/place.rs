@@ -300,10 +300,10 @@ fn repeated_poles_beyond_rank_b() {
     );
 }
 
-/// A pole multiplicity beyond rank B that no single-input reduction `(A, B g)` can reach
-/// (a non-cyclic A) is the outcome `MultiplicityExceedsRank` with a zero gain.
+/// A pole multiplicity beyond rank B where no plain reduction `(A, B g)` is controllable
+/// (a non-cyclic A) is reached by Heymann's `K = F + g k`: placed, one Jordan block.
 #[test]
-fn multiplicity_exceeds_rank_outcome() {
+fn multiplicity_beyond_rank_b_by_heymann_reduction() {
     let a = Mat::<f64>::zeros(3, 3);
     let b = mat![[1.0, 0.0], [0.0, 1.0], [1.0, 1.0]];
     // rank B = 2 < 3 = n: (0, B) is not controllable: outcome Uncontrollable.
@@ -313,24 +313,87 @@ fn multiplicity_exceeds_rank_outcome() {
         "{:?}",
         s.status
     );
-    // A = diag(1, 1, 2) with B of rank 2 is controllable, but the eigenvalue 1 has
-    // geometric multiplicity 2 so no (A, B g) is controllable: a triple pole cannot be had.
+    // A = diag(1, 1, 2) with B of rank 2 is controllable; the eigenvalue 1 has geometric
+    // multiplicity 2, so no (A, B g) is controllable, but (A - B F, B g) is for almost
+    // every F: the triple pole is placed.
     let a = mat![[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 2.0]];
     let b = mat![[1.0, 0.0], [0.0, 1.0], [1.0, 1.0]];
     let s = place(a.as_ref(), b.as_ref(), &reals(&[-1.0, -1.0, -1.0])).unwrap();
-    assert!(
-        matches!(
-            s.status,
-            PlaceStatus::MultiplicityExceedsRank {
-                multiplicity: 3,
-                rank_b: 2,
-                ..
-            }
-        ),
-        "{:?}",
-        s.status
+    assert_eq!(s.status, PlaceStatus::Placed, "{}", s.method);
+    // a triple pole is held to PLACE_TOL^(1/3) = 1e-2
+    assert!((s.pole_tolerance - 1e-2).abs() < 1e-12);
+    assert!(s.max_pole_error <= 1e-2, "{}", s.max_pole_error);
+    // issue 7: A = [[0,1,0],[0,0,0],[0,0,0]], B = [e2, e3], triple pole -1; the issue's
+    // K = [[1, 2, 0], [0, 0, 1]] shows it is placeable.
+    let a = mat![[0.0, 1.0, 0.0], [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]];
+    let b = mat![[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]];
+    let k_issue = mat![[1.0, 2.0, 0.0], [0.0, 0.0, 1.0]];
+    let ev = (&a - &b * &k_issue).eigenvalues().unwrap();
+    // a Jordan block of size 3: computed eigenvalues split by ~eps^(1/3)
+    assert!(ev
+        .iter()
+        .all(|z: &faer::c64| (z.re + 1.0).abs() < 1e-4 && z.im.abs() < 1e-4));
+    let s = place(a.as_ref(), b.as_ref(), &reals(&[-1.0, -1.0, -1.0])).unwrap();
+    assert_eq!(s.status, PlaceStatus::Placed, "{}", s.method);
+    assert!(s.max_pole_error <= 1e-2, "{}", s.max_pole_error);
+    println!(
+        "issue 7 triple pole: error {:e}, method {}",
+        s.max_pole_error, s.method
     );
-    assert!(s.k.norm_l2() == 0.0);
+}
+
+/// A deterministic Gaussian-like random matrix (sum of 4 uniforms, LCG).
+fn pseudo_random(n: usize, m: usize, seed: &mut u64) -> Mat<f64> {
+    Mat::from_fn(n, m, |_, _| {
+        (0..4)
+            .map(|_| {
+                *seed = seed
+                    .wrapping_mul(6_364_136_223_846_793_005)
+                    .wrapping_add(1_442_695_040_888_963_407);
+                (*seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+            })
+            .sum::<f64>()
+    })
+}
+
+/// Issue 7: a random single-input system of order 10 or 30 came back "ok" with a pole
+/// error of 13.2 or 3.5e20. Whatever the accuracy reached, the status must agree with it:
+/// `Placed` only within the tolerance, else `Inaccurate` carrying the error.
+#[test]
+fn single_input_status_is_honest() {
+    let mut seed = 7;
+    for n in [10, 20, 30] {
+        let a = pseudo_random(n, n, &mut seed);
+        let b = pseudo_random(n, 1, &mut seed);
+        let poles: Vec<(f64, f64)> = (0..n).map(|i| (-1.0 - i as f64, 0.0)).collect();
+        let s = place(a.as_ref(), b.as_ref(), &poles).unwrap();
+        println!(
+            "n = {n}: error {:e}, status {:?}",
+            s.max_pole_error, s.status
+        );
+        match &s.status {
+            PlaceStatus::Placed => assert!(s.max_pole_error <= s.pole_tolerance),
+            PlaceStatus::Inaccurate {
+                max_pole_error,
+                tolerance,
+            } => {
+                assert!(*max_pole_error > *tolerance);
+                assert_eq!(*max_pole_error, s.max_pole_error);
+            }
+            other => panic!("n = {n}: {other:?}"),
+        }
+    }
+    // n = 30 with poles -1..-30 cannot be had from one input in double precision.
+    assert!(matches!(
+        place(
+            pseudo_random(30, 30, &mut seed).as_ref(),
+            pseudo_random(30, 1, &mut seed).as_ref(),
+            &(0..30).map(|i| (-1.0 - i as f64, 0.0)).collect::<Vec<_>>()
+        )
+        .unwrap()
+        .status,
+        PlaceStatus::Inaccurate { .. }
+    ));
 }
 
 #[test]
@@ -471,7 +534,14 @@ proptest! {
         let s = place(a.as_ref(), b.as_ref(), &poles).unwrap();
         // Random Gaussian-like pairs are controllable almost surely; skip the rare miss.
         prop_assume!(!matches!(s.status, PlaceStatus::Uncontrollable { .. }));
-        prop_assert_eq!(&s.status, &PlaceStatus::Placed);
+        // "Placed" exactly when every pole is within its tolerance.
+        match &s.status {
+            PlaceStatus::Placed => prop_assert!(s.max_pole_error <= s.pole_tolerance),
+            PlaceStatus::Inaccurate { max_pole_error, .. } => {
+                prop_assert!(*max_pole_error > 1e-6);
+            }
+            other => prop_assert!(false, "{:?}", other),
+        }
         // 1e-6 relative, unless the closed-loop eigenproblem itself is ill-conditioned:
         // then the bound is the first-order perturbation bound kappa(X) eps |A - B K|.
         let acl = &a - &b * &s.k;

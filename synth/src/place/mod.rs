@@ -6,8 +6,23 @@
 //! - [`acker`]: Ackermann's textbook formula, python-control `acker` (reference only).
 //! - [`place_observer`]: the dual of [`place`].
 //!
-//! Malformed input is an `Err`; an uncontrollable pair or a pole multiplicity beyond
-//! `rank B` that no single-input reduction can reach is a [`PlaceStatus`] outcome.
+//! Malformed input is an `Err`; an uncontrollable pair, a gain that does not place the
+//! poles to [`PLACE_TOL`] ([`PlaceStatus::Inaccurate`]) or a pole multiplicity beyond
+//! `rank B` that no single-input reduction reached is a [`PlaceStatus`] outcome.
+//!
+//! # What `Placed` guarantees
+//! Every requested pole `p_i` is matched (minimum-cost assignment) to an eigenvalue
+//! `lambda_i` of the computed `A - B K` with
+//! `|lambda_i - p_i| / max(1, |p_i|) <= PLACE_TOL^(1/k_i)`, `k_i` the multiplicity with
+//! which `p_i` was requested. `PLACE_TOL = 1e-6` is a relative backward error: a
+//! perturbation of relative size `delta` moves a simple eigenvalue by about `delta`
+//! times its condition number, and splits a `k`-fold eigenvalue in a Jordan block into
+//! `k` eigenvalues at distance about `delta^(1/k)` (Lidskii; [GV13] Sec. 7.2.2). So a
+//! `k`-fold pole is accepted within `1e-6^(1/k)` (`1e-3` for a double pole, `1e-2` for
+//! a triple one): the closed loop is then within relative `1e-6` of one with exactly the
+//! requested spectrum, up to the eigenvalues' own conditioning.
+//!
+//! [GV13] G. H. Golub, C. F. Van Loan, Matrix Computations, 4th ed., 2013.
 
 pub mod acker;
 pub(crate) mod kernels;
@@ -19,14 +34,23 @@ use faer::{c64, Mat, MatRef};
 pub use acker::acker;
 
 use crate::error::{Result, SynthError};
-use kernels::{check_cols, check_rows, check_square, eigenvalues, svd_full};
+use kernels::{check_cols, check_rows, check_square, eigenvalues, fro, svd_full};
 
 /// What became of a pole-placement request.
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
 pub enum PlaceStatus {
-    /// `k` places the poles; see `max_pole_error` for how accurately.
+    /// `k` places every pole to its tolerance (see the module documentation):
+    /// `max_pole_error` and `pole_tolerance` say how accurately.
     Placed,
+    /// A gain was computed, but some eigenvalue of `A - B K` misses its requested pole
+    /// by more than the tolerance: `k` is returned for inspection, not for use.
+    Inaccurate {
+        /// The matched relative error of the worst pole, `|lambda - p| / max(1, |p|)`.
+        max_pole_error: f64,
+        /// The tolerance that pole was held to, `PLACE_TOL^(1/k)` for a `k`-fold pole.
+        tolerance: f64,
+    },
     /// The pair is not controllable (for [`place_observer`]: not observable); these
     /// modes of `A` cannot be moved by any feedback. `k` is zero.
     Uncontrollable {
@@ -36,7 +60,10 @@ pub enum PlaceStatus {
         controllable_dim: usize,
     },
     /// A pole repeats more often than `rank B` and no single-input reduction
-    /// `(A, B g)` is controllable, so no gain is proposed. `k` is zero.
+    /// `(A - B F, B g)` (Heymann's lemma, random `F`, `g`) came out controllable to
+    /// working precision within the tries, so no gain is proposed. `k` is zero. For a
+    /// controllable `(A, B)` such a reduction exists in theory, so this outcome is a
+    /// numerical failure, not a structural one.
     MultiplicityExceedsRank {
         /// The repeated pole, `(re, im)`.
         pole: (f64, f64),
@@ -62,6 +89,9 @@ pub struct PlaceSolution {
     /// `max_i |achieved_i - target_i| / max(|target_i|, 1)` after a minimum-cost matching
     /// of achieved to requested poles.
     pub max_pole_error: f64,
+    /// The tolerance of the pole with the largest error-to-tolerance ratio,
+    /// `PLACE_TOL^(1/k)` for a pole requested `k` times.
+    pub pole_tolerance: f64,
     /// Which algorithm produced `k`.
     pub method: String,
     /// Whether the poles were placed.
@@ -82,6 +112,8 @@ pub struct PlaceObserverSolution {
     pub achieved_poles: Vec<(f64, f64)>,
     /// As [`PlaceSolution::max_pole_error`].
     pub max_pole_error: f64,
+    /// As [`PlaceSolution::pole_tolerance`].
+    pub pole_tolerance: f64,
     /// Which algorithm produced `l`.
     pub method: String,
     /// Whether the poles were placed; `Uncontrollable` here means unobservable.
@@ -108,6 +140,17 @@ impl Pole {
             Pole::Pair(s, w) => c64::new(s, w),
         }
     }
+}
+
+/// Relative backward tolerance of pole placement: a simple pole counts as placed when
+/// `|lambda - p| / max(1, |p|) <= PLACE_TOL`, a `k`-fold one within `PLACE_TOL^(1/k)`
+/// (see the module documentation for why).
+pub const PLACE_TOL: f64 = 1e-6;
+
+/// The tolerance of a pole requested `multiplicity` times: `PLACE_TOL^(1/multiplicity)`.
+#[must_use]
+pub fn pole_tolerance(multiplicity: usize) -> f64 {
+    PLACE_TOL.powf(1.0 / multiplicity.max(1) as f64)
 }
 
 fn pair_tol(re: f64, im: f64) -> f64 {
@@ -279,31 +322,66 @@ fn hungarian(cost: &[Vec<f64>]) -> Vec<usize> {
 
 /// `max_i |achieved - target| / max(|target|, 1)` under the minimum-cost matching.
 pub(crate) fn matched_pole_error(targets: &[c64], achieved: &[c64]) -> f64 {
+    matched_errors(targets, achieved).0
+}
+
+/// The matched error and, for the pole with the largest ratio of its error to its
+/// tolerance [`pole_tolerance`] (multiplicity counted among `targets`), that ratio and
+/// tolerance: `(max error, max ratio, tolerance of the worst pole)`.
+pub(crate) fn matched_errors(targets: &[c64], achieved: &[c64]) -> (f64, f64, f64) {
     if targets.len() != achieved.len() || targets.is_empty() {
         return if targets.len() == achieved.len() {
-            0.0
+            (0.0, 0.0, PLACE_TOL)
+        } else {
+            (f64::INFINITY, f64::INFINITY, PLACE_TOL)
+        };
+    }
+    let cost = error_matrix(targets, achieved);
+    let assign = hungarian(&cost);
+    let mut worst = (0.0_f64, -1.0_f64, PLACE_TOL);
+    for (i, &j) in assign.iter().enumerate() {
+        let t = targets[i];
+        let k = targets
+            .iter()
+            .filter(|z| (*z - t).norm() <= pair_tol(t.re, t.im))
+            .count();
+        let tol = pole_tolerance(k);
+        let e = cost[i][j];
+        let ratio = if e.is_finite() {
+            e / tol
         } else {
             f64::INFINITY
         };
+        worst.0 = worst.0.max(if e.is_nan() { f64::INFINITY } else { e });
+        if ratio > worst.1 {
+            worst.1 = ratio;
+            worst.2 = tol;
+        }
     }
-    let cost: Vec<Vec<f64>> = targets
+    worst
+}
+
+fn error_matrix(targets: &[c64], achieved: &[c64]) -> Vec<Vec<f64>> {
+    targets
         .iter()
         .map(|t| {
             achieved
                 .iter()
-                .map(|a| (a - t).norm() / t.norm().max(1.0))
+                .map(|a| {
+                    let e = (a - t).norm() / t.norm().max(1.0);
+                    if e.is_nan() {
+                        f64::INFINITY
+                    } else {
+                        e
+                    }
+                })
                 .collect()
         })
-        .collect();
-    let assign = hungarian(&cost);
-    assign
-        .iter()
-        .enumerate()
-        .map(|(i, &j)| cost[i][j])
-        .fold(0.0, f64::max)
+        .collect()
 }
 
-/// Builds a [`PlaceSolution`] from a gain: computes `eig(A - B K)` and the matched error.
+/// Builds a [`PlaceSolution`] from a gain: computes `eig(A - B K)` and the matched error;
+/// a `Placed` gain that misses a pole's tolerance becomes [`PlaceStatus::Inaccurate`].
 /// (Internal; the arguments are the solution's fields.)
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn finish(
@@ -317,12 +395,24 @@ pub(crate) fn finish(
     eigenvector_condition: Option<f64>,
 ) -> Result<PlaceSolution> {
     let acl = a - b * &k;
-    let achieved = eigenvalues("A - B K", acl.as_ref())?;
-    let max_pole_error = matched_pole_error(&expand(poles), &achieved);
+    let achieved = if acl.as_ref().is_all_finite() {
+        eigenvalues("A - B K", acl.as_ref())?
+    } else {
+        vec![c64::new(f64::NAN, f64::NAN); a.nrows()]
+    };
+    let (max_pole_error, ratio, pole_tolerance) = matched_errors(&expand(poles), &achieved);
+    let status = match status {
+        PlaceStatus::Placed if !(ratio <= 1.0) => PlaceStatus::Inaccurate {
+            max_pole_error,
+            tolerance: pole_tolerance,
+        },
+        other => other,
+    };
     Ok(PlaceSolution {
         k,
         achieved_poles: achieved.iter().map(|z| (z.re, z.im)).collect(),
         max_pole_error,
+        pole_tolerance,
         method: method.to_string(),
         status,
         iterations,
@@ -391,10 +481,16 @@ fn input_directions(v: MatRef<'_, f64>, r: usize) -> Vec<Vec<f64>> {
 /// input (`rank B = 1`) the gain is unique and computed through the controller-Hessenberg
 /// form ([`siso`]), any multiplicities allowed. With `rank B >= 2` the closed-loop
 /// eigenvectors are chosen by KNV method 0 ([`knv`]) to be as orthogonal as possible,
-/// which requires every pole's multiplicity to be at most `rank B`; beyond that a
-/// single-input reduction `(A, B g)` is tried, else the outcome is
-/// [`PlaceStatus::MultiplicityExceedsRank`]. An uncontrollable `(A, B)` is the outcome
-/// [`PlaceStatus::Uncontrollable`] with the fixed modes, and a zero `K`.
+/// which requires every pole's multiplicity to be at most `rank B`. Beyond that the
+/// closed loop cannot be diagonalizable with those poles, and Heymann's single-input
+/// reduction is used: `K = F + g k` with `F` such that `(A - B F, B g)` is controllable
+/// (exists for every controllable `(A, B)` and `B g != 0`, [H68]), `k` the single-input
+/// gain; every repeated pole then has one Jordan block (geometric multiplicity 1).
+/// Every computed gain is checked: status [`PlaceStatus::Placed`] means each pole was
+/// placed to within [`pole_tolerance`] (`PLACE_TOL^(1/k)` for a `k`-fold pole, see the
+/// module documentation), otherwise [`PlaceStatus::Inaccurate`] with the error.
+/// An uncontrollable `(A, B)` is the outcome [`PlaceStatus::Uncontrollable`] with the
+/// fixed modes, and a zero `K`.
 ///
 /// # Errors
 /// [`SynthError::NotSquare`] for a non-square `A`; [`SynthError::DimensionMismatch`] if
@@ -417,7 +513,9 @@ fn input_directions(v: MatRef<'_, f64>, r: usize) -> Vec<Vec<f64>> {
 /// # References
 /// [KNV85] J. Kautsky, N. K. Nichols, P. Van Dooren, "Robust pole assignment in linear
 /// state feedback", Int. J. Control 41(5) (1985), method 0 (Sec. 5); SciPy
-/// `scipy.signal.place_poles`; python-control `place`, `acker`.
+/// `scipy.signal.place_poles`; python-control `place`, `acker`. [H68] M. Heymann,
+/// "Comments on 'On pole assignment in multi-input controllable linear systems'",
+/// IEEE Trans. Automat. Control 13(6) (1968), 748-749 (the lemma).
 pub fn place(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
@@ -443,14 +541,7 @@ pub fn place(
     let tol = crate::structure::default_rank_tol(n) * sv.s.first().copied().unwrap_or(0.0);
     let r = sv.s.iter().filter(|&&s| s > tol).count();
     let (mult, pole) = max_multiplicity(&p);
-    let directions: Vec<Vec<f64>> = if r == 1 {
-        input_directions(sv.v.as_ref(), 1)
-            .into_iter()
-            .take(1)
-            .collect()
-    } else if mult > r {
-        input_directions(sv.v.as_ref(), r)
-    } else {
+    if r >= 2 && mult <= r {
         let out = knv::knv0(a, b, r, &p)?;
         return match out {
             knv::KnvOutcome::Gain {
@@ -482,20 +573,50 @@ pub fn place(
                 None,
             ),
         };
-    };
-    for g in &directions {
+    }
+    // One effective input, or a multiplicity beyond rank B: the single-input reduction
+    // K = F + g k with (A - B F, B g) controllable (Heymann's lemma), then the unique
+    // single-input gain k of (A - B F, B g). Each repeated pole becomes one Jordan block.
+    let directions = input_directions(sv.v.as_ref(), r);
+    let scale = fro(a).max(1.0) / fro(b).max(f64::MIN_POSITIVE);
+    let mut seed: u64 = 0xD1B5_4A32_D192_ED03;
+    let mut best: Option<PlaceSolution> = None;
+    let tries = if r == 1 { 1 } else { HEYMANN_TRIES };
+    for attempt in 0..tries {
+        // F = 0 first (the plain reduction (A, B g)), then random F of the size of A / B.
+        let f = if attempt < 2 {
+            Mat::<f64>::zeros(m, n)
+        } else {
+            Mat::from_fn(m, n, |_, _| scale * uniform(&mut seed))
+        };
+        let g = &directions[attempt % directions.len()];
+        let af = a - b * &f;
         let bg: Vec<f64> = (0..n)
             .map(|i| (0..m).map(|j| b[(i, j)] * g[j]).sum())
             .collect();
-        if let Some(krow) = siso::hessenberg_place(a, &bg, &p) {
-            let k = Mat::from_fn(m, n, |i, j| g[i] * krow[j]);
-            let method = if r == 1 {
-                "Hessenberg-Ackermann (single input)"
-            } else {
-                "Hessenberg-Ackermann on B g (multiplicity > rank B)"
-            };
-            return finish(a, b, k, &p, method, PlaceStatus::Placed, 0, None);
+        let Some(krow) = siso::hessenberg_place(af.as_ref(), &bg, &p) else {
+            continue;
+        };
+        let k = Mat::from_fn(m, n, |i, j| f[(i, j)] + g[i] * krow[j]);
+        let method = if r == 1 {
+            "Hessenberg-Ackermann (single input)"
+        } else {
+            "Heymann reduction K = F + g k, Hessenberg-Ackermann on (A - B F, B g)"
+        };
+        let sol = finish(a, b, k, &p, method, PlaceStatus::Placed, 0, None)?;
+        let done = sol.status == PlaceStatus::Placed;
+        if best
+            .as_ref()
+            .is_none_or(|b0| sol.max_pole_error < b0.max_pole_error)
+        {
+            best = Some(sol);
         }
+        if done {
+            break;
+        }
+    }
+    if let Some(sol) = best {
+        return Ok(sol);
     }
     let z = pole.complex();
     finish(
@@ -512,6 +633,17 @@ pub fn place(
         0,
         None,
     )
+}
+
+/// How many `(F, g)` pairs the single-input reduction tries before giving up.
+const HEYMANN_TRIES: usize = 12;
+
+/// A deterministic uniform number in `[-0.5, 0.5)` (64-bit LCG, Knuth's MMIX constants).
+fn uniform(seed: &mut u64) -> f64 {
+    *seed = seed
+        .wrapping_mul(6_364_136_223_846_793_005)
+        .wrapping_add(1_442_695_040_888_963_407);
+    ((*seed >> 11) as f64 / (1u64 << 53) as f64) - 0.5
 }
 
 /// Observer pole placement, the dual of [`place`]: the gain `L` (`n x p`) with
@@ -544,6 +676,7 @@ pub fn place_observer(
         l: s.k.transpose().to_owned(),
         achieved_poles: s.achieved_poles,
         max_pole_error: s.max_pole_error,
+        pole_tolerance: s.pole_tolerance,
         method: s.method,
         status: s.status,
         iterations: s.iterations,

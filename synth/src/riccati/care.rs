@@ -170,8 +170,37 @@ pub fn care_g(
     Ok(solve_g(a, gs.as_ref(), qs.as_ref(), opts))
 }
 
-/// The G-form solver on checked, symmetric inputs.
+/// The G-form solver on checked, symmetric inputs: balances ([`super::balance`]),
+/// solves and decides the outcome on the balanced problem, and maps `X`, the poles and
+/// the reported modes back. The residual is that of the balanced equation.
 pub(crate) fn solve_g(
+    a: MatRef<'_, f64>,
+    g: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    opts: &CareOptions<'_>,
+) -> RiccatiSolution {
+    let bal = super::balance::balance(a, g, q, true);
+    let mut sol = solve_balanced(bal.a.as_ref(), bal.g.as_ref(), bal.q.as_ref(), opts);
+    let c = bal.c;
+    if sol.status == RiccatiStatus::Ok {
+        sol.x = bal.unscale_x(sol.x.as_ref());
+        crate::lyapunov::symmetrize(&mut sol.x);
+    }
+    for p in &mut sol.closed_loop_poles {
+        *p = (p.0 / c, p.1 / c);
+    }
+    sol.spectral_abscissa /= c;
+    match &mut sol.status {
+        RiccatiStatus::NotStabilizable { mode, .. } | RiccatiStatus::NotDetectable { mode, .. } => {
+            *mode = (mode.0 / c, mode.1 / c);
+        }
+        _ => {}
+    }
+    sol
+}
+
+/// The solver proper, on a balanced problem.
+fn solve_balanced(
     a: MatRef<'_, f64>,
     g: MatRef<'_, f64>,
     q: MatRef<'_, f64>,
@@ -192,46 +221,123 @@ pub(crate) fn solve_g(
         refinement_steps: 0,
     };
     let converged = stage.converged;
-    let Some(mut x0) = stage.x else {
-        sol.status = fail_status(a, g, q, f64::NAN, converged);
+    // Candidates for Newton's start: the sign function's X0, then (if that does not
+    // give an acceptable X) the stable eigenvectors of H, which stay usable when
+    // eigenvalues near the axis slow the sign function down or spoil its accuracy.
+    let mut best: Option<(super::newton::Refined, Vec<(f64, f64)>, f64, bool)> = None;
+    // From the eigenvector start, which picks eigenvalues by the sign of their computed
+    // real part, stable means left of the axis by more than the tolerance with which
+    // `classify_care` calls a Hamiltonian eigenvalue "on the axis", 1e-8 |H|_F (so that
+    // a boundary case such as CAREX 2.5 at eps = 0 is not taken for stable); the sign
+    // function's candidate only needs `max Re < 0` (CAREX 2.8 has a pole 1e-13 from it).
+    let h_norm = (2.0 * a.norm_l2().powi(2) + g.norm_l2().powi(2) + q.norm_l2().powi(2)).sqrt();
+    let margin = 1e-8 * h_norm;
+    let mut first = stage.x;
+    for attempt in 0..2 {
+        let x0 = if attempt == 0 {
+            first.take()
+        } else {
+            eigenvector_start(a, g, q)
+        };
+        let Some(mut x0) = x0 else {
+            continue;
+        };
+        crate::lyapunov::symmetrize(&mut x0);
+        let refined = refine_care(a, g, q, x0, opts.max_refinement_steps);
+        let ac = a - g * &refined.x;
+        let poles: Vec<(f64, f64)> = match ac.eigenvalues() {
+            Ok(ev) => ev.iter().map(|c| (c.re, c.im)).collect(),
+            Err(_) => Vec::new(),
+        };
+        let abscissa = poles.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
+        let hurwitz = poles.len() == n && abscissa < if attempt == 0 { 0.0 } else { -margin };
+        let accepted = hurwitz && refined.residual <= opts.accept_residual;
+        let better = best.as_ref().is_none_or(|(r0, _, _, h0)| {
+            (hurwitz && !h0) || (hurwitz == *h0 && refined.residual < r0.residual)
+        });
+        if better {
+            best = Some((refined, poles, abscissa, hurwitz));
+        }
+        if accepted {
+            break;
+        }
+    }
+    let Some((refined, poles, abscissa, hurwitz)) = best else {
+        sol.status = fail_status(a, g, q, f64::NAN, converged, stage.condition);
         return sol;
     };
-    crate::lyapunov::symmetrize(&mut x0);
-    let refined = refine_care(a, g, q, x0, opts.max_refinement_steps);
     sol.refinement_steps = refined.steps;
     sol.residual = refined.residual;
-    let ac = a - g * &refined.x;
-    let poles: Vec<(f64, f64)> = match ac.eigenvalues() {
-        Ok(ev) => ev.iter().map(|c| (c.re, c.im)).collect(),
-        Err(_) => Vec::new(),
-    };
-    let abscissa = poles.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
-    let hurwitz = poles.len() == n && abscissa < 0.0;
     if hurwitz && refined.residual <= opts.accept_residual {
         sol.x = refined.x;
         sol.closed_loop_poles = poles;
         sol.spectral_abscissa = abscissa;
         sol.status = RiccatiStatus::Ok;
     } else {
-        sol.status = fail_status(a, g, q, refined.residual, hurwitz);
+        sol.status = fail_status(a, g, q, refined.residual, hurwitz, sol.condition_estimate);
     }
     sol
 }
 
+/// `X = Re(U2 U1^-1)` from the eigenvectors `[U1; U2]` of the `n` eigenvalues of
+/// `H = [[A, -G], [-Q, -A^T]]` with negative real part (the stable invariant subspace,
+/// [L79] eq. (7), with eigenvectors in place of Schur vectors); `None` if there are not
+/// exactly `n` of them or `U1` is singular.
+///
+/// [L79] A. J. Laub, "A Schur method for solving algebraic Riccati equations", IEEE
+/// Trans. Automat. Control 24(6), 913-921, 1979.
+fn eigenvector_start(
+    a: MatRef<'_, f64>,
+    g: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+) -> Option<Mat<f64>> {
+    use faer::c64;
+    let n = a.nrows();
+    let h = Mat::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+        (true, true) => a[(i, j)],
+        (true, false) => -g[(i, j - n)],
+        (false, true) => -q[(i - n, j)],
+        (false, false) => -a[(j - n, i - n)],
+    });
+    let evd = h.eigen().ok()?;
+    let s = evd.S();
+    let u = evd.U();
+    let stable: Vec<usize> = (0..2 * n).filter(|&k| s[k].re < 0.0).collect();
+    if stable.len() != n {
+        return None;
+    }
+    let u1t = Mat::<c64>::from_fn(n, n, |i, j| u[(j, stable[i])]);
+    let u2t = Mat::<c64>::from_fn(n, n, |i, j| u[(n + j, stable[i])]);
+    let lu = u1t.partial_piv_lu();
+    let xt = faer::linalg::solvers::Solve::solve(&lu, u2t.as_ref());
+    let x = Mat::from_fn(n, n, |i, j| xt[(j, i)].re);
+    x.as_ref().is_all_finite().then_some(x)
+}
+
 /// The outcome when no acceptable `X` came out: eigenvalue evidence if there is any;
-/// else, if the candidate was plausible (stabilizing, residual merely too large), an
-/// iteration limit with the residual reached; else "no stabilizing solution" (`U1`
-/// singular or too ill conditioned).
+/// else, if the candidate was plausible (stabilizing, residual merely too large) or the
+/// theory guarantees a stabilizing solution (`G, Q >= 0`, and no evidence against
+/// stabilizability or on the axis), "ill conditioned" with the condition estimate and
+/// the residual reached; else "no stabilizing solution" (`U1` singular or too ill
+/// conditioned). All on the balanced problem.
 fn fail_status(
     a: MatRef<'_, f64>,
     g: MatRef<'_, f64>,
     q: MatRef<'_, f64>,
     residual: f64,
     plausible: bool,
+    condition_estimate: f64,
 ) -> RiccatiStatus {
     match classify_care(a, g, q) {
         (Some(status), _) => status,
-        (None, _) if plausible => RiccatiStatus::IterationLimit { residual },
+        (None, _)
+            if plausible || super::diagnostics::is_psd(g) && super::diagnostics::is_psd(q) =>
+        {
+            RiccatiStatus::IllConditioned {
+                condition_estimate,
+                residual,
+            }
+        }
         (None, min_re) => RiccatiStatus::NoStabilizingSolution {
             reason: format!(
                 "the stable invariant subspace is not a graph (U1 singular) or too ill \

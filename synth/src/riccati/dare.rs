@@ -94,7 +94,25 @@ pub fn dare_g(
     Ok(solve_g(a, gs.as_ref(), qs.as_ref(), opts))
 }
 
+/// The G-form solver: balances ([`super::balance`], no time scale), solves and decides
+/// the outcome on the balanced problem, and maps `X` back (the poles are invariant).
+/// The residual is that of the balanced equation.
 fn solve_g(
+    a: MatRef<'_, f64>,
+    g: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    opts: &DareOptions<'_>,
+) -> RiccatiSolution {
+    let bal = super::balance::balance(a, g, q, false);
+    let mut sol = solve_balanced(bal.a.as_ref(), bal.g.as_ref(), bal.q.as_ref(), opts);
+    if sol.status == RiccatiStatus::Ok {
+        sol.x = bal.unscale_x(sol.x.as_ref());
+        crate::lyapunov::symmetrize(&mut sol.x);
+    }
+    sol
+}
+
+fn solve_balanced(
     a: MatRef<'_, f64>,
     g: MatRef<'_, f64>,
     q: MatRef<'_, f64>,
@@ -154,7 +172,8 @@ fn norm_1(m: MatRef<'_, f64>) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// As for CARE: eigenvalue evidence first, then iteration limit or "not a graph".
+/// As for CARE: eigenvalue evidence first, then "ill conditioned" when the candidate was
+/// plausible or `G, Q >= 0` guarantee a solution, else "not a graph".
 fn fail_status(
     a: MatRef<'_, f64>,
     g: MatRef<'_, f64>,
@@ -164,7 +183,14 @@ fn fail_status(
 ) -> RiccatiStatus {
     match classify_dare(a, g, q) {
         (Some(status), _) => status,
-        (None, _) if plausible => RiccatiStatus::IterationLimit { residual },
+        (None, _)
+            if plausible || super::diagnostics::is_psd(g) && super::diagnostics::is_psd(q) =>
+        {
+            RiccatiStatus::IllConditioned {
+                condition_estimate: f64::NAN,
+                residual,
+            }
+        }
         (None, dist) => RiccatiStatus::NoStabilizingSolution {
             reason: format!(
                 "the stable deflating subspace is not a graph or too ill conditioned; \

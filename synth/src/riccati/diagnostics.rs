@@ -46,6 +46,16 @@ pub(crate) fn dare_residual(
     Some((r, rel, ac))
 }
 
+/// Whether the symmetric `m` is positive semidefinite to `1e-12 |m|_F` (the tolerance
+/// of the weight checks, [`crate::lqr::WEIGHT_TOL`]).
+pub(crate) fn is_psd(m: MatRef<'_, f64>) -> bool {
+    let tol = crate::lqr::WEIGHT_TOL * m.norm_l2();
+    m.self_adjoint_eigenvalues(faer::Side::Lower)
+        .ok()
+        .and_then(|v| v.first().copied())
+        .is_some_and(|l| l >= -tol)
+}
+
 /// Eigenvalue evidence (if any) why the Hamiltonian `H = [[A, -G], [-Q, -A^T]]` has no stabilizing graph subspace,
 /// and `min |Re(lambda(H))|`.
 pub(crate) fn classify_care(

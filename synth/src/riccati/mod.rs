@@ -8,6 +8,9 @@
 //! - `newton.rs`: Newton refinement (Kleinman / Hewer, with the exact line search of
 //!   [BB98] for CARE) using the Bartels-Stewart solvers of [`crate::lyapunov`], until
 //!   the residual stops decreasing.
+//! - `balance.rs`: symplectic diagonal balancing of `(A, G, Q)` [B01] before either
+//!   solver, so that the answer and the structure verdicts do not depend on the units
+//!   of the states or on a common scale of `Q` against `G`.
 //! - `diagnostics.rs`: residuals and, when no stabilizing solution comes out, the
 //!   Hamiltonian (or symplectic pencil) eigenvalue evidence that says why.
 //!
@@ -26,6 +29,8 @@
 //!   algorithm for continuous-time algebraic Riccati equations", Linear Algebra Appl.
 //!   396, 55-80, 2005; and Chu, Fan, Lin, Wang, "Structure-preserving algorithms for
 //!   periodic discrete-time algebraic Riccati equations", Int. J. Control 77, 2004.
+//! - [B01] P. Benner, "Symplectic balancing of Hamiltonian matrices", SIAM J. Sci.
+//!   Comput. 22(5), 1885-1904, 2001.
 //! - [K68] D. L. Kleinman, "On an iterative technique for Riccati equation
 //!   computations", IEEE Trans. Automat. Control 13, 114-115, 1968.
 //! - [H71] G. A. Hewer, "An iterative technique for the computation of the steady state
@@ -34,6 +39,7 @@
 //!   continuous-time algebraic Riccati equations", IEEE Trans. Automat. Control 43(1),
 //!   101-107, 1998.
 
+pub(crate) mod balance;
 pub mod care;
 pub mod dare;
 pub(crate) mod diagnostics;
@@ -146,6 +152,16 @@ pub enum RiccatiStatus {
         mode: (f64, f64),
         /// As in [`RiccatiStatus::NoStabilizingSolution`].
         min_abs_real_part_hamiltonian_eig: f64,
+    },
+    /// A stabilizing solution exists (weights semidefinite, no uncontrollable unstable
+    /// mode, no Hamiltonian eigenvalue on the stability boundary, all decided on the
+    /// balanced problem), but the first stage could not compute it to `accept_residual`:
+    /// the stable subspace is too ill conditioned for double precision.
+    IllConditioned {
+        /// As [`RiccatiSolution::condition_estimate`].
+        condition_estimate: f64,
+        /// The relative residual reached (NaN if none).
+        residual: f64,
     },
     /// The first stage did not converge, or refinement left the residual above
     /// `accept_residual`, with no eigenvalue evidence against existence.

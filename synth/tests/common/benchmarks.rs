@@ -967,3 +967,47 @@ pub fn darex_problem(id: &str) -> Problem {
         .find(|p| p.id == id)
         .unwrap_or_else(|| panic!("no DAREX {id}"))
 }
+
+/// CAREX 2.1, 2.2 and 2.5 at a parameter `eps` other than BB01AD's default (the data as
+/// in [`carex`]; issue 7 asks for 2.1 at 1e-10, 2.2 at 1e-12 and 2.5 at 1e-6). The exact
+/// `X` is attached for 2.1 (BB01AD's formulas) and 2.5 (`X = [[2, 1], [1, 1]]` for every
+/// eps, checked by substitution; stabilizing for eps > 0, poles `-eps +/- i`).
+pub fn carex_at(id: &str, e: f64) -> Problem {
+    match id {
+        "2.1" => {
+            let t = f64::hypot(1.0, e);
+            let x11 = (1.0 + t) / e / e;
+            let x12 = 1.0 / (2.0 + t);
+            let x22 = (1.0 - e * x12) * (1.0 + e * x12) / 4.0;
+            Problem::new(
+                "2.1",
+                "Arnold/Laub 1984, Ex.1 at a smaller eps",
+                diag(&[1., -2.]),
+                rows(2, 1, &[e, 0.]),
+            )
+            .q(rows(2, 2, &[1., 1., 1., 1.]))
+            .x(rows(2, 2, &[x11, x12, x12, x22]))
+        }
+        "2.2" => Problem::new(
+            "2.2",
+            "Arnold/Laub 1984, Ex.3 at a smaller eps",
+            diag(&[-0.1, -0.02]),
+            rows(2, 2, &[0.1, 0., 0.001, 0.01]),
+        )
+        .q(ctc(&rows(1, 2, &[10., 100.])))
+        .r(rows(2, 2, &[1. + e, 1., 1., 1.])),
+        "2.5" => Problem::new(
+            "2.5",
+            "Laub 1992: H-inf problem at eps > 0",
+            rows(2, 2, &[3. - e, 1., 4., 2. - e]),
+            rows(2, 1, &[1., 1.]),
+        )
+        .q(rows(
+            2,
+            2,
+            &[4. * e - 11., 2. * e - 5., 2. * e - 5., 2. * e - 2.],
+        ))
+        .x(rows(2, 2, &[2., 1., 1., 1.])),
+        other => panic!("no parametrized CAREX {other}"),
+    }
+}
