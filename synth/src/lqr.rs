@@ -96,7 +96,7 @@ fn check_weights(
     }
     let rm = r.to_owned();
     let lr = min_eig(&rm);
-    if !(lr > WEIGHT_TOL * rm.norm_l2()) {
+    if lr.is_nan() || lr <= WEIGHT_TOL * rm.norm_l2() {
         return fail(
             names[1],
             format!(

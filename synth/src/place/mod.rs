@@ -27,6 +27,7 @@
 pub mod acker;
 pub(crate) mod kernels;
 pub mod knv;
+pub(crate) mod refine;
 pub mod siso;
 
 use faer::{c64, Mat, MatRef};
@@ -394,15 +395,21 @@ pub(crate) fn finish(
     iterations: usize,
     eigenvector_condition: Option<f64>,
 ) -> Result<PlaceSolution> {
+    let targets = expand(poles);
+    let k = if status == PlaceStatus::Placed {
+        polish(a, b, k, &targets)
+    } else {
+        k
+    };
     let acl = a - b * &k;
     let achieved = if acl.as_ref().is_all_finite() {
         eigenvalues("A - B K", acl.as_ref())?
     } else {
         vec![c64::new(f64::NAN, f64::NAN); a.nrows()]
     };
-    let (max_pole_error, ratio, pole_tolerance) = matched_errors(&expand(poles), &achieved);
+    let (max_pole_error, ratio, pole_tolerance) = matched_errors(&targets, &achieved);
     let status = match status {
-        PlaceStatus::Placed if !(ratio <= 1.0) => PlaceStatus::Inaccurate {
+        PlaceStatus::Placed if ratio.is_nan() || ratio > 1.0 => PlaceStatus::Inaccurate {
             max_pole_error,
             tolerance: pole_tolerance,
         },
@@ -419,6 +426,54 @@ pub(crate) fn finish(
         eigenvector_condition,
     })
 }
+
+/// Newton refinement ([`refine`]) of a gain whose poles miss their tolerance, when every
+/// requested pole is simple: up to [`POLISH_STEPS`] steps, each kept only if it lowers
+/// the matched error; returns the best gain seen.
+fn polish(a: MatRef<'_, f64>, b: MatRef<'_, f64>, k: Mat<f64>, targets: &[c64]) -> Mat<f64> {
+    let error_of = |k: &Mat<f64>| -> (f64, f64) {
+        let acl = a - b * k;
+        if !acl.as_ref().is_all_finite() {
+            return (f64::INFINITY, f64::INFINITY);
+        }
+        match eigenvalues("A - B K", acl.as_ref()) {
+            Ok(ev) => {
+                let (e, ratio, _) = matched_errors(targets, &ev);
+                (e, ratio)
+            }
+            Err(_) => (f64::INFINITY, f64::INFINITY),
+        }
+    };
+    let simple = targets.iter().enumerate().all(|(i, t)| {
+        targets
+            .iter()
+            .enumerate()
+            .all(|(j, z)| i == j || (z - t).norm() > pair_tol(t.re, t.im))
+    });
+    let (mut best_err, ratio) = error_of(&k);
+    if !simple || ratio <= 1.0 || targets.is_empty() {
+        return k;
+    }
+    let mut best = k;
+    for _ in 0..POLISH_STEPS {
+        let Some(next) = refine::newton_step(a, b, best.as_ref(), targets) else {
+            break;
+        };
+        let (e, ratio) = error_of(&next);
+        if e.is_nan() || e >= best_err {
+            break;
+        }
+        best = next;
+        best_err = e;
+        if ratio <= 1.0 && best_err <= 1e-3 * PLACE_TOL {
+            break;
+        }
+    }
+    best
+}
+
+/// Newton steps of [`polish`] at most.
+const POLISH_STEPS: usize = 8;
 
 /// Validates `(A, B, poles)`; returns `(n, m, grouped poles)`.
 pub(crate) fn check_inputs(

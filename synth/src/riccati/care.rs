@@ -83,11 +83,22 @@ pub(crate) fn reduce(
 ///
 /// With `S`, the equation is solved in the equivalent form with `A - B R^-1 S^T` and
 /// `Q - S R^-1 S^T`, and the relative residual reported is that of the G form
-/// (`G = B R^-1 B^T`, the transformed `A` and `Q`):
+/// (`G = B R^-1 B^T`, the transformed `A` and `Q`) after symplectic balancing
+/// (`D^-1 A D`, `D^-1 G D^-1`, `D Q D`, all times a time scale `c`, see
+/// [`crate::riccati`]):
 /// `|A^T X + X A - X G X + Q|_F / max(1, |Q|_F + 2 |A^T X|_F + |X G X|_F)`.
 ///
-/// Method: matrix sign function of the Hamiltonian with determinantal scaling, then
-/// Newton-Kleinman refinement with exact line search (see [`crate::riccati`]).
+/// `Ok` means: that residual is at most `opts.accept_residual` and `A - B K` is
+/// Hurwitz. The verdicts are taken on the balanced problem, so they do not depend on
+/// the units of the states or a common scale of `Q` against `R`; a problem whose
+/// solution is known to exist (`Q >= 0`, no evidence against stabilizability, no
+/// Hamiltonian eigenvalue within `1e-8 |H|_F` of the axis) but could not be computed
+/// accurately is [`RiccatiStatus::IllConditioned`], not "no solution".
+///
+/// Method: balancing [B01], matrix sign function of the Hamiltonian with determinantal
+/// scaling, then Newton-Kleinman refinement with exact line search; if that does not
+/// reach an acceptable `X`, Newton again from the stable eigenvectors of the
+/// Hamiltonian [L79] (see [`crate::riccati`]).
 /// Allocates only its working matrices; all inputs are borrowed, so solving the same
 /// problem `N` times is `N` calls.
 ///
@@ -113,7 +124,9 @@ pub(crate) fn reduce(
 /// ```
 ///
 /// # References
-/// [R80]; [B87] section 3 (scaling); [GL86] eq. (9); [K68]; [BB98] (see [`crate::riccati`]).
+/// [R80]; [B87] section 3 (scaling); [GL86] eq. (9); [K68]; [BB98]; [B01] (see
+/// [`crate::riccati`]); [L79] A. J. Laub, "A Schur method for solving algebraic Riccati
+/// equations", IEEE Trans. Automat. Control 24(6), 913-921, 1979, eq. (7).
 pub fn care(
     a: MatRef<'_, f64>,
     b: MatRef<'_, f64>,
@@ -199,6 +212,10 @@ pub(crate) fn solve_g(
     sol
 }
 
+/// A refined candidate: the Newton result, its closed-loop poles, their spectral
+/// abscissa and whether it counts as stabilizing.
+type Candidate = (super::newton::Refined, Vec<(f64, f64)>, f64, bool);
+
 /// The solver proper, on a balanced problem.
 fn solve_balanced(
     a: MatRef<'_, f64>,
@@ -224,7 +241,7 @@ fn solve_balanced(
     // Candidates for Newton's start: the sign function's X0, then (if that does not
     // give an acceptable X) the stable eigenvectors of H, which stay usable when
     // eigenvalues near the axis slow the sign function down or spoil its accuracy.
-    let mut best: Option<(super::newton::Refined, Vec<(f64, f64)>, f64, bool)> = None;
+    let mut best: Option<Candidate> = None;
     // From the eigenvector start, which picks eigenvalues by the sign of their computed
     // real part, stable means left of the axis by more than the tolerance with which
     // `classify_care` calls a Hamiltonian eigenvalue "on the axis", 1e-8 |H|_F (so that

@@ -15,7 +15,9 @@ use crate::error::Result;
 ///
 /// The equation is solved in the equivalent G form `X = A^T X (I + G X)^-1 A + Q` with
 /// `G = B R^-1 B^T` and, with `S`, `A - B R^-1 S^T` and `Q - S R^-1 S^T` in place of `A`
-/// and `Q`. The relative residual reported is that of the G form:
+/// and `Q`, after symplectic balancing (`D^-1 A D`, `D^-1 G D^-1`, `D Q D`, see
+/// [`crate::riccati`]; verdicts are taken on the balanced problem). The relative
+/// residual reported is that of the balanced G form:
 /// `|A^T X (I + G X)^-1 A - X + Q|_F / max(1, |Q|_F + |X|_F + |A^T X (I + G X)^-1 A|_F)`.
 ///
 /// Method: structure-preserving doubling, then Newton (Hewer) refinement

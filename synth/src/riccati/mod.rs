@@ -101,7 +101,8 @@ pub struct RiccatiSolution {
     /// Closed-loop poles `(re, im)`: eigenvalues of `A - B K` (`A - G X` for `care_g`,
     /// `(I + G X)^-1 A` for `dare_g`). Empty when no solution was found.
     pub closed_loop_poles: Vec<(f64, f64)>,
-    /// The relative residual (see [`care`] and [`dare`] for the normalization).
+    /// The relative residual of the balanced equation (see [`care`] and [`dare`] for the
+    /// normalization).
     pub residual: f64,
     /// Relative asymmetry `|X0 - X0^T|_F / |X0|_F` of the first (unrefined) iterate
     /// `X0`, before symmetrization: a cheap accuracy indicator of the first stage.

@@ -5,10 +5,12 @@
 use agon_tests::cli::Case;
 
 /// Double integrator, Q = I, R = 1, one key per line (A on line 2, B 3, Q 4, R 5).
-const DI: &str = "{\n\"A\": [[0, 1], [0, 0]],\n\"B\": [[0], [1]],\n\"Q\": [[1, 0], [0, 1]],\n\"R\": [[1]]\n}\n";
+const DI: &str =
+    "{\n\"A\": [[0, 1], [0, 0]],\n\"B\": [[0], [1]],\n\"Q\": [[1, 0], [0, 1]],\n\"R\": [[1]]\n}\n";
 
 /// A discrete-time double integrator, Q = I, R = 1.
-const DDI: &str = "{\n\"A\": [[1, 1], [0, 1]],\n\"B\": [[0], [1]],\n\"Q\": [[1, 0], [0, 1]],\n\"R\": [[1]]\n}\n";
+const DDI: &str =
+    "{\n\"A\": [[1, 1], [0, 1]],\n\"B\": [[0], [1]],\n\"Q\": [[1, 0], [0, 1]],\n\"R\": [[1]]\n}\n";
 
 /// Ogata, Modern Control Engineering, Example 10-1 (K = [199, 55, 8]).
 const OGATA: &str = "{\n\"A\": [[0, 1, 0], [0, 0, 1], [-1, -5, -6]],\n\"B\": [[0], [0], [1]],\n\"poles\": [[-2, 4], [-2, -4], -10]\n}\n";
