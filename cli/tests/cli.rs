@@ -334,7 +334,7 @@ fn bad_matrices_exit_2_naming_the_matrix() {
         ),
         (
             r#"{"A": [[0, 1], [0, 0]], "B": [[0], [1]], "Q": [[1, 0], [0, 1]], "R": [[1]], "X": 1}"#,
-            "unknown field",
+            "X: unknown key",
         ),
     ] {
         let p = problem("bad", json);

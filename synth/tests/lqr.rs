@@ -128,3 +128,82 @@ fn lqe_rejects_mismatched_shapes() {
         Err(agon_synth::SynthError::DimensionMismatch { .. })
     ));
 }
+
+/// Issue 7: the regulators minimize a cost, so an indefinite Q (or cost matrix with S)
+/// is refused, naming the matrix; care itself keeps accepting it.
+#[test]
+fn regulators_refuse_indefinite_weights() {
+    use agon_synth::SynthError;
+    let a = mat![[0.0, 1.0], [0.0, 0.0]];
+    let b = mat![[0.0], [1.0]];
+    let q_bad = mat![[1.0, 0.0], [0.0, -1.0]];
+    let r = mat![[1.0]];
+    for res in [
+        lqr(a.as_ref(), b.as_ref(), q_bad.as_ref(), r.as_ref(), None),
+        dlqr(a.as_ref(), b.as_ref(), q_bad.as_ref(), r.as_ref(), None),
+    ] {
+        match res {
+            Err(SynthError::NotPositiveDefinite {
+                what,
+                min_eigenvalue,
+                ..
+            }) => {
+                assert_eq!(what, "Q");
+                assert!((min_eigenvalue + 1.0).abs() < 1e-12);
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+    // Q = I, R = 1 are fine alone, but S = [0; 2] makes [[Q, S], [S^T, R]] indefinite
+    // (eigenvalues 1, 1 +/- 2).
+    let q = Mat::<f64>::identity(2, 2);
+    let s = mat![[0.0], [2.0]];
+    match lqr(
+        a.as_ref(),
+        b.as_ref(),
+        q.as_ref(),
+        r.as_ref(),
+        Some(s.as_ref()),
+    ) {
+        Err(SynthError::NotPositiveDefinite { what, .. }) => assert_eq!(what, "S"),
+        other => panic!("{other:?}"),
+    }
+    // A C^T C weight with rounding (min eigenvalue ~ -1e-17) is accepted.
+    let c = mat![[0.1, 0.3]];
+    let qc = c.transpose() * &c;
+    assert!(lqr(a.as_ref(), b.as_ref(), qc.as_ref(), r.as_ref(), None).is_ok());
+    // The estimators: an indefinite process-noise covariance is refused as "Q".
+    let cm = mat![[1.0, 0.0]];
+    let g = Mat::<f64>::identity(2, 2);
+    match lqe(
+        a.as_ref(),
+        g.as_ref(),
+        cm.as_ref(),
+        q_bad.as_ref(),
+        r.as_ref(),
+        None,
+    ) {
+        Err(SynthError::NotPositiveDefinite { what, .. }) => assert_eq!(what, "Q"),
+        other => panic!("{other:?}"),
+    }
+    match dlqe(
+        a.as_ref(),
+        g.as_ref(),
+        cm.as_ref(),
+        q.as_ref(),
+        mat![[-1.0]].as_ref(),
+        None,
+    ) {
+        Err(SynthError::NotPositiveDefinite { what, .. }) => assert_eq!(what, "R"),
+        other => panic!("{other:?}"),
+    }
+    // care with the indefinite Q solves (or reports an outcome) without an error.
+    assert!(agon_synth::riccati::care(
+        a.as_ref(),
+        b.as_ref(),
+        q_bad.as_ref(),
+        r.as_ref(),
+        &Default::default()
+    )
+    .is_ok());
+}

@@ -390,3 +390,61 @@ proptest! {
         }
     }
 }
+
+/// Issue 7: verdicts must not depend on scaling. `A = [[0, 1e30], [0, 0]]` with `Q = I`
+/// is detectable and stabilizable (CAREX 2.3's family at eps = 1e30, X = [[t/eps, 1],
+/// [1, t]], t = sqrt(1 + 2 eps)); the double integrator with `Q = 1e-300 I`,
+/// `R = 1e300` is controllable, and balancing turns it into the standard one
+/// (X = [[sqrt 2 q^(3/4) r^(1/4), sqrt(q r)], [., sqrt 2 q^(1/4) r^(3/4)]] = [[sqrt2 1e-150, 1], [1, sqrt2 1e150]]).
+#[test]
+fn scaling_does_not_change_the_verdict() {
+    let opts = CareOptions::default();
+    let e = 1e30_f64;
+    let a = mat![[0.0, e], [0.0, 0.0]];
+    let q = Mat::<f64>::identity(2, 2);
+    let t = (1.0 + 2.0 * e).sqrt();
+    for (b, r) in [
+        (mat![[0.0], [1.0]], mat![[1.0]]),
+        (Mat::<f64>::identity(2, 2), Mat::<f64>::identity(2, 2)),
+    ] {
+        let s = care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), &opts).unwrap();
+        assert_eq!(s.status, RiccatiStatus::Ok, "{:?}", s.status);
+        if b.ncols() == 1 {
+            assert!((s.x[(1, 1)] / t - 1.0).abs() < 1e-12, "{:?}", s.x);
+            assert!((s.x[(0, 1)] - 1.0).abs() < 1e-12, "{:?}", s.x);
+        }
+    }
+    let a = mat![[0.0, 1.0], [0.0, 0.0]];
+    let b = mat![[0.0], [1.0]];
+    let q = mat![[1e-300, 0.0], [0.0, 1e-300]];
+    let r = mat![[1e300]];
+    let s = care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), &opts).unwrap();
+    assert_eq!(s.status, RiccatiStatus::Ok, "{:?}", s.status);
+    let sq2 = 2f64.sqrt();
+    assert!((s.x[(0, 1)] - 1.0).abs() < 1e-12, "{:?}", s.x);
+    assert!(
+        (s.x[(1, 1)] / (sq2 * 1e150) - 1.0).abs() < 1e-12,
+        "{:?}",
+        s.x
+    );
+    assert!(
+        (s.x[(0, 0)] / (sq2 * 1e-150) - 1.0).abs() < 1e-12,
+        "{:?}",
+        s.x
+    );
+    // still a true verdict: an uncontrollable unstable mode is named
+    let a = mat![[1.0, 0.0], [0.0, -1.0]];
+    let s = care(
+        a.as_ref(),
+        b.as_ref(),
+        Mat::<f64>::identity(2, 2).as_ref(),
+        mat![[1.0]].as_ref(),
+        &opts,
+    )
+    .unwrap();
+    assert!(
+        matches!(s.status, RiccatiStatus::NotStabilizable { mode, .. } if (mode.0 - 1.0).abs() < 1e-12),
+        "{:?}",
+        s.status
+    );
+}

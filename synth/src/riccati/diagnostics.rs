@@ -56,6 +56,40 @@ pub(crate) fn is_psd(m: MatRef<'_, f64>) -> bool {
         .is_some_and(|l| l >= -tol)
 }
 
+/// The structure verdicts by rank tests on the (balanced) data, overriding the
+/// Hamiltonian eigenvector evidence where they apply: stabilizability by the PBH test
+/// `sigma_min([A - lambda I, G]) <= DEFAULT_PBH_TOL max(|A|_F, |G|_F, |lambda|)` on the
+/// unstable eigenvalues of `A` (`range G = range B`), and, when `Q >= 0`, detectability
+/// by the same test on `[A^T - lambda I, Q]` (`ker Q = ker Q^(1/2)`) restricted to the
+/// modes on the boundary (`on_boundary`). Returns the (possibly replaced) issues.
+fn rank_verdicts(
+    a: MatRef<'_, f64>,
+    g: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    domain: crate::structure::Domain,
+    on_boundary: impl Fn(f64, f64) -> bool,
+    eigvec: (Option<(f64, f64)>, Option<(f64, f64)>),
+) -> (Option<(f64, f64)>, Option<(f64, f64)>) {
+    use crate::structure::{pbh_controllability, DEFAULT_PBH_TOL};
+    let stab = match pbh_controllability(a, g, domain, DEFAULT_PBH_TOL) {
+        Ok(r) => r.uncontrollable_modes.first().map(|m| (m.re, m.im)),
+        Err(_) => eigvec.0,
+    };
+    let det = if is_psd(q) {
+        match pbh_controllability(a.transpose(), q, domain, DEFAULT_PBH_TOL) {
+            Ok(r) => r
+                .uncontrollable_modes
+                .iter()
+                .find(|m| on_boundary(m.re, m.im))
+                .map(|m| (m.re, m.im)),
+            Err(_) => eigvec.1,
+        }
+    } else {
+        eigvec.1
+    };
+    (stab, det)
+}
+
 /// Eigenvalue evidence (if any) why the Hamiltonian `H = [[A, -G], [-Q, -A^T]]` has no stabilizing graph subspace,
 /// and `min |Re(lambda(H))|`.
 pub(crate) fn classify_care(
@@ -78,8 +112,8 @@ pub(crate) fn classify_care(
     let s = evd.S();
     let u = evd.U();
     let mut min_re = f64::INFINITY;
-    let mut stabilizable_issue = None;
-    let mut detectable_issue = None;
+    let mut stabilizable_issue: Option<(f64, f64)> = None;
+    let mut detectable_issue: Option<(f64, f64)> = None;
     for k in 0..2 * n {
         let mu = s[k];
         min_re = min_re.min(mu.re.abs());
@@ -98,6 +132,15 @@ pub(crate) fn classify_care(
             detectable_issue.get_or_insert((mu.re, mu.im));
         }
     }
+    let rel_axis = 1e-8 * (a.norm_l2() + g.norm_l2() + q.norm_l2()).max(f64::MIN_POSITIVE);
+    let (stabilizable_issue, detectable_issue) = rank_verdicts(
+        a,
+        g,
+        q,
+        crate::structure::Domain::Continuous,
+        |re, _| re.abs() <= rel_axis,
+        (stabilizable_issue, detectable_issue),
+    );
     if let Some(mode) = stabilizable_issue {
         return (
             Some(RiccatiStatus::NotStabilizable {
@@ -155,8 +198,8 @@ pub(crate) fn classify_dare(
     let (sa, sb, u) = (gevd.S_a(), gevd.S_b(), gevd.U());
     let circle_tol = 1e-8;
     let mut min_dist = f64::INFINITY;
-    let mut stabilizable_issue = None;
-    let mut detectable_issue = None;
+    let mut stabilizable_issue: Option<(f64, f64)> = None;
+    let mut detectable_issue: Option<(f64, f64)> = None;
     for k in 0..2 * n {
         let (alpha, beta) = (sa[k], sb[k]);
         let (an, bn) = (alpha.norm(), beta.norm());
@@ -183,6 +226,14 @@ pub(crate) fn classify_dare(
             detectable_issue.get_or_insert((mu.re, mu.im));
         }
     }
+    let (stabilizable_issue, detectable_issue) = rank_verdicts(
+        a,
+        g,
+        q,
+        crate::structure::Domain::Discrete,
+        |re, im| (re.hypot(im) - 1.0).abs() <= circle_tol,
+        (stabilizable_issue, detectable_issue),
+    );
     if let Some(mode) = stabilizable_issue {
         return (
             Some(RiccatiStatus::NotStabilizable {
