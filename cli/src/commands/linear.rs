@@ -37,7 +37,7 @@ pub struct LinearArgs {
     /// Problem file: JSON with keys A, B, Q, R, optional S, G, E, C, N, poles (row-major nested arrays).
     #[arg(long)]
     input: PathBuf,
-    /// Print JSON (keys X or K, K, closed_loop_poles as [re, im] pairs, residual, status).
+    /// Print JSON (keys X or K, K, closed_loop_poles as [re, im] pairs, residual, status, status_detail, ...; see the README).
     #[arg(long)]
     json: bool,
     /// Solve the same problem N times and report `timing` (median_s, min_s per solve).

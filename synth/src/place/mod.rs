@@ -396,7 +396,8 @@ pub(crate) fn finish(
     eigenvector_condition: Option<f64>,
 ) -> Result<PlaceSolution> {
     let targets = expand(poles);
-    let k = if status == PlaceStatus::Placed {
+    // Ackermann's formula stays the textbook reference: no polish.
+    let k = if status == PlaceStatus::Placed && method != "Ackermann" {
         polish(a, b, k, &targets)
     } else {
         k
@@ -541,7 +542,9 @@ fn input_directions(v: MatRef<'_, f64>, r: usize) -> Vec<Vec<f64>> {
 /// reduction is used: `K = F + g k` with `F` such that `(A - B F, B g)` is controllable
 /// (exists for every controllable `(A, B)` and `B g != 0`, [H68]), `k` the single-input
 /// gain; every repeated pole then has one Jordan block (geometric multiplicity 1).
-/// Every computed gain is checked: status [`PlaceStatus::Placed`] means each pole was
+/// A gain that misses the tolerance while every requested pole is simple gets up to 8
+/// Newton steps on the closed-loop eigenvalues (`refine.rs`), each kept only if it
+/// lowers the error. Every computed gain is checked: status [`PlaceStatus::Placed`] means each pole was
 /// placed to within [`pole_tolerance`] (`PLACE_TOL^(1/k)` for a `k`-fold pole, see the
 /// module documentation), otherwise [`PlaceStatus::Inaccurate`] with the error.
 /// An uncontrollable `(A, B)` is the outcome [`PlaceStatus::Uncontrollable`] with the

@@ -56,6 +56,9 @@ pub(crate) fn is_psd(m: MatRef<'_, f64>) -> bool {
         .is_some_and(|l| l >= -tol)
 }
 
+/// A mode `(re, im)` that fails stabilizability, and one that fails detectability.
+type Issues = (Option<(f64, f64)>, Option<(f64, f64)>);
+
 /// The structure verdicts by rank tests on the (balanced) data, overriding the
 /// Hamiltonian eigenvector evidence where they apply: stabilizability by the PBH test
 /// `sigma_min([A - lambda I, G]) <= DEFAULT_PBH_TOL max(|A|_F, |G|_F, |lambda|)` on the
@@ -68,8 +71,8 @@ fn rank_verdicts(
     q: MatRef<'_, f64>,
     domain: crate::structure::Domain,
     on_boundary: impl Fn(f64, f64) -> bool,
-    eigvec: (Option<(f64, f64)>, Option<(f64, f64)>),
-) -> (Option<(f64, f64)>, Option<(f64, f64)>) {
+    eigvec: Issues,
+) -> Issues {
     use crate::structure::{pbh_controllability, DEFAULT_PBH_TOL};
     let stab = match pbh_controllability(a, g, domain, DEFAULT_PBH_TOL) {
         Ok(r) => r.uncontrollable_modes.first().map(|m| (m.re, m.im)),
