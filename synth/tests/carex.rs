@@ -86,7 +86,7 @@ fn ex_1_6() {
 
 #[test]
 fn ex_2_1() {
-    // measured: residual 1.2e-16, error 2.4e-16. SciPy xfails this case ("Bad residual
+    // measured (with balancing): residual 6.9e-18, error 1.1e-21. SciPy xfails this case ("Bad residual
     // accuracy", carex #7): |X| ~ 2e12 makes its absolute residual test fail.
     check_ok("2.1", 1e-14, Some(1e-13));
 }
@@ -220,7 +220,7 @@ fn solved_or_ill_conditioned(id: &str, eps: f64) -> Row {
 #[test]
 fn ex_2_1_at_eps_1e_10() {
     // |X| ~ 2 / eps^2 = 2e20; balancing makes G' and Q' of one size.
-    // measured: Ok, residual 1.1e-16, error 1.7e-16
+    // measured: Ok, residual 2.1e-18, error 6.6e-25
     let r = solved_or_ill_conditioned("2.1", 1e-10);
     assert!(matches!(r.status, Ok(RiccatiStatus::Ok)));
     assert!(r.residual < 1e-14, "{}", r.residual);
@@ -229,7 +229,8 @@ fn ex_2_1_at_eps_1e_10() {
 
 #[test]
 fn ex_2_2_at_eps_1e_12() {
-    // cond(R) ~ 4e12: G = B R^-1 B^T carries that error, but the G-form residual is small.
+    // cond(R) ~ 4e12: G = B R^-1 B^T carries that error. measured: IllConditioned,
+    // condition estimate 1.1e6, residual reached 1.1e-5 (above accept_residual = 1e-8).
     let r = solved_or_ill_conditioned("2.2", 1e-12);
     if matches!(r.status, Ok(RiccatiStatus::Ok)) {
         assert!(r.residual <= 1e-8, "{}", r.residual);
@@ -239,7 +240,8 @@ fn ex_2_2_at_eps_1e_12() {
 #[test]
 fn ex_2_5_at_eps_1e_6() {
     // Hamiltonian eigenvalues +/- 1e-6 +/- i: 1e-6 from the axis, above the 1e-8 |H|
-    // boundary test; X = [[2, 1], [1, 1]] exactly. measured: see the printed row.
+    // boundary test; X = [[2, 1], [1, 1]] exactly. The sign function does not get there;
+    // Newton from the stable eigenvectors does. measured: Ok, residual 2.6e-16, error 3.2e-10.
     let r = solved_or_ill_conditioned("2.5", 1e-6);
     if matches!(r.status, Ok(RiccatiStatus::Ok)) {
         assert!(r.residual < 1e-10, "{}", r.residual);
