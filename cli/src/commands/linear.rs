@@ -262,8 +262,9 @@ fn riccati_status(s: &agon_synth::riccati::RiccatiStatus) -> (&'static str, Stri
         } => (
             "ill-conditioned",
             format!(
-                "a stabilizing solution exists but is too ill conditioned to compute to 1e-8 \
-                 (condition estimate {}, residual reached {})",
+                "a stabilizing solution exists, but could not be computed in double precision \
+                 to a stable closed loop with residual below 1e-8 (condition estimate {}, \
+                 residual reached {})",
                 num(*condition_estimate),
                 num(*residual)
             ),

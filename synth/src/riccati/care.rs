@@ -209,6 +209,15 @@ pub(crate) fn solve_g(
         }
         _ => {}
     }
+    sol.status = super::diagnostics::confirm_verdict(
+        sol.status,
+        a,
+        g,
+        q,
+        crate::structure::Domain::Continuous,
+        sol.condition_estimate,
+        sol.residual,
+    );
     sol
 }
 

@@ -111,6 +111,15 @@ fn solve_g(
         sol.x = bal.unscale_x(sol.x.as_ref());
         crate::lyapunov::symmetrize(&mut sol.x);
     }
+    sol.status = super::diagnostics::confirm_verdict(
+        sol.status,
+        a,
+        g,
+        q,
+        crate::structure::Domain::Discrete,
+        sol.condition_estimate,
+        sol.residual,
+    );
     sol
 }
 
@@ -154,10 +163,10 @@ fn solve_balanced(
     };
     let radius = poles.iter().map(|p| p.0.hypot(p.1)).fold(0.0, f64::max);
     let stable = poles.len() == n && radius < 1.0;
+    let w = Mat::<f64>::identity(n, n) + g * &refined.x;
+    let winv = w.partial_piv_lu().inverse();
+    sol.condition_estimate = norm_1(w.as_ref()) * norm_1(winv.as_ref());
     if stable && refined.residual <= opts.accept_residual {
-        let w = Mat::<f64>::identity(n, n) + g * &refined.x;
-        let winv = w.partial_piv_lu().inverse();
-        sol.condition_estimate = norm_1(w.as_ref()) * norm_1(winv.as_ref());
         sol.x = refined.x;
         sol.closed_loop_poles = poles;
         sol.spectral_abscissa = radius;

@@ -74,6 +74,20 @@ fn rank_verdicts(
     eigvec: Issues,
 ) -> Issues {
     use crate::structure::{pbh_controllability, DEFAULT_PBH_TOL};
+    // Controllability of (A, G) does not change with G -> c G: the test is taken with G
+    // (and Q) scaled to the size of A, so that it does not depend on that scale either.
+    let norm_a = a.norm_l2();
+    let to_a = |m: MatRef<'_, f64>| {
+        let nm = m.norm_l2();
+        let f = if nm > 0.0 && norm_a > 0.0 {
+            norm_a / nm
+        } else {
+            1.0
+        };
+        m * f
+    };
+    let (g, q) = (&to_a(g), &to_a(q));
+    let (g, q) = (g.as_ref(), q.as_ref());
     let stab = match pbh_controllability(a, g, domain, DEFAULT_PBH_TOL) {
         Ok(r) => r.uncontrollable_modes.first().map(|m| (m.re, m.im)),
         Err(_) => eigvec.0,
@@ -93,6 +107,8 @@ fn rank_verdicts(
     (stab, det)
 }
 
+/// [ZDG96] K. Zhou, J. C. Doyle, K. Glover, Robust and Optimal Control, 1996.
+///
 /// Eigenvalue evidence (if any) why the Hamiltonian `H = [[A, -G], [-Q, -A^T]]` has no stabilizing graph subspace,
 /// and `min |Re(lambda(H))|`.
 pub(crate) fn classify_care(
@@ -162,7 +178,11 @@ pub(crate) fn classify_care(
             min_re,
         );
     }
-    if min_re <= axis_tol {
+    // With G, Q >= 0, (A, G) stabilizable and no unobservable mode on the axis, theory
+    // excludes Hamiltonian eigenvalues on the axis ([ZDG96] Ch. 13): near-axis
+    // eigenvalues then mean ill conditioning, left to the caller (no evidence).
+    let guaranteed = is_psd(g) && is_psd(q);
+    if min_re <= axis_tol && !guaranteed {
         return (
             Some(RiccatiStatus::NoStabilizingSolution {
                 reason: "Hamiltonian eigenvalues on the imaginary axis (to 1e-8 |H|_F)".into(),
@@ -255,7 +275,10 @@ pub(crate) fn classify_dare(
             min_dist,
         );
     }
-    if min_dist <= circle_tol {
+    // As for CARE: with G, Q >= 0 and the rank tests passed, a solution exists
+    // ([ZDG96] Ch. 21), so near-circle eigenvalues mean ill conditioning.
+    let guaranteed = is_psd(g) && is_psd(q);
+    if min_dist <= circle_tol && !guaranteed {
         return (
             Some(RiccatiStatus::NoStabilizingSolution {
                 reason: "symplectic pencil eigenvalues on the unit circle (to 1e-8)".into(),
@@ -265,4 +288,64 @@ pub(crate) fn classify_dare(
         );
     }
     (None, min_dist)
+}
+
+/// Re-checks a structural verdict reached on the balanced problem against the
+/// original data: "not stabilizable" / "not detectable" must hold in both coordinate
+/// systems (balancing is an ill-conditioned similarity, so a rank lost in one may not be
+/// lost in the other; a clear rank in either certifies the property). A verdict the
+/// original data refutes becomes "ill conditioned" when `G, Q >= 0` guarantee a
+/// solution, else "no stabilizing solution".
+pub(crate) fn confirm_verdict(
+    status: RiccatiStatus,
+    a: MatRef<'_, f64>,
+    g: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    domain: crate::structure::Domain,
+    condition_estimate: f64,
+    residual: f64,
+) -> RiccatiStatus {
+    let boundary = |re: f64, im: f64| match domain {
+        crate::structure::Domain::Continuous => {
+            re.abs() <= 1e-8 * (a.norm_l2() + g.norm_l2() + q.norm_l2())
+        }
+        crate::structure::Domain::Discrete => (re.hypot(im) - 1.0).abs() <= 1e-8,
+    };
+    let refuted = match status {
+        RiccatiStatus::NotStabilizable { .. } | RiccatiStatus::NotDetectable { .. } => {
+            let (stab, det) = rank_verdicts(a, g, q, domain, boundary, (None, None));
+            match status {
+                RiccatiStatus::NotStabilizable { .. } => stab.is_none(),
+                _ => is_psd(q) && det.is_none(),
+            }
+        }
+        _ => false,
+    };
+    if !refuted {
+        return status;
+    }
+    let min_re = match &status {
+        RiccatiStatus::NotStabilizable {
+            min_abs_real_part_hamiltonian_eig,
+            ..
+        }
+        | RiccatiStatus::NotDetectable {
+            min_abs_real_part_hamiltonian_eig,
+            ..
+        } => *min_abs_real_part_hamiltonian_eig,
+        _ => f64::NAN,
+    };
+    if is_psd(g) && is_psd(q) {
+        RiccatiStatus::IllConditioned {
+            condition_estimate,
+            residual,
+        }
+    } else {
+        RiccatiStatus::NoStabilizingSolution {
+            reason: "the structure tests disagree between the original and the balanced \
+                     data: too ill conditioned to decide"
+                .into(),
+            min_abs_real_part_hamiltonian_eig: min_re,
+        }
+    }
 }

@@ -113,7 +113,8 @@ pub struct RiccatiSolution {
     /// Conditioning of the first stage. CARE: `|R_11| / |R_nn|` of the column-pivoted QR
     /// of `[W12; W22 + I]` (`W = sign(H)`), a lower bound of that matrix's 2-norm
     /// condition - it plays the role of `U1` of the Schur method and is singular exactly
-    /// when `U1` is. DARE: the 1-norm condition of `I + G X` (estimated by explicit inverse).
+    /// when `U1` is. DARE: the 1-norm condition of `I + G X` (estimated by explicit inverse)
+    /// of the best candidate `X`, also when it was not accepted.
     pub condition_estimate: f64,
     /// Whether `X` is the stabilizing solution.
     pub status: RiccatiStatus,

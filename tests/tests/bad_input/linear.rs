@@ -207,6 +207,22 @@ pub fn cases() -> Vec<Case> {
                 "{\"A\": [[2, 0], [0, 0.5]], \"B\": [[0], [1]], \"Q\": [[1, 0], [0, 1]], \"R\": [[1]]}",
             )
             .says("\"status\": \"not-stabilizable\""),
+        // the discrete twin of the tiny weights: controllable, so never
+        // "not-stabilizable"; the closed-loop poles are 1 - 1e-150, i.e. 1 in double
+        // precision, so it is solved or ill-conditioned, exit 1 for the latter
+        nc("dare-tiny-weights-not-a-false-verdict", "dare", 1)
+            .file(
+                "p.json",
+                "{\"A\": [[1, 1], [0, 1]], \"B\": [[0], [1]], \"Q\": [[1e-300, 0], [0, 1e-300]], \"R\": [[1e300]]}",
+            )
+            .says("\"status\": \"ill-conditioned\"")
+            .never("not-stabilizable"),
+        nc("dare-huge-entry-ok", "dare", 0)
+            .file(
+                "p.json",
+                "{\"A\": [[1, 1e30], [0, 1]], \"B\": [[0], [1]], \"Q\": [[1, 0], [0, 1]], \"R\": [[1]]}",
+            )
+            .says("\"status\": \"ok\""),
         nc("dare-c-not-used", "dare", 2)
             .file("p.json", DDI.replace("\"R\"", "\"C\": [[1, 0]],\n\"R\""))
             .says("p.json:5: C: not used by dare"),
