@@ -15,7 +15,9 @@ use crate::error::Result;
 ///
 /// The equation is solved in the equivalent G form `X = A^T X (I + G X)^-1 A + Q` with
 /// `G = B R^-1 B^T` and, with `S`, `A - B R^-1 S^T` and `Q - S R^-1 S^T` in place of `A`
-/// and `Q`. The relative residual reported is that of the G form:
+/// and `Q`, after symplectic balancing (`D^-1 A D`, `D^-1 G D^-1`, `D Q D`, see
+/// [`crate::riccati`]; verdicts are taken on the balanced problem). The relative
+/// residual reported is that of the balanced G form:
 /// `|A^T X (I + G X)^-1 A - X + Q|_F / max(1, |Q|_F + |X|_F + |A^T X (I + G X)^-1 A|_F)`.
 ///
 /// Method: structure-preserving doubling, then Newton (Hewer) refinement
@@ -94,7 +96,34 @@ pub fn dare_g(
     Ok(solve_g(a, gs.as_ref(), qs.as_ref(), opts))
 }
 
+/// The G-form solver: balances ([`super::balance`], no time scale), solves and decides
+/// the outcome on the balanced problem, and maps `X` back (the poles are invariant).
+/// The residual is that of the balanced equation.
 fn solve_g(
+    a: MatRef<'_, f64>,
+    g: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    opts: &DareOptions<'_>,
+) -> RiccatiSolution {
+    let bal = super::balance::balance(a, g, q, false);
+    let mut sol = solve_balanced(bal.a.as_ref(), bal.g.as_ref(), bal.q.as_ref(), opts);
+    if sol.status == RiccatiStatus::Ok {
+        sol.x = bal.unscale_x(sol.x.as_ref());
+        crate::lyapunov::symmetrize(&mut sol.x);
+    }
+    sol.status = super::diagnostics::confirm_verdict(
+        sol.status,
+        a,
+        g,
+        q,
+        crate::structure::Domain::Discrete,
+        sol.condition_estimate,
+        sol.residual,
+    );
+    sol
+}
+
+fn solve_balanced(
     a: MatRef<'_, f64>,
     g: MatRef<'_, f64>,
     q: MatRef<'_, f64>,
@@ -134,10 +163,10 @@ fn solve_g(
     };
     let radius = poles.iter().map(|p| p.0.hypot(p.1)).fold(0.0, f64::max);
     let stable = poles.len() == n && radius < 1.0;
+    let w = Mat::<f64>::identity(n, n) + g * &refined.x;
+    let winv = w.partial_piv_lu().inverse();
+    sol.condition_estimate = norm_1(w.as_ref()) * norm_1(winv.as_ref());
     if stable && refined.residual <= opts.accept_residual {
-        let w = Mat::<f64>::identity(n, n) + g * &refined.x;
-        let winv = w.partial_piv_lu().inverse();
-        sol.condition_estimate = norm_1(w.as_ref()) * norm_1(winv.as_ref());
         sol.x = refined.x;
         sol.closed_loop_poles = poles;
         sol.spectral_abscissa = radius;
@@ -154,7 +183,8 @@ fn norm_1(m: MatRef<'_, f64>) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// As for CARE: eigenvalue evidence first, then iteration limit or "not a graph".
+/// As for CARE: eigenvalue evidence first, then "ill conditioned" when the candidate was
+/// plausible or `G, Q >= 0` guarantee a solution, else "not a graph".
 fn fail_status(
     a: MatRef<'_, f64>,
     g: MatRef<'_, f64>,
@@ -164,7 +194,14 @@ fn fail_status(
 ) -> RiccatiStatus {
     match classify_dare(a, g, q) {
         (Some(status), _) => status,
-        (None, _) if plausible => RiccatiStatus::IterationLimit { residual },
+        (None, _)
+            if plausible || super::diagnostics::is_psd(g) && super::diagnostics::is_psd(q) =>
+        {
+            RiccatiStatus::IllConditioned {
+                condition_estimate: f64::NAN,
+                residual,
+            }
+        }
         (None, dist) => RiccatiStatus::NoStabilizingSolution {
             reason: format!(
                 "the stable deflating subspace is not a graph or too ill conditioned; \

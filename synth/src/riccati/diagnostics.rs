@@ -46,6 +46,69 @@ pub(crate) fn dare_residual(
     Some((r, rel, ac))
 }
 
+/// Whether the symmetric `m` is positive semidefinite to `1e-12 |m|_F` (the tolerance
+/// of the weight checks, [`crate::lqr::WEIGHT_TOL`]).
+pub(crate) fn is_psd(m: MatRef<'_, f64>) -> bool {
+    let tol = crate::lqr::WEIGHT_TOL * m.norm_l2();
+    m.self_adjoint_eigenvalues(faer::Side::Lower)
+        .ok()
+        .and_then(|v| v.first().copied())
+        .is_some_and(|l| l >= -tol)
+}
+
+/// A mode `(re, im)` that fails stabilizability, and one that fails detectability.
+type Issues = (Option<(f64, f64)>, Option<(f64, f64)>);
+
+/// The structure verdicts by rank tests on the (balanced) data, overriding the
+/// Hamiltonian eigenvector evidence where they apply: stabilizability by the PBH test
+/// `sigma_min([A - lambda I, G]) <= DEFAULT_PBH_TOL max(|A|_F, |G|_F, |lambda|)` on the
+/// unstable eigenvalues of `A` (`range G = range B`), and, when `Q >= 0`, detectability
+/// by the same test on `[A^T - lambda I, Q]` (`ker Q = ker Q^(1/2)`) restricted to the
+/// modes on the boundary (`on_boundary`). Returns the (possibly replaced) issues.
+fn rank_verdicts(
+    a: MatRef<'_, f64>,
+    g: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    domain: crate::structure::Domain,
+    on_boundary: impl Fn(f64, f64) -> bool,
+    eigvec: Issues,
+) -> Issues {
+    use crate::structure::{pbh_controllability, DEFAULT_PBH_TOL};
+    // Controllability of (A, G) does not change with G -> c G: the test is taken with G
+    // (and Q) scaled to the size of A, so that it does not depend on that scale either.
+    let norm_a = a.norm_l2();
+    let to_a = |m: MatRef<'_, f64>| {
+        let nm = m.norm_l2();
+        let f = if nm > 0.0 && norm_a > 0.0 {
+            norm_a / nm
+        } else {
+            1.0
+        };
+        m * f
+    };
+    let (g, q) = (&to_a(g), &to_a(q));
+    let (g, q) = (g.as_ref(), q.as_ref());
+    let stab = match pbh_controllability(a, g, domain, DEFAULT_PBH_TOL) {
+        Ok(r) => r.uncontrollable_modes.first().map(|m| (m.re, m.im)),
+        Err(_) => eigvec.0,
+    };
+    let det = if is_psd(q) {
+        match pbh_controllability(a.transpose(), q, domain, DEFAULT_PBH_TOL) {
+            Ok(r) => r
+                .uncontrollable_modes
+                .iter()
+                .find(|m| on_boundary(m.re, m.im))
+                .map(|m| (m.re, m.im)),
+            Err(_) => eigvec.1,
+        }
+    } else {
+        eigvec.1
+    };
+    (stab, det)
+}
+
+/// [ZDG96] K. Zhou, J. C. Doyle, K. Glover, Robust and Optimal Control, 1996.
+///
 /// Eigenvalue evidence (if any) why the Hamiltonian `H = [[A, -G], [-Q, -A^T]]` has no stabilizing graph subspace,
 /// and `min |Re(lambda(H))|`.
 pub(crate) fn classify_care(
@@ -68,8 +131,8 @@ pub(crate) fn classify_care(
     let s = evd.S();
     let u = evd.U();
     let mut min_re = f64::INFINITY;
-    let mut stabilizable_issue = None;
-    let mut detectable_issue = None;
+    let mut stabilizable_issue: Option<(f64, f64)> = None;
+    let mut detectable_issue: Option<(f64, f64)> = None;
     for k in 0..2 * n {
         let mu = s[k];
         min_re = min_re.min(mu.re.abs());
@@ -88,6 +151,15 @@ pub(crate) fn classify_care(
             detectable_issue.get_or_insert((mu.re, mu.im));
         }
     }
+    let rel_axis = 1e-8 * (a.norm_l2() + g.norm_l2() + q.norm_l2()).max(f64::MIN_POSITIVE);
+    let (stabilizable_issue, detectable_issue) = rank_verdicts(
+        a,
+        g,
+        q,
+        crate::structure::Domain::Continuous,
+        |re, _| re.abs() <= rel_axis,
+        (stabilizable_issue, detectable_issue),
+    );
     if let Some(mode) = stabilizable_issue {
         return (
             Some(RiccatiStatus::NotStabilizable {
@@ -106,7 +178,11 @@ pub(crate) fn classify_care(
             min_re,
         );
     }
-    if min_re <= axis_tol {
+    // With G, Q >= 0, (A, G) stabilizable and no unobservable mode on the axis, theory
+    // excludes Hamiltonian eigenvalues on the axis ([ZDG96] Ch. 13): near-axis
+    // eigenvalues then mean ill conditioning, left to the caller (no evidence).
+    let guaranteed = is_psd(g) && is_psd(q);
+    if min_re <= axis_tol && !guaranteed {
         return (
             Some(RiccatiStatus::NoStabilizingSolution {
                 reason: "Hamiltonian eigenvalues on the imaginary axis (to 1e-8 |H|_F)".into(),
@@ -145,8 +221,8 @@ pub(crate) fn classify_dare(
     let (sa, sb, u) = (gevd.S_a(), gevd.S_b(), gevd.U());
     let circle_tol = 1e-8;
     let mut min_dist = f64::INFINITY;
-    let mut stabilizable_issue = None;
-    let mut detectable_issue = None;
+    let mut stabilizable_issue: Option<(f64, f64)> = None;
+    let mut detectable_issue: Option<(f64, f64)> = None;
     for k in 0..2 * n {
         let (alpha, beta) = (sa[k], sb[k]);
         let (an, bn) = (alpha.norm(), beta.norm());
@@ -173,6 +249,14 @@ pub(crate) fn classify_dare(
             detectable_issue.get_or_insert((mu.re, mu.im));
         }
     }
+    let (stabilizable_issue, detectable_issue) = rank_verdicts(
+        a,
+        g,
+        q,
+        crate::structure::Domain::Discrete,
+        |re, im| (re.hypot(im) - 1.0).abs() <= circle_tol,
+        (stabilizable_issue, detectable_issue),
+    );
     if let Some(mode) = stabilizable_issue {
         return (
             Some(RiccatiStatus::NotStabilizable {
@@ -191,7 +275,10 @@ pub(crate) fn classify_dare(
             min_dist,
         );
     }
-    if min_dist <= circle_tol {
+    // As for CARE: with G, Q >= 0 and the rank tests passed, a solution exists
+    // ([ZDG96] Ch. 21), so near-circle eigenvalues mean ill conditioning.
+    let guaranteed = is_psd(g) && is_psd(q);
+    if min_dist <= circle_tol && !guaranteed {
         return (
             Some(RiccatiStatus::NoStabilizingSolution {
                 reason: "symplectic pencil eigenvalues on the unit circle (to 1e-8)".into(),
@@ -201,4 +288,64 @@ pub(crate) fn classify_dare(
         );
     }
     (None, min_dist)
+}
+
+/// Re-checks a structural verdict reached on the balanced problem against the
+/// original data: "not stabilizable" / "not detectable" must hold in both coordinate
+/// systems (balancing is an ill-conditioned similarity, so a rank lost in one may not be
+/// lost in the other; a clear rank in either certifies the property). A verdict the
+/// original data refutes becomes "ill conditioned" when `G, Q >= 0` guarantee a
+/// solution, else "no stabilizing solution".
+pub(crate) fn confirm_verdict(
+    status: RiccatiStatus,
+    a: MatRef<'_, f64>,
+    g: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    domain: crate::structure::Domain,
+    condition_estimate: f64,
+    residual: f64,
+) -> RiccatiStatus {
+    let boundary = |re: f64, im: f64| match domain {
+        crate::structure::Domain::Continuous => {
+            re.abs() <= 1e-8 * (a.norm_l2() + g.norm_l2() + q.norm_l2())
+        }
+        crate::structure::Domain::Discrete => (re.hypot(im) - 1.0).abs() <= 1e-8,
+    };
+    let refuted = match status {
+        RiccatiStatus::NotStabilizable { .. } | RiccatiStatus::NotDetectable { .. } => {
+            let (stab, det) = rank_verdicts(a, g, q, domain, boundary, (None, None));
+            match status {
+                RiccatiStatus::NotStabilizable { .. } => stab.is_none(),
+                _ => is_psd(q) && det.is_none(),
+            }
+        }
+        _ => false,
+    };
+    if !refuted {
+        return status;
+    }
+    let min_re = match &status {
+        RiccatiStatus::NotStabilizable {
+            min_abs_real_part_hamiltonian_eig,
+            ..
+        }
+        | RiccatiStatus::NotDetectable {
+            min_abs_real_part_hamiltonian_eig,
+            ..
+        } => *min_abs_real_part_hamiltonian_eig,
+        _ => f64::NAN,
+    };
+    if is_psd(g) && is_psd(q) {
+        RiccatiStatus::IllConditioned {
+            condition_estimate,
+            residual,
+        }
+    } else {
+        RiccatiStatus::NoStabilizingSolution {
+            reason: "the structure tests disagree between the original and the balanced \
+                     data: too ill conditioned to decide"
+                .into(),
+            min_abs_real_part_hamiltonian_eig: min_re,
+        }
+    }
 }
