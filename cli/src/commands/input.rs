@@ -38,7 +38,6 @@ impl JsonFile {
     }
 
     /// The 1-based line where `"key":` first appears (None if it does not).
-    #[allow(dead_code)] // removed when the solver front ends' shape checks land
     pub fn key_line(&self, key: &str) -> Option<usize> {
         self.key_line_nth(key, 0)
     }
@@ -64,7 +63,6 @@ impl JsonFile {
     }
 
     /// `FILE:LINE: key: message` (or `FILE: key: message` when the key is not found).
-    #[allow(dead_code)] // removed when the solver front ends' shape checks land
     pub fn error(&self, key: &str, message: impl std::fmt::Display) -> anyhow::Error {
         self.error_nth(key, 0, key, message)
     }
