@@ -49,26 +49,14 @@ pub fn load_model(arg: &str) -> Result<LoadedModel, DesignError> {
         }
         _ if arg.ends_with(".urdf") => {
             // Errors name the URDF file and line (PlantError::Urdf), not `--model`.
-            let chain =
-                agon_plant::SerialChain::from_urdf_file(Path::new(arg)).map_err(|e| match e {
-                    agon_plant::PlantError::Urdf {
-                        file,
-                        line,
-                        what,
-                        reason,
-                    } => DesignError {
-                        file,
-                        line,
-                        key: what,
-                        message: reason,
-                    },
-                    other => DesignError {
-                        file: arg.into(),
-                        line: None,
-                        key: "URDF".into(),
-                        message: other.to_string(),
-                    },
-                })?;
+            let chain = agon_plant::SerialChain::from_urdf_file(Path::new(arg)).map_err(|e| {
+                DesignError::at_urdf_line(e).unwrap_or_else(|other| DesignError {
+                    file: arg.into(),
+                    line: None,
+                    key: "URDF".into(),
+                    message: other.to_string(),
+                })
+            })?;
             let output = agon_plant::chain::FramePointMap::new(&chain, nalgebra::Vector3::zeros())
                 .map_err(|e| DesignError {
                     file: arg.into(),

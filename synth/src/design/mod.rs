@@ -43,6 +43,30 @@ pub struct DesignError {
     pub message: String,
 }
 
+impl DesignError {
+    /// A URDF error located in the URDF file itself ([`PlantError::Urdf`]: its file,
+    /// element and line) as a design error; any other plant error is given back.
+    ///
+    /// # Errors
+    /// The error itself when it carries no URDF location.
+    pub(crate) fn at_urdf_line(e: agon_plant::PlantError) -> Result<Self, agon_plant::PlantError> {
+        match e {
+            agon_plant::PlantError::Urdf {
+                file,
+                line,
+                what,
+                reason,
+            } => Ok(Self {
+                file,
+                line,
+                key: what,
+                message: reason,
+            }),
+            other => Err(other),
+        }
+    }
+}
+
 /// `[[plant.links]]`: one joint of a serial chain and the link it carries.
 #[derive(Debug, Clone, Default, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]

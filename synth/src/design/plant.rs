@@ -4,8 +4,7 @@ use std::path::{Path, PathBuf};
 
 use agon_plant::chain::{self, FramePointMap, Joint, Link};
 use agon_plant::{
-    ElasticTendonPositioner, PlantError, SerialChain, StiffTendonPositioner, TendonGeometry,
-    TendonParams,
+    ElasticTendonPositioner, SerialChain, StiffTendonPositioner, TendonGeometry, TendonParams,
 };
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
@@ -246,20 +245,9 @@ fn build_chain(p: &PlantSpec, ctx: &Ctx<'_>, base_dir: &Path) -> Result<PlantMod
         } else {
             base_dir.join(file)
         };
-        let c = SerialChain::from_urdf_file(&path).map_err(|e| match e {
-            // The URDF's own file and line, not the design file's.
-            PlantError::Urdf {
-                file,
-                line,
-                what,
-                reason,
-            } => DesignError {
-                file,
-                line,
-                key: what,
-                message: reason,
-            },
-            other => ctx.plant_err("urdf", other),
+        // The URDF's own file and line, not the design file's.
+        let c = SerialChain::from_urdf_file(&path).map_err(|e| {
+            DesignError::at_urdf_line(e).unwrap_or_else(|other| ctx.plant_err("urdf", other))
         })?;
         with_gravity(c, "urdf")?
     } else {

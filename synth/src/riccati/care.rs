@@ -319,12 +319,7 @@ fn eigenvector_start(
 ) -> Option<Mat<f64>> {
     use faer::c64;
     let n = a.nrows();
-    let h = Mat::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
-        (true, true) => a[(i, j)],
-        (true, false) => -g[(i, j - n)],
-        (false, true) => -q[(i - n, j)],
-        (false, false) => -a[(j - n, i - n)],
-    });
+    let h = super::diagnostics::hamiltonian(a, g, q);
     let evd = h.eigen().ok()?;
     let s = evd.S();
     let u = evd.U();

@@ -109,6 +109,19 @@ fn rank_verdicts(
 
 /// [ZDG96] K. Zhou, J. C. Doyle, K. Glover, Robust and Optimal Control, 1996.
 ///
+/// The Hamiltonian `H = [[A, -G], [-Q, -A^T]]` of the CARE
+/// `A^T X + X A - X G X + Q = 0` [GL86]: its stable invariant subspace, when it
+/// is a graph `[I; X]`, gives the stabilizing solution.
+pub(crate) fn hamiltonian(a: MatRef<'_, f64>, g: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Mat<f64> {
+    let n = a.nrows();
+    Mat::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+        (true, true) => a[(i, j)],
+        (true, false) => -g[(i, j - n)],
+        (false, true) => -q[(i - n, j)],
+        (false, false) => -a[(j - n, i - n)],
+    })
+}
+
 /// Eigenvalue evidence (if any) why the Hamiltonian `H = [[A, -G], [-Q, -A^T]]` has no stabilizing graph subspace,
 /// and `min |Re(lambda(H))|`.
 pub(crate) fn classify_care(
@@ -117,12 +130,7 @@ pub(crate) fn classify_care(
     q: MatRef<'_, f64>,
 ) -> (Option<RiccatiStatus>, f64) {
     let n = a.nrows();
-    let h = Mat::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
-        (true, true) => a[(i, j)],
-        (true, false) => -g[(i, j - n)],
-        (false, true) => -q[(i - n, j)],
-        (false, false) => -a[(j - n, i - n)],
-    });
+    let h = hamiltonian(a, g, q);
     let Ok(evd) = h.eigen() else {
         return (None, f64::NAN);
     };

@@ -27,12 +27,7 @@ pub(crate) fn sign_care(
 ) -> SignStage {
     let n = a.nrows();
     let nn = 2 * n;
-    let mut z = Mat::from_fn(nn, nn, |i, j| match (i < n, j < n) {
-        (true, true) => a[(i, j)],
-        (true, false) => -g[(i, j - n)],
-        (false, true) => -q[(i - n, j)],
-        (false, false) => -a[(j - n, i - n)],
-    });
+    let mut z = super::diagnostics::hamiltonian(a, g, q);
     let mut stage = SignStage {
         x: None,
         iterations: 0,
