@@ -39,7 +39,7 @@ fn plant_eval_json_has_the_contract_keys_and_the_closed_form() {
     for key in ["M", "C", "g", "Mdot", "h", "J"] {
         assert!(v.get(key).is_some(), "missing key {key}");
     }
-    // At q = 0, M = (m r^2 + 2 J) I = 3e-6 I (MODELS.md 2.1 with the thesis rig of [Y97] 5.1).
+    // At q = 0, M = (m r^2 + 2 J) I = 3e-6 I (docs/models.md 2.1 with the thesis rig of [Y97] 5.1).
     let m = &v["M"];
     assert!((m[0][0].as_f64().unwrap() - 3e-6).abs() < 1e-18);
     assert!(m[0][1].as_f64().unwrap().abs() < 1e-18);
@@ -179,7 +179,7 @@ fn gains_pd_reproduces_the_thesis_gains_in_every_format() {
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert!((v["kp"].as_f64().unwrap() - 15775.36).abs() < 1e-9);
     assert!((v["kv"].as_f64().unwrap() - 177.6).abs() < 2e-3);
-    // [Y97 (3.17)]: K = M(q0) k with M(0) = 3e-6 I for the thesis rig (MODELS.md 2.1).
+    // [Y97 (3.17)]: K = M(q0) k with M(0) = 3e-6 I for the thesis rig (docs/models.md 2.1).
     assert!((v["Kp"][0][0].as_f64().unwrap() - 3e-6 * 15775.36).abs() < 1e-12);
     let md = agon(&["gains", "pd", "--wn", "125.6", "--zeta", "0.707"]);
     let md = String::from_utf8_lossy(&md.stdout).into_owned();

@@ -6,7 +6,7 @@
 //! - [`motor`]: the DC motor of [Y97] 3.3.
 //! - [`sim`]: fixed-step RK4 and adaptive Dormand-Prince 5(4) with events.
 //!
-//! Conventions are those of `shared/MODELS.md`; SI units throughout.
+//! Conventions are those of `docs/models.md`; SI units throughout.
 #![deny(missing_docs)]
 #![cfg_attr(
     not(test),

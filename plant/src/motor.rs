@@ -9,7 +9,7 @@ use crate::error::{check_positive, Result};
 /// ```
 ///
 /// # References
-/// [Y97] 3.3; MODELS.md 2.4 (constants in N m/A, not the thesis's kgf m/A).
+/// [Y97] 3.3; docs/models.md 2.4 (constants in N m/A, not the thesis's kgf m/A).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DcMotor {
     /// Armature resistance `R` (ohm).
@@ -46,7 +46,7 @@ impl DcMotor {
     }
 
     /// Clifton JDTH-2250 of the thesis rig: R = 1.2 ohm, k_t = k_e = 8 oz in/A =
-    /// 0.0565 N m/A, 24 V supply [Y97 3.3], MODELS.md 2.4.
+    /// 0.0565 N m/A, 24 V supply [Y97 3.3], docs/models.md 2.4.
     pub fn clifton_jdth_2250() -> Self {
         Self {
             resistance: 1.2,

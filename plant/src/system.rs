@@ -8,7 +8,7 @@
 //!
 //! with `M` symmetric positive definite, `C` in Christoffel form
 //! `C_ij = sum_k 1/2 (dM_ij/dq_k + dM_ik/dq_j - dM_jk/dq_i) qd_k` (the choice that
-//! makes `Mdot - 2C` skew-symmetric) and `g = dV/dq` (MODELS.md section 1).
+//! makes `Mdot - 2C` skew-symmetric) and `g = dV/dq` (docs/models.md section 1).
 //!
 //! Methods write into caller-owned outputs so that sweeps allocate nothing per
 //! sample; [`Terms`] bundles the four outputs for one state.
@@ -17,7 +17,7 @@ use nalgebra::{DMatrix, DVector};
 
 use crate::error::{check_vec, PlantError, Result};
 
-/// `M(q) qdd + C(q, qd) qd + g(q) = tau`: a natural mechanical system (MODELS.md 1).
+/// `M(q) qdd + C(q, qd) qd + g(q) = tau`: a natural mechanical system (docs/models.md 1).
 ///
 /// Every method checks the lengths and finiteness of its inputs and that `q` lies
 /// in the model's workspace, and returns [`PlantError`] rather than panicking.
@@ -145,7 +145,7 @@ pub trait NaturalSystem: std::fmt::Debug + Send + Sync {
     }
 }
 
-/// An output map `y = h(q)` with Jacobian `J(q) = dh/dq` and `Jdot qd` (MODELS.md 1).
+/// An output map `y = h(q)` with Jacobian `J(q) = dh/dq` and `Jdot qd` (docs/models.md 1).
 pub trait OutputMap: std::fmt::Debug + Send + Sync {
     /// Number of outputs.
     fn ny(&self) -> usize;

@@ -1,4 +1,4 @@
-//! Tests of `agon_plant::chain`: identities of natural systems (MODELS.md 1) on the
+//! Tests of `agon_plant::chain`: identities of natural systems (docs/models.md 1) on the
 //! presets, the URDF fixture and random chains; closed forms; bad input.
 
 #![allow(clippy::unwrap_used, clippy::panic)] // tests may unwrap and panic
@@ -85,7 +85,7 @@ fn closev(a: &DVector<f64>, b: &DVector<f64>, rel: f64) -> bool {
     (a - b).amax() <= rel * scale
 }
 
-/// All identities of MODELS.md 1 at one state.
+/// All identities of docs/models.md 1 at one state.
 fn check_identities(s: &dyn NaturalSystem, q: &[f64], qd: &[f64], qdd: &[f64]) {
     let n = s.nq();
     let m = mass(s, q);
@@ -333,7 +333,7 @@ proptest! {
     }
 
     /// The task map's (x, y, z) is the tip of the chain: the pitch sign convention of
-    /// the preset agrees with rho = sum l_k sin phi_k (MODELS.md 3).
+    /// the preset agrees with rho = sum l_k sin phi_k (docs/models.md 3).
     #[test]
     fn ta81_task_map_is_chain_tip((q, _qd, _qdd) in state(4)) {
         let p = ta81_arm_with_task_map().unwrap();
@@ -411,7 +411,7 @@ fn ta81_upright_hand_values() {
     assert!((&g - &expect_g).amax() < 1e-12, "{g}");
 }
 
-/// MODELS.md 3: at q = 0 the tip is at (0, 0, 1.4); a small positive pitch moves it to +x.
+/// docs/models.md 3: at q = 0 the tip is at (0, 0, 1.4); a small positive pitch moves it to +x.
 #[test]
 fn ta81_task_map_sign_convention() {
     let p = ta81_arm_with_task_map().unwrap();

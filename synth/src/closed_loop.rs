@@ -292,7 +292,7 @@ pub struct ClosedLoopRun {
 }
 
 /// Simulates a stiff-tendon design: its law and allocation on its plant, from its
-/// initial state, with its integrator (MODELS.md 2.1, 4.3).
+/// initial state, with its integrator (docs/models.md 2.1, 4.3).
 ///
 /// # Errors
 /// [`SynthError::OutOfRange`] for a design that is not a stiff tendon rig; the

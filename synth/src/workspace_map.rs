@@ -178,7 +178,7 @@ fn check_bounds(n: usize, t_min: &[f64], t_max: &[f64]) -> Result<()> {
 /// # References
 /// P. Bosscher, A. T. Riechel, I. Ebert-Uphoff, "Wrench-feasible workspace
 /// generation for cable-driven robots", IEEE T-RO 22(5), 2006 (the facet /
-/// support-function test); MODELS.md 2, 4.3.
+/// support-function test); docs/models.md 2, 4.3.
 pub fn wrench_margin(
     geometry: &TendonGeometry,
     pulley_radius: f64,
@@ -283,7 +283,7 @@ fn margin_unchecked(
 /// ```
 ///
 /// # References
-/// Bosscher, Riechel, Ebert-Uphoff 2006, IEEE T-RO 22(5); MODELS.md 2.
+/// Bosscher, Riechel, Ebert-Uphoff 2006, IEEE T-RO 22(5); docs/models.md 2.
 pub fn wrench_feasible_map(
     geometry: &TendonGeometry,
     pulley_radius: f64,

@@ -153,7 +153,7 @@ fn stiff_only_and_elastic_only_keys_are_checked() {
     let PlantModel::TendonElastic(p) = &d.plant else {
         panic!("elastic rig expected")
     };
-    // At rest at the origin each tendon is a = 0.08 m long; e = f / k = 5 mm (MODELS.md 2.2).
+    // At rest at the origin each tendon is a = 0.08 m long; e = f / k = 5 mm (docs/models.md 2.2).
     for l0 in p.free_lengths() {
         assert!((l0 - 0.075).abs() < 1e-15);
     }

@@ -1,6 +1,6 @@
 //! The models under simulation: energy conservation of the unforced, frictionless
 //! models, and the elastic rig tending to the stiff one as the tendons stiffen
-//! (MODELS.md 2.2: "As k -> infinity it reduces to 2.1").
+//! (docs/models.md 2.2: "As k -> infinity it reduces to 2.1").
 
 use agon_plant::chain::{planar_2link, ta81_arm};
 use agon_plant::sim::{
@@ -69,7 +69,7 @@ fn unforced_arms_conserve_energy_within_the_tolerance() {
 #[test]
 fn unforced_tendon_rigs_conserve_energy_within_the_tolerance() {
     // Stiff rig, T = 0: the workpiece coasts, rotors turning with it; the kinetic energy
-    // (MODELS.md 2.1, scaled by r^2) is the only energy and is constant.
+    // (docs/models.md 2.1, scaled by r^2) is the only energy and is constant.
     let stiff = StiffTendonPositioner::thesis_rig();
     let x0 = [0.01, -0.005, 0.05, 0.03];
     let opts = SimOptions::new(0.0, 0.3, 0.005, dopri(1e-10));
@@ -151,7 +151,7 @@ fn elastic_vs_stiff_gap(k: f64) -> f64 {
 
 #[test]
 fn elastic_rig_tends_to_the_stiff_rig_as_k_grows() {
-    // MODELS.md 2.2: eps^2 = 1/k; the difference of the slow motion is O(eps^2) = O(1/k)
+    // docs/models.md 2.2: eps^2 = 1/k; the difference of the slow motion is O(eps^2) = O(1/k)
     // (Tikhonov, singular perturbation). Measured here: 5.1e-5, 4.1e-6, 2.2e-7, 4.4e-8 m
     // for k = 1e3, 1e4, 1e5, 1e6 N/m (the last ratio is set by the phase of the fast
     // oscillation at the sample instant).

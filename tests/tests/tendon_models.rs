@@ -1,4 +1,4 @@
-//! Tendon positioner models (MODELS.md 2.1, 2.2): identities, closed forms, bad input.
+//! Tendon positioner models (docs/models.md 2.1, 2.2): identities, closed forms, bad input.
 
 use agon_plant::tendon::{TendonGeometry, TendonParams};
 use agon_plant::{ElasticTendonPositioner, NaturalSystem, PlantError, StiffTendonPositioner};
@@ -63,7 +63,7 @@ fn fd_mass(sys: &dyn NaturalSystem, q: &[f64], k: usize, h: f64) -> DMatrix<f64>
     (mp - mm) / (2.0 * h)
 }
 
-/// Christoffel C built from central differences of M (MODELS.md 1), an
+/// Christoffel C built from central differences of M (docs/models.md 1), an
 /// independent check on the model's analytic C.
 fn fd_christoffel(sys: &dyn NaturalSystem, q: &[f64], qd: &[f64]) -> DMatrix<f64> {
     let n = sys.nq();
@@ -144,7 +144,7 @@ proptest! {
 #[test]
 fn stiff_mass_matrix_at_origin_matches_closed_form() {
     // At q = 0 the thesis rig has b = (-1,0), (0,-1), (1,0), (0,1), so
-    // W W^T = 2 I and M = (m r^2 + 2 J) I = (0.01 * 1e-4 + 2e-6) I = 3e-6 I  (MODELS.md 2.1).
+    // W W^T = 2 I and M = (m r^2 + 2 J) I = (0.01 * 1e-4 + 2e-6) I = 3e-6 I  (docs/models.md 2.1).
     let sys = thesis();
     let t = sys.eval(&[0.0, 0.0], &[0.0, 0.0]).unwrap();
     assert!((&t.m - DMatrix::identity(2, 2) * 3e-6).norm() < 1e-20);
@@ -209,7 +209,7 @@ fn stiff_forward_dynamics_inverts_inverse_dynamics() {
 
 #[test]
 fn elastic_rig_rests_in_equilibrium_with_its_pretension() {
-    // MODELS.md 2.2: free lengths make e_i = f_i / k at the initial state; with T = r f
+    // docs/models.md 2.2: free lengths make e_i = f_i / k at the initial state; with T = r f
     // every acceleration vanishes.
     let sys = ElasticTendonPositioner::thesis_rig();
     let q = [0.0; 6];

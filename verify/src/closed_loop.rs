@@ -114,11 +114,11 @@ fn worst_margin(
 /// tensions positive (every tendon taut), `|u_V| <= u_max`, and that the run
 /// completed; and computes its figures of merit with settling band `settle_band` (m).
 ///
-/// Tensions are `f = (T - J thetadd) / r` (MODELS.md 2.1) and voltages
-/// `u_V = (R / k_t) T + k_e thetad` (MODELS.md 2.4), evaluated at every output sample.
+/// Tensions are `f = (T - J thetadd) / r` (docs/models.md 2.1) and voltages
+/// `u_V = (R / k_t) T + k_e thetad` (docs/models.md 2.4), evaluated at every output sample.
 ///
 /// # References
-/// MODELS.md 2.1, 2.4, 4.3; EXPERIMENTS.md Y1.
+/// docs/models.md 2.1, 2.4, 4.3; EXPERIMENTS.md Y1.
 pub fn check_run(run: &ClosedLoopRun, settle_band: f64) -> LoopCheck {
     let s = &run.samples;
     let half = s.len() / 2;

@@ -6,7 +6,7 @@ use serde::Serialize;
 
 use crate::error::{Result, VerifyError};
 
-/// Relative residuals of the natural-system identities at one state (MODELS.md 1).
+/// Relative residuals of the natural-system identities at one state (docs/models.md 1).
 ///
 /// Each is a dimensionless ratio that is zero in exact arithmetic and of the
 /// order of machine precision for a correct model.
@@ -63,7 +63,7 @@ impl IdentityWorkspace {
     }
 }
 
-/// Evaluates every identity of MODELS.md 1 at `(q, qd)` with test vector `x`:
+/// Evaluates every identity of docs/models.md 1 at `(q, qd)` with test vector `x`:
 ///
 /// ```text
 /// M = M^T > 0,  C(q, 0) = 0,  Mdot = C + C^T,  x^T (Mdot - 2C) x = 0,
@@ -74,7 +74,7 @@ impl IdentityWorkspace {
 /// The model's errors for a bad state; a wrong `x` length.
 ///
 /// # References
-/// MODELS.md 1; [TA81] sec. 2 (skew symmetry, energy); Featherstone 2008 (RNEA).
+/// docs/models.md 1; [TA81] sec. 2 (skew symmetry, energy); Featherstone 2008 (RNEA).
 pub fn identity_residuals(
     sys: &dyn NaturalSystem,
     q: &[f64],

@@ -1,7 +1,7 @@
 //! Property checks of models and closed loops, with counterexamples.
 //!
 //! - [`check_run`]: torques, tensions and voltages of a closed-loop run, with counterexamples.
-//! - [`identity_residuals`]: the natural-system identities of MODELS.md 1 at one state.
+//! - [`identity_residuals`]: the natural-system identities of docs/models.md 1 at one state.
 #![deny(missing_docs)]
 #![cfg_attr(
     not(test),

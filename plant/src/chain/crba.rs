@@ -12,7 +12,7 @@
 //!
 //! # References
 //! Featherstone, *Rigid Body Dynamics Algorithms*, 2008, sec. 6.2 (CRBA) and 2.13
-//! (spatial inertia); MODELS.md 1 (`g = dV/dq`).
+//! (spatial inertia); docs/models.md 1 (`g = dV/dq`).
 
 use nalgebra::Vector3;
 

@@ -49,7 +49,7 @@ impl ChainData {
 /// `C_ij = sum_k 1/2 (dM_ij/dq_k + dM_ik/dq_j - dM_jk/dq_i) qd_k`.
 ///
 /// # References
-/// MODELS.md 1; Spong, Hutchinson, Vidyasagar, *Robot Modeling and Control*, 2006, eq. (7.53).
+/// docs/models.md 1; Spong, Hutchinson, Vidyasagar, *Robot Modeling and Control*, 2006, eq. (7.53).
 fn christoffel(
     n: usize,
     dm: &[f64],
@@ -209,7 +209,7 @@ impl SerialChain {
     /// another chain ([`PlantError::DimensionMismatch`]).
     ///
     /// # References
-    /// Featherstone, *Rigid Body Dynamics Algorithms*, 2008, sec. 6.2; MODELS.md 1.
+    /// Featherstone, *Rigid Body Dynamics Algorithms*, 2008, sec. 6.2; docs/models.md 1.
     pub fn mcg_with(
         &self,
         data: &mut ChainData,
@@ -238,7 +238,7 @@ impl SerialChain {
     /// As [`SerialChain::mcg_with`].
     ///
     /// # References
-    /// MODELS.md 1.
+    /// docs/models.md 1.
     pub fn terms_with(
         &self,
         data: &mut ChainData,
@@ -301,7 +301,7 @@ impl NaturalSystem for SerialChain {
     /// by forward-mode AD of the CRBA.
     ///
     /// # References
-    /// MODELS.md 1.
+    /// docs/models.md 1.
     fn coriolis_matrix(&self, q: &[f64], qd: &[f64], c: &mut DMatrix<f64>) -> Result<()> {
         let n = self.nq_internal();
         self.check_state(q, qd)?;
@@ -314,7 +314,7 @@ impl NaturalSystem for SerialChain {
     /// `g_k = dV/dq_k` from the composite masses and first moments.
     ///
     /// # References
-    /// MODELS.md 1.
+    /// docs/models.md 1.
     fn gravity(&self, q: &[f64], g: &mut DVector<f64>) -> Result<()> {
         self.check_configuration(q)?;
         check_out_vec("g", g, self.nq_internal())?;
@@ -325,7 +325,7 @@ impl NaturalSystem for SerialChain {
     /// `Mdot = sum_k dM/dq_k qd_k`, exact by forward-mode AD of the CRBA.
     ///
     /// # References
-    /// MODELS.md 1.
+    /// docs/models.md 1.
     fn mass_matrix_dot(&self, q: &[f64], qd: &[f64], mdot: &mut DMatrix<f64>) -> Result<()> {
         let n = self.nq_internal();
         self.check_state(q, qd)?;

@@ -6,7 +6,7 @@
 //! (prismatic), with `h^c_k = sum_{b >= k} m_b c_b`.
 //!
 //! # References
-//! MODELS.md 1; Featherstone, *Rigid Body Dynamics Algorithms*, 2008, sec. 2.13 and 6.2.
+//! docs/models.md 1; Featherstone, *Rigid Body Dynamics Algorithms*, 2008, sec. 2.13 and 6.2.
 
 use nalgebra::Vector3;
 

@@ -23,7 +23,7 @@
 //! ```
 //!
 //! # References
-//! MODELS.md 1 and 3; [TA81] Table 1; Featherstone, *Rigid Body Dynamics Algorithms*,
+//! docs/models.md 1 and 3; [TA81] Table 1; Featherstone, *Rigid Body Dynamics Algorithms*,
 //! 2008, sec. 5.3 (RNEA), 6.2 (CRBA).
 
 mod ad;

@@ -151,7 +151,7 @@ pub(crate) struct JointData {
 /// (relative joint angles), `tau_k` the joint-`k` torque or force.
 ///
 /// # References
-/// MODELS.md 1 and 3; Featherstone, *Rigid Body Dynamics Algorithms*, 2008, ch. 4.
+/// docs/models.md 1 and 3; Featherstone, *Rigid Body Dynamics Algorithms*, 2008, ch. 4.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SerialChain {
     pub(crate) joints: Vec<Joint>,

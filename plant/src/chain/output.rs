@@ -141,7 +141,7 @@ impl OutputMap for FramePointMap {
 /// `rhodd = -sum l_k sin phi_k phid_k^2`, `zdd = -sum l_k cos phi_k phid_k^2` at `qdd = 0`.
 ///
 /// # References
-/// [TA81] Table 1 and sec. 3 (task coordinates); MODELS.md 3.
+/// [TA81] Table 1 and sec. 3 (task coordinates); docs/models.md 3.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Ta81TaskMap {
     lengths: [f64; 3],

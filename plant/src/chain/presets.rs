@@ -15,7 +15,7 @@ pub struct ChainWithOutput<H> {
     pub output: H,
 }
 
-/// The 4-DOF arm of [TA81] Table 1 (relative joint angles, MODELS.md 3).
+/// The 4-DOF arm of [TA81] Table 1 (relative joint angles, docs/models.md 3).
 ///
 /// Joint 1 yaws about world `z`; joints 2-4 pitch about the (yawed) local `y` axis, so
 /// that `theta_1 = 0`, `phi_2 > 0` moves the tip towards `+x`. Link `k` points along
@@ -37,7 +37,7 @@ pub struct ChainWithOutput<H> {
 /// None in practice (the parameters are valid); the `Result` is the chain constructor's.
 ///
 /// # References
-/// [TA81] Table 1; MODELS.md 3.
+/// [TA81] Table 1; docs/models.md 3.
 pub fn ta81_arm() -> Result<SerialChain> {
     let y = Vector3::y();
     let up = |d: f64| Vector3::new(0.0, 0.0, d);
@@ -64,7 +64,7 @@ pub fn ta81_arm() -> Result<SerialChain> {
 /// As [`ta81_arm`].
 ///
 /// # References
-/// [TA81] Table 1; MODELS.md 3.
+/// [TA81] Table 1; docs/models.md 3.
 pub fn ta81_arm_with_task_map() -> Result<ChainWithOutput<Ta81TaskMap>> {
     Ok(ChainWithOutput {
         chain: ta81_arm()?,

@@ -23,7 +23,7 @@ fn write_nan_on_outside(e: PlantError, xd: &mut [f64]) -> Result<()> {
 }
 
 /// Stiff rig: `x = (q, qd)` (4 states), `u = T` (motor torques),
-/// `qd' = M^-1 (r W (T + tau_fric) - C qd)` (MODELS.md 2.1). Event: the
+/// `qd' = M^-1 (r W (T + tau_fric) - C qd)` (docs/models.md 2.1). Event: the
 /// workspace margin falling through zero (stop).
 #[derive(Debug, Clone, Copy)]
 pub struct StiffTendonDynamics<'a> {
@@ -73,7 +73,7 @@ impl Dynamics for StiffTendonDynamics<'_> {
 
 /// Elastic rig: `x = (q, theta, qd, thetad)` (`4 + 2 n_t` states), `u = T`.
 /// Events: tendon `i` going slack (`e_i` falling through zero, flagged) and
-/// becoming taut again (flagged), and leaving the workspace (stop) (MODELS.md 2.2).
+/// becoming taut again (flagged), and leaving the workspace (stop) (docs/models.md 2.2).
 #[derive(Debug, Clone, Copy)]
 pub struct ElasticTendonDynamics<'a> {
     /// The model.

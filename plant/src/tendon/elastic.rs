@@ -30,7 +30,7 @@ use crate::system::{check_out_mat, check_out_vec, NaturalSystem, OutputMap};
 /// stiff tendons `thetad_i = -ldot_i / r` and this is [Y97 5.1]'s `alpha r sign(ldot_i)`.
 ///
 /// # References
-/// [Y97] eqs. (2.42)-(2.43); MODELS.md 2.2.
+/// [Y97] eqs. (2.42)-(2.43); docs/models.md 2.2.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ElasticTendonPositioner {
     /// Passage points and workspace.
@@ -76,7 +76,7 @@ impl ElasticTendonPositioner {
 
     /// A rig whose free lengths make it rest in static equilibrium at the
     /// workpiece position `q0` (pulley angles 0) with tensions `pretension`:
-    /// `l_i0 = l_i(q0) - f_i / k`, so that `e_i = f_i / k` there (MODELS.md 2.2).
+    /// `l_i0 = l_i(q0) - f_i / k`, so that `e_i = f_i / k` there (docs/models.md 2.2).
     ///
     /// # Errors
     /// As [`ElasticTendonPositioner::new`]; [`PlantError::OutsideWorkspace`] for

@@ -10,7 +10,7 @@ use crate::error::{check_finite, check_vec, PlantError, Result};
 pub const MIN_TENDON_LENGTH: f64 = 1e-9;
 
 /// The fixed passage points `P_i` of a planar tendon positioner and the derived
-/// workspace (MODELS.md 2).
+/// workspace (docs/models.md 2).
 ///
 /// Tendon `i` runs from the workpiece at `q` through `P_i`. With `d_i = P_i - q`,
 /// `l_i = |d_i|` and `b_i = d_i / l_i`, the structure matrix is
@@ -21,7 +21,7 @@ pub const MIN_TENDON_LENGTH: f64 = 1e-9;
 /// convex hull of the passage points. For the thesis rig it is `|x| + |y| < a`.
 ///
 /// # References
-/// [Y97] ch. 2, eqs. (2.2)-(2.5); MODELS.md 2 (signs of this sheet, not the thesis's `B(q)`).
+/// [Y97] ch. 2, eqs. (2.2)-(2.5); docs/models.md 2 (signs of this sheet, not the thesis's `B(q)`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct TendonGeometry {
     passage: Vec<Vector2<f64>>,
@@ -258,7 +258,7 @@ impl TendonGeometry {
         Ok(w)
     }
 
-    /// `Wdot(q, qd)`, columns `bdot_i = -(I - b_i b_i^T) qd / l_i` (MODELS.md 2).
+    /// `Wdot(q, qd)`, columns `bdot_i = -(I - b_i b_i^T) qd / l_i` (docs/models.md 2).
     ///
     /// # Errors
     /// As [`TendonGeometry::check_configuration`], or a wrong `qd`.

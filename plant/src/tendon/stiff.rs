@@ -23,7 +23,7 @@ use crate::system::{check_out_mat, check_out_vec, NaturalSystem, OutputMap};
 /// horizontal so `g = 0`.
 ///
 /// # References
-/// [Y97] eq. (2.16); MODELS.md 2.1.
+/// [Y97] eq. (2.16); docs/models.md 2.1.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StiffTendonPositioner {
     /// Passage points and workspace.
@@ -66,7 +66,7 @@ impl StiffTendonPositioner {
     }
 
     /// Pulley accelerations `thetadd_i = (b_i^T qdd + bdot_i^T qd) / r`, from
-    /// `l_i = l_i0 - r theta_i` differentiated twice (MODELS.md 2.1).
+    /// `l_i = l_i0 - r theta_i` differentiated twice (docs/models.md 2.1).
     ///
     /// # Errors
     /// As [`NaturalSystem::check_state`], or a wrong `qdd`.
@@ -112,7 +112,7 @@ impl StiffTendonPositioner {
     }
 
     /// Tensions `f_i = (T_i + tau_fric,i - J thetadd_i) / r` that the motors'
-    /// equations imply at a motion (MODELS.md 2.1). A tendon is taut only while
+    /// equations imply at a motion (docs/models.md 2.1). A tendon is taut only while
     /// its tension is positive.
     ///
     /// # Errors
@@ -233,7 +233,7 @@ impl NaturalSystem for StiffTendonPositioner {
     }
 
     /// `w = r (m r qdd) + r W (J thetadd)`: the workpiece's inertial force and
-    /// each rotor's, mapped through its tendon (MODELS.md 2.1, multiplied by `r^2`).
+    /// each rotor's, mapped through its tendon (docs/models.md 2.1, multiplied by `r^2`).
     fn inverse_dynamics(
         &self,
         q: &[f64],

@@ -17,7 +17,7 @@
 //!   an error and never a silent clip.
 //!
 //! # References
-//! MODELS.md 4.3; [Y97] eq. (3.6); P. Goulart, Y. Chen, "Clarabel: An
+//! docs/models.md 4.3; [Y97] eq. (3.6); P. Goulart, Y. Chen, "Clarabel: An
 //! interior-point solver for conic programs with quadratic objectives",
 //! arXiv:2405.12762 (2024).
 
@@ -200,7 +200,7 @@ impl Allocation {
 /// ```
 ///
 /// # References
-/// MODELS.md 4.3; [Y97] eq. (3.6) (the baseline it replaces); Goulart & Chen
+/// docs/models.md 4.3; [Y97] eq. (3.6) (the baseline it replaces); Goulart & Chen
 /// 2024, arXiv:2405.12762 (Clarabel).
 #[derive(Debug)]
 pub struct Allocator {
@@ -362,7 +362,7 @@ impl Allocator {
     /// ```
     ///
     /// # References
-    /// MODELS.md 4.3; Goulart & Chen 2024, arXiv:2405.12762.
+    /// docs/models.md 4.3; Goulart & Chen 2024, arXiv:2405.12762.
     pub fn allocate(&mut self, structure: &DMatrix<f64>, w: &[f64]) -> Result<Allocation> {
         self.allocate_with(Method::Clarabel, structure, w)
     }
@@ -443,7 +443,7 @@ impl Allocator {
     /// ```
     ///
     /// # References
-    /// [Y97] eq. (3.6); MODELS.md 4.3.
+    /// [Y97] eq. (3.6); docs/models.md 4.3.
     pub fn allocate_with(
         &mut self,
         method: Method,

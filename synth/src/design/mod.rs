@@ -121,11 +121,11 @@ pub struct PlantSpec {
     /// Elastic tendons: damping while taut (N s/m).
     pub tendon_damping: Option<f64>,
     /// Elastic tendons: tensions (N) at the initial state, at rest; the free
-    /// lengths are chosen so that `e_i = f_i / k` there (MODELS.md 2.2).
+    /// lengths are chosen so that `e_i = f_i / k` there (docs/models.md 2.2).
     pub pretension: Option<Vec<f64>>,
 }
 
-/// `[motor]`: DC motor constants (MODELS.md 2.4).
+/// `[motor]`: DC motor constants (docs/models.md 2.4).
 #[derive(Debug, Clone, Default, Deserialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct MotorSpec {
@@ -153,7 +153,7 @@ pub struct ControllerSpec {
     pub kp: Option<f64>,
     /// Velocity gain (1/s), instead of `wn`/`zeta`.
     pub kv: Option<f64>,
-    /// Torque allocation: `clarabel` (the bounded minimum-norm QP, MODELS.md 4.3),
+    /// Torque allocation: `clarabel` (the bounded minimum-norm QP, docs/models.md 4.3),
     /// `fast` (the same QP solved exactly for 4 tendons) or `bias` (the thesis's
     /// closed form [Y97 (3.6)]).
     pub allocation: Option<String>,
@@ -277,11 +277,11 @@ pub struct WorkspaceDesign {
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
 pub enum PlantModel {
-    /// Inextensible tendons (MODELS.md 2.1).
+    /// Inextensible tendons (docs/models.md 2.1).
     TendonStiff(StiffTendonPositioner),
-    /// Elastic tendons with slack (MODELS.md 2.2).
+    /// Elastic tendons with slack (docs/models.md 2.2).
     TendonElastic(ElasticTendonPositioner),
-    /// A serial chain with its output map (MODELS.md 3).
+    /// A serial chain with its output map (docs/models.md 3).
     Chain {
         /// The chain.
         chain: SerialChain,
@@ -293,7 +293,7 @@ pub enum PlantModel {
 /// The output map of a chain plant.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ChainOutput {
-    /// `(x, y, z, phi_4)` of the [TA81] arm (MODELS.md 3).
+    /// `(x, y, z, phi_4)` of the [TA81] arm (docs/models.md 3).
     Ta81(Ta81TaskMap),
     /// Position of a point on the last link.
     Point(FramePointMap),
@@ -393,7 +393,7 @@ pub enum AllocationKind {
         /// N (N m).
         bias_torque: f64,
     },
-    /// The bounded QP [`crate::Allocator`] (MODELS.md 4.3), solved by Clarabel
+    /// The bounded QP [`crate::Allocator`] (docs/models.md 4.3), solved by Clarabel
     /// (`fast = false`) or by the exact 4-tendon active-set method (`fast = true`).
     Qp {
         /// Use the 4-tendon fast path.

@@ -65,7 +65,7 @@ pub struct DecentralizedObserverGains {
 ///
 /// # References
 /// [Y97] eqs. (3.37)-(3.39) and the gains k = (100, 3100, -3) quoted in 3.2;
-/// MODELS.md 4.5.
+/// docs/models.md 4.5.
 pub fn disturbance_observer_gains(
     r: f64,
     j: f64,
