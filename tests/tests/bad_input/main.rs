@@ -40,14 +40,18 @@ fn output_cases() {
 /// Issue 7 asks for at least 150 cases over every command.
 #[test]
 fn the_suite_covers_every_command_with_150_cases() {
-    let all: Vec<_> = [
-        allocate::cases(),
-        args::cases(),
-        design::cases(),
-        linear::cases(),
-        output::cases(),
-    ]
-    .concat();
+    let tables = [
+        ("allocate", allocate::cases()),
+        ("args", args::cases()),
+        ("design", design::cases()),
+        ("linear", linear::cases()),
+        ("output", output::cases()),
+    ];
+    for (name, cases) in &tables {
+        println!("{name}: {} cases", cases.len());
+    }
+    let all: Vec<_> = tables.into_iter().flat_map(|(_, c)| c).collect();
+    println!("total: {} cases", all.len());
     assert!(all.len() >= 150, "{} cases", all.len());
     for cmd in [
         "report",
