@@ -4,6 +4,7 @@
 
 use super::spans::{line_of, KeyIndex};
 use super::DesignError;
+use agon_plant::error::Num;
 use agon_plant::PlantError;
 
 /// An I/O error's cause once, without the "(os error N)" suffix.
@@ -190,7 +191,11 @@ pub(super) fn checked_vec(
         return Err(ctx.err(table, key, format!("expected {n} numbers, got {}", v.len())));
     }
     if let Some(x) = v.iter().find(|x| !x.is_finite()) {
-        return Err(ctx.err(table, key, format!("expected finite numbers, got {x}")));
+        return Err(ctx.err(
+            table,
+            key,
+            format!("expected finite numbers, got {}", Num(*x)),
+        ));
     }
     Ok(v.to_vec())
 }
@@ -224,14 +229,22 @@ pub(super) fn opt_arr<const N: usize>(
 
 pub(super) fn finite(ctx: &Ctx<'_>, table: &str, key: &str, v: f64) -> Result<f64, DesignError> {
     if !v.is_finite() {
-        return Err(ctx.err(table, key, format!("expected a finite number, got {v}")));
+        return Err(ctx.err(
+            table,
+            key,
+            format!("expected a finite number, got {}", Num(v)),
+        ));
     }
     Ok(v)
 }
 
 pub(super) fn positive(ctx: &Ctx<'_>, table: &str, key: &str, v: f64) -> Result<f64, DesignError> {
     if !v.is_finite() || v <= 0.0 {
-        return Err(ctx.err(table, key, format!("expected a finite number > 0, got {v}")));
+        return Err(ctx.err(
+            table,
+            key,
+            format!("expected a finite number > 0, got {}", Num(v)),
+        ));
     }
     Ok(v)
 }

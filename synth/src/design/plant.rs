@@ -1,5 +1,6 @@
 //! `[plant]`: tendon rigs (stiff, elastic), presets, URDF and `[[plant.links]]` chains.
 
+use agon_plant::error::Num;
 use std::path::{Path, PathBuf};
 
 use agon_plant::chain::{self, FramePointMap, Joint, Link};
@@ -99,7 +100,7 @@ pub(super) fn build_plant(
             return Err(ctx.err(
                 "plant",
                 key,
-                format!("expected a finite number {want}, got {v}"),
+                format!("expected a finite number {want}, got {}", Num(v)),
             ));
         }
     }
@@ -157,7 +158,7 @@ pub(super) fn build_plant(
                 return Err(ctx.err(
                     "plant",
                     "tendon_damping",
-                    format!("expected a finite number >= 0, got {c}"),
+                    format!("expected a finite number >= 0, got {}", Num(c)),
                 ));
             }
             // Free lengths are set from q0 and the pretension once q0 is known;

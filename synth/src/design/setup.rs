@@ -1,5 +1,6 @@
 //! `[motor]`, `[controller]`, `[trajectory]`, `[simulation]` and `[workspace]`.
 
+use agon_plant::error::Num;
 use agon_plant::DcMotor;
 
 use super::check::{checked_arr, checked_vec, finite, opt_arr, positive, Ctx};
@@ -92,7 +93,10 @@ pub(super) fn build_controller(
         return Err(ctx.err(
             "controller",
             "bias_torque",
-            format!("expected a finite number >= 0 (N m), got {bias_torque}"),
+            format!(
+                "expected a finite number >= 0 (N m), got {}",
+                Num(bias_torque)
+            ),
         ));
     }
     if let Some(t) = c.torque_ref {
@@ -100,7 +104,7 @@ pub(super) fn build_controller(
             return Err(ctx.err(
                 "controller",
                 "torque_ref",
-                format!("expected a finite number (N m), got {t}"),
+                format!("expected a finite number (N m), got {}", Num(t)),
             ));
         }
     }
@@ -139,14 +143,21 @@ pub(super) fn build_controller(
         return Err(ctx.err(
             "controller",
             "torque_min",
-            format!("expected a finite number >= 0 (N m; tendons only pull), got {t_min}"),
+            format!(
+                "expected a finite number >= 0 (N m; tendons only pull), got {}",
+                Num(t_min)
+            ),
         ));
     }
     if t_max.is_nan() || t_max <= t_min {
         return Err(ctx.err(
             "controller",
             "torque_max",
-            format!("expected a number > torque_min = {t_min}, got {t_max}"),
+            format!(
+                "expected a number > torque_min = {}, got {}",
+                Num(t_min),
+                Num(t_max)
+            ),
         ));
     }
     Ok(ControllerDesign {
@@ -222,7 +233,11 @@ pub(super) fn build_simulation(
         return Err(ctx.err(
             "simulation",
             "output_step",
-            format!("expected at most duration = {duration} s, got {output_step}"),
+            format!(
+                "expected at most duration = {} s, got {}",
+                Num(duration),
+                Num(output_step)
+            ),
         ));
     }
     let samples = duration / output_step;
@@ -249,7 +264,9 @@ pub(super) fn build_simulation(
                     "simulation",
                     "step",
                     format!(
-                        "expected a step that divides output_step = {output_step} s, got {step}"
+                        "expected a step that divides output_step = {} s, got {}",
+                        Num(output_step),
+                        Num(step)
                     ),
                 ));
             }
@@ -375,7 +392,7 @@ pub(super) fn build_workspace(
                 return Err(ctx.err(
                     "workspace",
                     "radius",
-                    format!("expected a finite number >= 0 (N), got {radius}"),
+                    format!("expected a finite number >= 0 (N), got {}", Num(radius)),
                 ));
             }
             WrenchSet::Disk { center, radius }

@@ -411,5 +411,14 @@ pub fn cases() -> Vec<Case> {
             .says("diverged at t = 0.0000 s")
             .says("qd = (1.0000e6, 0.0000e0) m/s")
             .never("is not finite"),
+        // Extreme numbers print short, not as 300 digits.
+        report("huge-negative-mass", "mass = 0.01 ", "mass = -1e300 ")
+            .says("plant.mass")
+            .says("got -1e300")
+            .never("0000000000000000"),
+        report("huge-torque-bounds", "torque_min = 0.005 ", "torque_min = 2e300 ")
+            .says("controller.")
+            .says("2e300")
+            .never("0000000000000000"),
     ]
 }
