@@ -17,13 +17,8 @@ pub struct LoadedModel {
     pub output: Box<dyn OutputMap>,
 }
 
-/// The preset names `--model` accepts.
-pub const PRESETS: &[&str] = &[
-    "thesis-rig",
-    "thesis-rig-elastic",
-    "ta81-arm",
-    "planar-2link",
-];
+/// The preset names `--model` accepts (those of a design's `preset`).
+pub use crate::design::PRESETS;
 
 /// Loads `arg`: a preset from [`PRESETS`], a `*.toml` design file (its plant), or
 /// a `*.urdf` file (output map: the origin of the last link, `(x, y, z)`).
@@ -42,11 +37,16 @@ pub fn load_model(arg: &str) -> Result<LoadedModel, DesignError> {
             system: Box::new(ElasticTendonPositioner::thesis_rig()),
             output: Box::new(ElasticTendonPositioner::thesis_rig()),
         }),
-        "ta81-arm" | "planar-2link" => {
-            let text = format!("[plant]\npreset = \"{arg}\"\n");
-            let design = Design::from_toml_str(&text, "--model", Path::new("."))?;
-            Ok(from_plant(arg, design.plant))
-        }
+        "ta81-arm" | "planar-2link" => match crate::design::chain_preset(arg) {
+            Ok(Some((chain, output))) => Ok(from_plant(arg, PlantModel::Chain { chain, output })),
+            Ok(None) => Err(unknown_model(arg)),
+            Err(e) => Err(DesignError {
+                file: "--model".into(),
+                line: None,
+                key: "model".into(),
+                message: e.to_string(),
+            }),
+        },
         _ if arg.ends_with(".urdf") => {
             // Errors name the URDF file and line (PlantError::Urdf), not `--model`.
             let chain = agon_plant::SerialChain::from_urdf_file(Path::new(arg)).map_err(|e| {
@@ -76,15 +76,20 @@ pub fn load_model(arg: &str) -> Result<LoadedModel, DesignError> {
             let design = Design::from_file(Path::new(arg))?;
             Ok(from_plant(arg, design.plant))
         }
-        _ => Err(DesignError {
-            file: "--model".into(),
-            line: None,
-            key: "model".into(),
-            message: format!(
-                "unknown model \"{arg}\": expected one of {} or a path ending in .urdf or .toml",
-                PRESETS.join(", ")
-            ),
-        }),
+        _ => Err(unknown_model(arg)),
+    }
+}
+
+/// `--model NAME` that is neither a preset nor a `.urdf`/`.toml` path.
+fn unknown_model(arg: &str) -> DesignError {
+    DesignError {
+        file: "--model".into(),
+        line: None,
+        key: "model".into(),
+        message: format!(
+            "unknown model \"{arg}\": expected one of {} or a path ending in .urdf or .toml",
+            PRESETS.join(", ")
+        ),
     }
 }
 

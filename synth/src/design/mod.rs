@@ -21,6 +21,8 @@ use crate::trajectory::Trajectory;
 
 mod check;
 mod plant;
+pub(crate) use plant::chain_preset;
+pub use plant::PRESETS;
 mod setup;
 mod spans;
 

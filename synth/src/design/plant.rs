@@ -13,6 +13,37 @@ use super::check::{checked_arr, checked_vec, opt_arr, positive, Ctx};
 use super::{ChainOutput, DesignError, DesignFile, LinkSpec, PlantModel, PlantSpec};
 use crate::bias_allocation::bias_allocation;
 
+/// The plant presets that a design's `preset` (and `agon plant eval --model`) accepts.
+pub const PRESETS: &[&str] = &[
+    "thesis-rig",
+    "thesis-rig-elastic",
+    "ta81-arm",
+    "planar-2link",
+];
+
+/// A chain preset with its output map, gravity as built in: `ta81-arm` (task map
+/// `(x, y, z, phi_4)`, docs/models.md 3) or `planar-2link` (output `(x, y)` of the point
+/// 1 m along the second link). `None` for a name that is not a chain preset.
+///
+/// # Errors
+/// The plant's error if a preset fails to build (it does not for the shipped ones).
+pub(crate) fn chain_preset(
+    name: &str,
+) -> Result<Option<(SerialChain, ChainOutput)>, agon_plant::PlantError> {
+    match name {
+        "ta81-arm" => {
+            let c = chain::ta81_arm_with_task_map()?;
+            Ok(Some((c.chain, ChainOutput::Ta81(c.output))))
+        }
+        "planar-2link" => {
+            let c = chain::planar_2link()?;
+            let out = FramePointMap::with_rows(&c, Vector3::new(1.0, 0.0, 0.0), &[0, 1])?;
+            Ok(Some((c, ChainOutput::Point(out))))
+        }
+        _ => Ok(None),
+    }
+}
+
 pub(super) fn build_plant(
     raw: &DesignFile,
     ctx: &Ctx<'_>,
@@ -31,7 +62,7 @@ pub(super) fn build_plant(
                 "preset",
                 format!(
                     "unknown preset \"{other}\": expected one of {}",
-                    crate::models::PRESETS.join(", ")
+                    PRESETS.join(", ")
                 ),
             ))
         }
@@ -219,25 +250,18 @@ fn build_chain(p: &PlantSpec, ctx: &Ctx<'_>, base_dir: &Path) -> Result<PlantMod
                 "presets fix their output map; use urdf or [[plant.links]] to choose a tip",
             ));
         }
-        return match name {
-            "ta81-arm" => {
-                let c = chain::ta81_arm_with_task_map().map_err(|e| ctx.plant_err("preset", e))?;
-                Ok(PlantModel::Chain {
-                    chain: with_gravity(c.chain, "gravity")?,
-                    output: ChainOutput::Ta81(c.output),
-                })
-            }
-            _ => {
-                let c = chain::planar_2link().map_err(|e| ctx.plant_err("preset", e))?;
-                let c = with_gravity(c, "gravity")?;
-                let out = FramePointMap::with_rows(&c, Vector3::new(1.0, 0.0, 0.0), &[0, 1])
-                    .map_err(|e| ctx.plant_err("preset", e))?;
-                Ok(PlantModel::Chain {
-                    chain: c,
-                    output: ChainOutput::Point(out),
-                })
-            }
+        let Some((c, output)) = chain_preset(name).map_err(|e| ctx.plant_err("preset", e))? else {
+            return Err(ctx.err(
+                "plant",
+                "preset",
+                format!("\"{name}\" is not a chain preset (ta81-arm, planar-2link)"),
+            ));
         };
+        // The output map depends on the kinematics only, not on gravity.
+        return Ok(PlantModel::Chain {
+            chain: with_gravity(c, "gravity")?,
+            output,
+        });
     }
     let tip = Vector3::from(opt_arr::<3>(ctx, "plant", "tip", p.tip.as_ref(), [0.0; 3])?);
     let chain = if let Some(file) = &p.urdf {
