@@ -43,6 +43,16 @@ pub enum ReportError {
         /// What is there and what to do.
         reason: String,
     },
+    /// Running or synthesizing what a report shows failed; `context` says for what
+    /// (e.g. the design file, or `[workspace]`).
+    #[error("{context}: {source}")]
+    Synth {
+        /// What was being computed.
+        context: String,
+        /// The synthesis or simulation error.
+        #[source]
+        source: agon_synth::SynthError,
+    },
     /// A plot was given no finite data point at all.
     #[error("{what} has no finite data to plot")]
     NoFiniteData {

@@ -38,13 +38,13 @@ impl ReportOutcome {
 /// that the thesis's "converges in about 60 ms" implies (EXPERIMENTS.md Y1 notes).
 ///
 /// # Errors
-/// [`ReportError::InvalidInput`] when the design cannot be simulated (the
-/// simulator's or model's error), and drawing or I/O failures.
+/// [`ReportError::Synth`] when the design cannot be simulated (the simulator's or
+/// model's error, kept as its source), and drawing or I/O failures.
 pub fn report_design(design: &Design, out: &Destination) -> Result<ReportOutcome, ReportError> {
     let run = |d: &Design| {
-        run_stiff_design(d).map_err(|e| ReportError::InvalidInput {
-            what: format!("design {}", d.source),
-            reason: e.to_string(),
+        run_stiff_design(d).map_err(|source| ReportError::Synth {
+            context: format!("invalid design {}", d.source),
+            source,
         })
     };
     let main_run = run(design)?;
@@ -119,9 +119,9 @@ pub fn workspace_map(
         g,
         g,
     )
-    .map_err(|e| ReportError::InvalidInput {
-        what: "[workspace]".into(),
-        reason: e.to_string(),
+    .map_err(|source| ReportError::Synth {
+        context: "[workspace]".into(),
+        source,
     })?;
     let what = format!(
         "Required net forces: {}; motor torques in [{t_min}, {t_max}] N m (tensions T / r).",
