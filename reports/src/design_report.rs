@@ -2,8 +2,8 @@
 
 use std::path::PathBuf;
 
-use agon_synth::design::{LawKind, PlantModel};
-use agon_synth::{ClosedLoopRun, Design, Trajectory};
+use agon_synth::design::PlantModel;
+use agon_synth::{ClosedLoopRun, Design, Reference};
 use agon_verify::{LoopCheck, PaperComparison};
 
 use crate::error::ReportError;
@@ -245,20 +245,20 @@ fn design_table(design: &Design) -> Result<Table, ReportError> {
         other => push("plant", format!("{other:?}")),
     }
     let c = &design.controller;
-    push(
-        "law",
-        match c.law {
-            LawKind::ComputedTorque => "computed torque [Y97 (3.3)]".into(),
-            LawKind::PdPlus => "PD+ with K = M(q0) k [Y97 (3.14), (3.17)]".into(),
-        },
-    );
-    push(
-        "gains",
-        format!(
-            "kp = {:.6} 1/s^2, kv = {:.6} 1/s (wn = {:.4} rad/s, zeta = {:.4})",
-            c.gains.kp, c.gains.kv, c.gains.wn, c.gains.zeta
-        ),
-    );
+    // The law describes itself: its name and equation, then its gains.
+    let law = c
+        .law
+        .build(design.plant.system(), &c.gains, &design.trajectory)
+        .map_err(|e| {
+            ReportError::invalid(
+                format!("design {}: controller.law", design.source),
+                e.to_string(),
+            )
+        })?;
+    push("law", law.label());
+    for (item, value) in law.gain_rows() {
+        push(&item, value);
+    }
     push(
         "allocation",
         match c.allocation {
@@ -282,7 +282,7 @@ fn design_table(design: &Design) -> Result<Table, ReportError> {
             design.motor.voltage_limit
         ),
     );
-    if let Trajectory::Circle {
+    if let Reference::Circle {
         center,
         radius,
         omega,
@@ -428,7 +428,7 @@ fn scenario_section(
         .y_label("y [m]")
         .equal_aspect(true)
         .size(900, 800);
-    if let Trajectory::Circle { center, radius, .. } = &design.trajectory {
+    if let Reference::Circle { center, radius, .. } = &design.trajectory {
         let k = 400;
         let (cx, cy): (Vec<f64>, Vec<f64>) = (0..=k)
             .map(|i| {

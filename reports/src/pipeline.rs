@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use agon_synth::{run_stiff_design, Design, Trajectory};
+use agon_synth::{run_stiff_design, Design, Reference};
 use agon_verify::{check_run, experiments::Y1_SETTLE_BAND, y1_comparison, PaperComparison};
 
 use crate::design_report::{workspace_section, write_design_report, DesignReport, Scenario};
@@ -59,7 +59,7 @@ pub fn report_design(design: &Design, out: &Destination) -> Result<ReportOutcome
         run: main_run,
     };
     let mut extra = Vec::new();
-    if let Trajectory::Circle { center, .. } = design.trajectory {
+    if let Reference::Circle { center, .. } = design.trajectory {
         let at_centre = (design.q0[0] - center[0]).hypot(design.q0[1] - center[1]) < 1e-12;
         if !at_centre {
             let mut step = design.clone();

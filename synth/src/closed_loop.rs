@@ -11,21 +11,19 @@ use crate::allocation::{
     Allocation, AllocationStatus, Allocator, Method as AllocMethod, Objective,
 };
 use crate::bias_allocation::bias_allocation;
-use crate::design::{AllocationKind, Design, IntegratorKind, LawKind, PlantModel};
+use crate::design::{AllocationKind, Design, IntegratorKind, PlantModel};
 use crate::error::{Result, SynthError};
-use crate::gains::{scale_gains, PdGains, ScaledGains};
-use crate::laws::{computed_torque, mass_matrix_at, pd_plus, LawWorkspace};
-use crate::trajectory::Trajectory;
+use crate::laws::{ControlLaw, LawWorkspace};
+use crate::reference::{Reference, ReferencePoint};
 
 /// The stiff-tendon controller: a law for the generalized force `w`, then the
 /// allocation `r W(q) T = w`.
 #[derive(Debug)]
 pub struct StiffTendonController<'a> {
     model: &'a StiffTendonPositioner,
-    law: LawKind,
-    gains: PdGains,
-    scaled: ScaledGains,
-    trajectory: &'a Trajectory,
+    law: Box<dyn ControlLaw>,
+    trajectory: &'a Reference,
+    point: ReferencePoint,
     allocation: AllocationKind,
     bounds: [f64; 2],
     bias_torque: f64,
@@ -42,17 +40,21 @@ pub struct StiffTendonController<'a> {
 }
 
 impl<'a> StiffTendonController<'a> {
-    /// A controller for `model` tracking `trajectory` with the design's law and
-    /// allocation; PD+ gains are scaled by `M(q_d(0))` [Y97 (3.17)].
+    /// A controller for `model` tracking `trajectory` with the design's law (built
+    /// by [`crate::LawKind::build`]; PD+ gains are scaled by `M(q_d(0))`
+    /// [Y97 (3.17)]) and allocation.
     ///
     /// # Errors
-    /// The model's errors at `q_d(0)`; the allocator's for bad bounds.
+    /// The model's errors at `q_d(0)` (the reference must start in the
+    /// workspace); the law's; the allocator's for bad bounds.
     pub fn new(
         model: &'a StiffTendonPositioner,
         controller: &crate::design::ControllerDesign,
-        trajectory: &'a Trajectory,
+        trajectory: &'a Reference,
     ) -> Result<Self> {
-        let m0 = mass_matrix_at(model, &trajectory.at(0.0).q)?;
+        let point = trajectory.at(0.0);
+        model.check_configuration(&point.q)?;
+        let law = controller.law.build(model, &controller.gains, trajectory)?;
         let n = model.n_tendons();
         let [t_min, t_max] = controller.torque_bounds;
         let allocator = match controller.allocation {
@@ -73,17 +75,16 @@ impl<'a> StiffTendonController<'a> {
         };
         Ok(Self {
             model,
-            law: controller.law,
-            gains: controller.gains,
-            scaled: scale_gains(&controller.gains, &m0),
+            ws: law.workspace(),
+            w: DVector::zeros(law.nq()),
+            law,
             trajectory,
+            point,
             allocation: controller.allocation,
             bounds: controller.torque_bounds,
             bias_torque: controller.bias_torque,
             allocator,
             alloc_out: Allocation::empty(),
-            ws: LawWorkspace::new(2),
-            w: DVector::zeros(2),
             bound_violations: 0,
             calls: 0,
         })
@@ -177,29 +178,21 @@ impl<'a> StiffTendonController<'a> {
         }
     }
 
+    /// The control law this controller runs.
+    pub fn law(&self) -> &dyn ControlLaw {
+        self.law.as_ref()
+    }
+
     fn law_wrench(&mut self, t: f64, q: &[f64], qd: &[f64]) -> Result<()> {
-        let r = self.trajectory.at(t);
-        match self.law {
-            LawKind::ComputedTorque => computed_torque(
-                self.model,
-                q,
-                qd,
-                &r,
-                &self.gains,
-                &mut self.ws,
-                &mut self.w,
-            )?,
-            LawKind::PdPlus => pd_plus(
-                self.model,
-                q,
-                qd,
-                &r,
-                &self.scaled,
-                &mut self.ws,
-                &mut self.w,
-            )?,
-        }
-        Ok(())
+        self.trajectory.at_into(t, &mut self.point);
+        self.law.wrench(
+            self.model,
+            q,
+            qd,
+            &self.point,
+            &mut self.ws,
+            self.w.as_mut_slice(),
+        )
     }
 }
 
@@ -356,7 +349,7 @@ pub fn run_stiff_design(design: &Design) -> Result<ClosedLoopRun> {
         voltage_limit: design.motor.voltage_limit,
         rhs_evals: traj.stats.rhs_evals,
         circle_radius: match design.trajectory {
-            Trajectory::Circle { radius, .. } => Some(radius),
+            Reference::Circle { radius, .. } => Some(radius),
             _ => None,
         },
     })
@@ -377,7 +370,7 @@ fn diverged_at(t: f64, x: Option<&[f64]>) -> String {
 fn record(
     model: &StiffTendonPositioner,
     motor: &DcMotor,
-    reference: &Trajectory,
+    reference: &Reference,
     traj: &agon_plant::sim::Trajectory,
     ctrl: &mut StiffTendonController<'_>,
     completed: bool,
@@ -397,7 +390,7 @@ fn record(
 fn sample(
     model: &StiffTendonPositioner,
     motor: &DcMotor,
-    reference: &Trajectory,
+    reference: &Reference,
     traj: &agon_plant::sim::Trajectory,
     ctrl: &mut StiffTendonController<'_>,
     i: usize,
@@ -421,7 +414,7 @@ fn sample(
     let r = reference.at(t);
     let tracking_error = ((q[0] - r.q[0]).powi(2) + (q[1] - r.q[1]).powi(2)).sqrt();
     let radial_error = match reference {
-        Trajectory::Circle { .. } => reference.radial_error(q),
+        Reference::Circle { .. } => reference.radial_error(q),
         _ => tracking_error,
     };
     let bias_torques = ctrl.bias_baseline(t, q, qd)?;

@@ -1,11 +1,12 @@
 //! Controller synthesis for natural mechanical systems.
 //!
 //! - [`pd_gains`], [`scale_gains`]: PD gains from `(wn, zeta)` and `M(q0)` scaling [Y97 (3.17)].
-//! - [`computed_torque`], [`pd_plus`]: the control laws of [Y97] 3.1.1 / [K87].
+//! - [`ControlLaw`] ([`laws`]): the control laws of [Y97] 3.1.1 / [K87], one file each
+//!   ([`ComputedTorque`], [`PdPlus`]) with their Lyapunov functions.
 //! - [`bias_allocation`]: the thesis's closed-form allocation [Y97 (3.6)].
 //! - [`allocation`]: bounded minimum-norm torque allocation (Clarabel QP, 4-tendon fast path).
 //! - [`workspace_map`]: the wrench-feasible workspace on a grid.
-//! - [`Trajectory`]: reference trajectories.
+//! - [`Reference`]: the reference `q_d(t)` a law tracks.
 //! - [`design`]: the TOML design-file format.
 //! - [`structure`]: `ctrb`, `obsv`, controllability rank, PBH stabilizability/detectability.
 //! - [`place`]: pole placement (Hessenberg-Ackermann, KNV0) and its observer dual.
@@ -32,9 +33,9 @@ pub mod lyapunov;
 pub mod models;
 pub mod observer;
 pub mod place;
+pub mod reference;
 pub mod riccati;
 pub mod structure;
-pub mod trajectory;
 pub mod workspace_map;
 
 pub use allocation::{Allocation, AllocationStatus, Allocator, BoundActivity, Method, Objective};
@@ -43,12 +44,16 @@ pub use closed_loop::{run_stiff_design, ClosedLoopRun, LoopSample, RunEnd};
 pub use design::{Design, DesignError, PlantModel};
 pub use error::{Result, SynthError};
 pub use gains::{pd_gains, scale_gains, PdGains, ScaledGains};
-pub use laws::{computed_torque, mass_matrix_at, pd_plus, LawWorkspace};
+pub use laws::{
+    computed_torque, mass_matrix_at, pd_plus, ComputedTorque, ControlLaw, LawKind, LawWorkspace,
+    LyapunovValue, PdPlus,
+};
 pub use lqr::{dlqe, dlqr, kalman, lqe, lqr, LqeSolution, LqrSolution};
 pub use lyapunov::{dlyap, dlyap_t, lyap, lyap_t, sylvester, LyapunovSolution, LyapunovStatus};
 pub use models::{load_model, LoadedModel};
 pub use observer::decentralized::{disturbance_observer_gains, DecentralizedObserverGains};
 pub use place::{acker, place, place_observer, PlaceObserverSolution, PlaceSolution, PlaceStatus};
+pub use reference::{Reference, ReferencePoint};
 pub use riccati::{
     care, care_g, dare, dare_g, CareOptions, DareOptions, RiccatiOptions, RiccatiSolution,
     RiccatiStatus,
@@ -57,5 +62,4 @@ pub use structure::{
     controllability_rank, ctrb, is_detectable, is_stabilizable, observability_rank, obsv, PbhMode,
     PbhReport,
 };
-pub use trajectory::{ReferencePoint, Trajectory};
 pub use workspace_map::{wrench_feasible_map, wrench_margin, WrenchFeasibleMap, WrenchSet};

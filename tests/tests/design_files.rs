@@ -29,7 +29,11 @@ fn shipped_thesis_rig_is_the_built_in_default() {
     // [Y97] 5.1 and EXPERIMENTS.md Y1: wn = 125.6, zeta = 0.707 -> kp = 15775.36, kv = 177.6.
     assert!((file.controller.gains.kp - 15775.36).abs() < 1e-9);
     assert!((file.controller.gains.kv - 177.5984).abs() < 1e-9);
-    assert_eq!(file.controller.law, LawKind::ComputedTorque);
+    assert_eq!(file.controller.law.key(), "computed-torque");
+    assert_eq!(
+        Some(file.controller.law),
+        LawKind::from_key("computed-torque")
+    );
     let PlantModel::TendonStiff(p) = &file.plant else {
         panic!("stiff rig expected")
     };

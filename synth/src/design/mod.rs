@@ -17,7 +17,8 @@ use serde::Deserialize;
 use thiserror::Error;
 
 use crate::gains::PdGains;
-use crate::trajectory::Trajectory;
+pub use crate::laws::LawKind;
+use crate::reference::Reference;
 
 mod check;
 mod plant;
@@ -377,15 +378,6 @@ impl PlantModel {
     }
 }
 
-/// Control law of a design.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum LawKind {
-    /// [`crate::computed_torque`].
-    ComputedTorque,
-    /// [`crate::pd_plus`] with `K = M(q0) k`.
-    PdPlus,
-}
-
 /// Torque allocation of a design.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[non_exhaustive]
@@ -464,7 +456,7 @@ pub struct Design {
     /// The controller.
     pub controller: ControllerDesign,
     /// The reference.
-    pub trajectory: Trajectory,
+    pub trajectory: Reference,
     /// Initial position.
     pub q0: Vec<f64>,
     /// Initial velocity.
@@ -560,7 +552,7 @@ fn build(raw: DesignFile, ctx: &Ctx<'_>, base_dir: &Path) -> Result<Design, Desi
             } else {
                 // q0 was not written: it is the reference at t = 0.
                 let key = match trajectory {
-                    Trajectory::SetPoint { .. } => "target",
+                    Reference::SetPoint { .. } => "target",
                     _ => "radius",
                 };
                 ctx.err(

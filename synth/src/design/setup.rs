@@ -10,7 +10,7 @@ use super::{
     WorkspaceSpec, MAX_SIM_SAMPLES, MAX_SIM_STEPS,
 };
 use crate::gains::{pd_gains, PdGains};
-use crate::trajectory::Trajectory;
+use crate::reference::Reference;
 
 pub(super) fn build_motor(m: &MotorSpec, ctx: &Ctx<'_>) -> Result<DcMotor, DesignError> {
     let base = DcMotor::clifton_jdth_2250();
@@ -45,16 +45,13 @@ pub(super) fn build_controller(
     c: &ControllerSpec,
     ctx: &Ctx<'_>,
 ) -> Result<ControllerDesign, DesignError> {
-    let law = match c.law.as_deref().unwrap_or("computed-torque") {
-        "computed-torque" => LawKind::ComputedTorque,
-        "pd-plus" => LawKind::PdPlus,
-        other => {
-            return Err(ctx.err(
-                "controller",
-                "law",
-                format!("unknown law \"{other}\": expected \"computed-torque\" or \"pd-plus\""),
-            ))
-        }
+    let key = c.law.as_deref().unwrap_or("computed-torque");
+    let Some(law) = LawKind::from_key(key) else {
+        return Err(ctx.err(
+            "controller",
+            "law",
+            format!("unknown law \"{key}\": expected {}", LawKind::expected()),
+        ));
     };
     let gains = match (c.wn, c.zeta, c.kp, c.kv) {
         (Some(wn), Some(zeta), None, None) => {
@@ -172,7 +169,7 @@ pub(super) fn build_controller(
 pub(super) fn build_trajectory(
     t: &TrajectorySpec,
     ctx: &Ctx<'_>,
-) -> Result<Trajectory, DesignError> {
+) -> Result<Reference, DesignError> {
     match t.kind.as_deref().unwrap_or("circle") {
         "circle" => {
             ctx.refuse(
@@ -184,7 +181,7 @@ pub(super) fn build_trajectory(
             let radius = positive(ctx, "trajectory", "radius", t.radius.unwrap_or(0.04))?;
             let omega = finite(ctx, "trajectory", "omega", t.omega.unwrap_or(5.0))?;
             let phase = finite(ctx, "trajectory", "phase", t.phase.unwrap_or(0.0))?;
-            Trajectory::circle(center, radius, omega, phase)
+            Reference::circle(center, radius, omega, phase)
                 .map_err(|e| ctx.err("trajectory", "radius", e.to_string()))
         }
         "set-point" => {
@@ -203,7 +200,7 @@ pub(super) fn build_trajectory(
                 .as_ref()
                 .ok_or_else(|| ctx.err("trajectory", "target", "missing: expected [x, y] (m)"))?;
             let q = checked_vec(ctx, "trajectory", "target", target, 2)?;
-            Ok(Trajectory::SetPoint { q })
+            Ok(Reference::SetPoint { q })
         }
         other => Err(ctx.err(
             "trajectory",
@@ -316,7 +313,7 @@ pub(super) fn build_simulation(
 pub(super) fn build_workspace(
     w: &WorkspaceSpec,
     plant: &PlantModel,
-    trajectory: &Trajectory,
+    trajectory: &Reference,
     ctx: &Ctx<'_>,
 ) -> Result<WorkspaceDesign, DesignError> {
     use crate::workspace_map::WrenchSet;
@@ -418,7 +415,7 @@ pub(super) fn build_workspace(
             // The net force the workpiece needs along the reference: m qdd_d(t),
             // sampled over one period (a circle) or at the set point.
             let period = match trajectory {
-                Trajectory::Circle { omega, .. } if *omega != 0.0 => {
+                Reference::Circle { omega, .. } if *omega != 0.0 => {
                     2.0 * std::f64::consts::PI / omega.abs()
                 }
                 _ => 0.0,

@@ -1,4 +1,9 @@
-//! Reference trajectories `q_d(t)` with their first two derivatives.
+//! The reference `q_d(t)` a control law tracks, with its first two derivatives.
+//!
+//! [`Reference`] (a circle or an n-dimensional set point) is what a design asks
+//! for; [`ReferencePoint`] is its value at one instant, which the laws read.
+//! [`Reference::at_into`] refills a caller's point, so a closed loop evaluates
+//! the reference at every integrator stage without allocating.
 
 use serde::Serialize;
 
@@ -15,10 +20,34 @@ pub struct ReferencePoint {
     pub qdd: Vec<f64>,
 }
 
-/// A reference trajectory.
+impl ReferencePoint {
+    /// The point `q_d = qd_d = qdd_d = 0` of dimension `n`.
+    pub fn zeros(n: usize) -> Self {
+        Self {
+            q: vec![0.0; n],
+            qd: vec![0.0; n],
+            qdd: vec![0.0; n],
+        }
+    }
+
+    /// Dimension.
+    pub fn dim(&self) -> usize {
+        self.q.len()
+    }
+
+    fn set(&mut self, q: &[f64], qd: &[f64], qdd: &[f64]) {
+        for (dst, src) in [(&mut self.q, q), (&mut self.qd, qd), (&mut self.qdd, qdd)] {
+            dst.clear();
+            dst.extend_from_slice(src);
+        }
+    }
+}
+
+/// A reference `q_d(t)` for a control law (not a simulation record, which is
+/// [`agon_plant::sim::Trajectory`]).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[non_exhaustive]
-pub enum Trajectory {
+pub enum Reference {
     /// A circle `c + R (cos(w t + phase), sin(w t + phase))` in the plane of the first two coordinates.
     Circle {
         /// Centre (m).
@@ -37,7 +66,7 @@ pub enum Trajectory {
     },
 }
 
-impl Trajectory {
+impl Reference {
     /// A circle, checked.
     ///
     /// # Errors
@@ -64,6 +93,14 @@ impl Trajectory {
 
     /// The reference at time `t`.
     pub fn at(&self, t: f64) -> ReferencePoint {
+        let mut out = ReferencePoint::zeros(self.dim());
+        self.at_into(t, &mut out);
+        out
+    }
+
+    /// The reference at time `t`, into `out` (resized to [`Reference::dim`] if it
+    /// has another length; no allocation once it has the right capacity).
+    pub fn at_into(&self, t: f64, out: &mut ReferencePoint) {
         match self {
             Self::Circle {
                 center,
@@ -73,17 +110,20 @@ impl Trajectory {
             } => {
                 let (s, c) = (omega * t + phase).sin_cos();
                 let w2 = omega * omega;
-                ReferencePoint {
-                    q: vec![center[0] + radius * c, center[1] + radius * s],
-                    qd: vec![-radius * omega * s, radius * omega * c],
-                    qdd: vec![-radius * w2 * c, -radius * w2 * s],
-                }
+                out.set(
+                    &[center[0] + radius * c, center[1] + radius * s],
+                    &[-radius * omega * s, radius * omega * c],
+                    &[-radius * w2 * c, -radius * w2 * s],
+                );
             }
-            Self::SetPoint { q } => ReferencePoint {
-                q: q.clone(),
-                qd: vec![0.0; q.len()],
-                qdd: vec![0.0; q.len()],
-            },
+            Self::SetPoint { q } => {
+                out.q.clear();
+                out.q.extend_from_slice(q);
+                out.qd.clear();
+                out.qd.resize(q.len(), 0.0);
+                out.qdd.clear();
+                out.qdd.resize(q.len(), 0.0);
+            }
         }
     }
 
