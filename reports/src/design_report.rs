@@ -681,3 +681,33 @@ pub(crate) fn workspace_section(
         ))
         .figure("workspace.png", "Margin of the wrench-feasible workspace: how much the required force set could grow (N) and still be produced, with the boundary where it is zero. Grey: outside the workspace."))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The design table asks the law for its rows; for both registered laws they
+    /// are the rows the table printed before the law trait (byte for byte).
+    #[test]
+    fn the_design_table_prints_each_laws_label_and_gains() {
+        let base = Design::thesis_rig().unwrap();
+        let gains =
+            "kp = 15775.360000 1/s^2, kv = 177.598400 1/s (wn = 125.6000 rad/s, zeta = 0.7070)";
+        for (key, label) in [
+            ("computed-torque", "computed torque [Y97 (3.3)]"),
+            ("pd-plus", "PD+ with K = M(q0) k [Y97 (3.14), (3.17)]"),
+        ] {
+            let mut d = base.clone();
+            d.controller.law = agon_synth::LawKind::from_key(key).unwrap();
+            let t = design_table(&d).unwrap();
+            let row = |item: &str| {
+                t.rows()
+                    .iter()
+                    .find(|r| matches!(&r[0], Cell::Text(s) if s == item))
+                    .map(|r| r[1].clone())
+            };
+            assert_eq!(row("law"), Some(Cell::Text(label.into())), "{key}");
+            assert_eq!(row("gains"), Some(Cell::Text(gains.into())), "{key}");
+        }
+    }
+}
