@@ -169,7 +169,7 @@ fn y1_comparison_reads_settling_from_the_step_and_torques_from_both() {
         (alone[0].ours.as_str(), alone[0].agrees),
         ("200.0 ms", false)
     );
-    assert!(0.2 > Y1_SETTLE_LIMIT);
+    const { assert!(0.2 > Y1_SETTLE_LIMIT) };
     assert_eq!(
         (alone[1].ours.as_str(), alone[1].agrees),
         ("0.0040 N m", true)
