@@ -22,11 +22,12 @@
 pub mod allocation;
 pub mod bias_allocation;
 pub mod closed_loop;
-pub mod dense;
+pub use linalg::convert as dense;
 pub mod design;
 pub mod error;
 pub mod gains;
 pub mod laws;
+pub(crate) mod linalg;
 pub mod lqr;
 pub mod lyapunov;
 pub mod models;

@@ -36,10 +36,7 @@ pub struct LqeSolution {
     pub status: RiccatiStatus,
 }
 
-/// Relative tolerance of the weight checks of the regulators and estimators: a weight
-/// `M` counts as positive semidefinite when `lambda_min(M) >= -WEIGHT_TOL |M|_F` (a few
-/// hundred roundings of the entries, enough for a `C^T C` formed in floating point).
-pub const WEIGHT_TOL: f64 = 1e-12;
+pub use crate::linalg::checks::WEIGHT_TOL;
 
 /// Checks what the optimal-control theory needs of the cost: `Q >= 0`, `R > 0` and,
 /// with a cross term `S`, `[[Q, S], [S^T, R]] >= 0`, each to [`WEIGHT_TOL`] relative to

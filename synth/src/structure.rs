@@ -8,7 +8,8 @@
 use faer::{c64, Mat, MatRef};
 
 use crate::error::{Result, SynthError};
-use crate::place::kernels::{check_cols, check_rows, check_square, eigenvalues, fro, svd_full};
+use crate::linalg::checks::{check_cols, check_rows, check_square};
+use crate::linalg::kernels::{eigenvalues, fro, svd_full};
 
 /// Default relative tolerance of the PBH tests: a mode fails when
 /// `sigma_min([A - lambda I, B]) <= tol * max(|A|_F, |B|_F, |lambda|)`.

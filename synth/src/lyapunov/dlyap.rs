@@ -2,13 +2,11 @@
 
 use faer::{Mat, MatRef};
 
+use super::bartels_stewart::{bartels_stewart, solve_symmetric};
 use super::quasi::stein_quasi;
-use super::schur::{real_schur, RealSchur};
-use super::{
-    asymmetry, check_shape, check_square, min_gap, symmetrize, LyapunovSolution, LyapunovStatus,
-    SYMMETRY_TOL,
-};
+use super::LyapunovSolution;
 use crate::error::Result;
+use crate::linalg::schur::RealSchur;
 
 /// Solves `A X A^T - X + Q = 0` (python-control's `dlyap(A, Q)`; SciPy's
 /// `solve_discrete_lyapunov(A, Q)`).
@@ -34,7 +32,7 @@ use crate::error::Result;
 /// # References
 /// [BS72] section 2 adapted to the Stein equation as in [Ba82].
 pub fn dlyap(a: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Result<LyapunovSolution> {
-    solve(a, q, false)
+    solve_symmetric(a, q, false, true, stein_quasi, residual)
 }
 
 /// Solves `A^T X A - X + Q = 0` (the observability-type Stein equation).
@@ -56,43 +54,18 @@ pub fn dlyap(a: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Result<LyapunovSolution>
 /// # References
 /// [Ba82].
 pub fn dlyap_t(a: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Result<LyapunovSolution> {
-    solve(a, q, true)
+    solve_symmetric(a, q, true, true, stein_quasi, residual)
 }
 
-fn solve(a: MatRef<'_, f64>, q: MatRef<'_, f64>, transposed: bool) -> Result<LyapunovSolution> {
-    let n = check_square("A", a)?;
-    check_shape("Q", q, n, n)?;
-    let Some(schur) = real_schur(a) else {
-        return Ok(LyapunovSolution::failed(
-            n,
-            n,
-            LyapunovStatus::NoConvergence,
-        ));
-    };
-    let (mut x, singular) = solve_with_schur(&schur, q, transposed);
-    if singular {
-        let gap = min_gap(&schur.eig, &schur.eig, true);
-        return Ok(LyapunovSolution::failed(
-            n,
-            n,
-            LyapunovStatus::Singular { min_gap: gap },
-        ));
-    }
-    if asymmetry(q) <= SYMMETRY_TOL {
-        symmetrize(&mut x);
-    }
+/// `|A X A^T - X + Q|_F / max(1, |Q|_F + |X|_F + |A X A^T|_F)` (or the `A^T`-first form).
+fn residual(a: MatRef<'_, f64>, q: MatRef<'_, f64>, x: MatRef<'_, f64>, transposed: bool) -> f64 {
     let axa = if transposed {
-        a.transpose() * &x * a
+        a.transpose() * x * a
     } else {
-        a * &x * a.transpose()
+        a * x * a.transpose()
     };
-    let r = &axa - &x + q;
-    let residual = r.norm_l2() / (q.norm_l2() + x.norm_l2() + axa.norm_l2()).max(1.0);
-    Ok(LyapunovSolution {
-        x,
-        residual,
-        status: LyapunovStatus::Ok,
-    })
+    let r = &axa - x + q;
+    r.norm_l2() / (q.norm_l2() + x.norm_l2() + axa.norm_l2()).max(1.0)
 }
 
 /// `X` of `A X A^T - X + Q = 0` (with `transposed`, `A^T X A - X + Q = 0`) from the
@@ -104,5 +77,5 @@ pub(crate) fn solve_with_schur(
 ) -> (Mat<f64>, bool) {
     // transposed: T^T Y T - Y = -F with Y = P W:  (P T^T P) W T - W = -P F.
     // otherwise:  T Y T^T - Y = -F with Y = W P:  T W (P T^T P) - W = -F P.
-    super::schur::bartels_stewart(schur, q, transposed, stein_quasi)
+    bartels_stewart(schur, q, transposed, stein_quasi)
 }

@@ -2,13 +2,11 @@
 
 use faer::{Mat, MatRef};
 
+use super::bartels_stewart::{bartels_stewart, solve_symmetric};
 use super::quasi::sylvester_quasi;
-use super::schur::{real_schur, RealSchur};
-use super::{
-    asymmetry, check_shape, check_square, min_gap, symmetrize, LyapunovSolution, LyapunovStatus,
-    SYMMETRY_TOL,
-};
+use super::LyapunovSolution;
 use crate::error::Result;
+use crate::linalg::schur::RealSchur;
 
 /// Solves `A X + X A^T + Q = 0` (python-control's `lyap(A, Q)` convention; SciPy's
 /// `solve_continuous_lyapunov(A, -Q)`).
@@ -36,33 +34,7 @@ use crate::error::Result;
 /// # References
 /// [BS72] section 2 (the reduction to quasi-triangular form and block back substitution).
 pub fn lyap(a: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Result<LyapunovSolution> {
-    let n = check_square("A", a)?;
-    check_shape("Q", q, n, n)?;
-    let Some(schur) = real_schur(a) else {
-        return Ok(LyapunovSolution::failed(
-            n,
-            n,
-            LyapunovStatus::NoConvergence,
-        ));
-    };
-    let (mut x, singular) = solve_with_schur(&schur, q, false);
-    if singular {
-        let gap = min_gap(&schur.eig, &schur.eig, false);
-        return Ok(LyapunovSolution::failed(
-            n,
-            n,
-            LyapunovStatus::Singular { min_gap: gap },
-        ));
-    }
-    if asymmetry(q) <= SYMMETRY_TOL {
-        symmetrize(&mut x);
-    }
-    let residual = residual(a, q, x.as_ref(), false);
-    Ok(LyapunovSolution {
-        x,
-        residual,
-        status: LyapunovStatus::Ok,
-    })
+    solve_symmetric(a, q, false, false, sylvester_quasi, residual)
 }
 
 /// Solves `A^T X + X A + Q = 0` (the observability-type form; SciPy's
@@ -86,33 +58,7 @@ pub fn lyap(a: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Result<LyapunovSolution> 
 /// # References
 /// [BS72] section 2.
 pub fn lyap_t(a: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Result<LyapunovSolution> {
-    let n = check_square("A", a)?;
-    check_shape("Q", q, n, n)?;
-    let Some(schur) = real_schur(a) else {
-        return Ok(LyapunovSolution::failed(
-            n,
-            n,
-            LyapunovStatus::NoConvergence,
-        ));
-    };
-    let (mut x, singular) = solve_with_schur(&schur, q, true);
-    if singular {
-        let gap = min_gap(&schur.eig, &schur.eig, false);
-        return Ok(LyapunovSolution::failed(
-            n,
-            n,
-            LyapunovStatus::Singular { min_gap: gap },
-        ));
-    }
-    if asymmetry(q) <= SYMMETRY_TOL {
-        symmetrize(&mut x);
-    }
-    let residual = residual(a, q, x.as_ref(), true);
-    Ok(LyapunovSolution {
-        x,
-        residual,
-        status: LyapunovStatus::Ok,
-    })
+    solve_symmetric(a, q, true, false, sylvester_quasi, residual)
 }
 
 /// `X` of `A X + X A^T + Q = 0` (or with `transposed`, `A^T X + X A + Q = 0`) from the
@@ -124,9 +70,10 @@ pub(crate) fn solve_with_schur(
 ) -> (Mat<f64>, bool) {
     // transposed: T^T Y + Y T = -F with Y = P W:  (P T^T P) W + W T = -P F.
     // otherwise:  T Y + Y T^T = -F with Y = W P:  T W + W (P T^T P) = -F P.
-    super::schur::bartels_stewart(schur, q, transposed, sylvester_quasi)
+    bartels_stewart(schur, q, transposed, sylvester_quasi)
 }
 
+/// `|A X + X A^T + Q|_F / max(1, |Q|_F + |A X|_F + |X A^T|_F)` (or the `A^T`-first form).
 fn residual(a: MatRef<'_, f64>, q: MatRef<'_, f64>, x: MatRef<'_, f64>, transposed: bool) -> f64 {
     let (t1, t2) = if transposed {
         (a.transpose() * x, x * a)

@@ -17,20 +17,18 @@
 //! - [Ba82] A. Y. Barraud, "A numerical algorithm to solve A^T X A - X = Q",
 //!   IEEE Trans. Automat. Control 22, 883-885, 1977.
 
+pub(crate) mod bartels_stewart;
 pub mod dlyap;
 pub mod lyap;
 pub(crate) mod quasi;
-pub(crate) mod schur;
 pub mod sylvester;
 
+pub use crate::linalg::schur::{real_schur, RealSchur};
 pub use dlyap::{dlyap, dlyap_t};
 pub use lyap::{lyap, lyap_t};
-pub use schur::{real_schur, RealSchur};
 pub use sylvester::sylvester;
 
-use faer::{Mat, MatRef};
-
-use crate::error::{Result, SynthError};
+use faer::Mat;
 
 /// The solution of a Lyapunov, Stein or Sylvester equation.
 #[derive(Debug, Clone)]
@@ -83,85 +81,4 @@ pub(crate) fn min_gap(la: &[(f64, f64)], lb: &[(f64, f64)], discrete: bool) -> f
         }
     }
     best
-}
-
-/// Errors unless `m` is square; returns its order.
-pub(crate) fn check_square(what: &str, m: MatRef<'_, f64>) -> Result<usize> {
-    if m.nrows() != m.ncols() {
-        return Err(SynthError::NotSquare {
-            what: what.to_string(),
-            rows: m.nrows(),
-            cols: m.ncols(),
-        });
-    }
-    check_finite(what, m)?;
-    Ok(m.nrows())
-}
-
-/// Errors unless `m` is `rows x cols` with finite entries.
-pub(crate) fn check_shape(what: &str, m: MatRef<'_, f64>, rows: usize, cols: usize) -> Result<()> {
-    if m.nrows() != rows || m.ncols() != cols {
-        return Err(SynthError::DimensionMismatch {
-            what: what.to_string(),
-            expected: format!("{rows}x{cols}"),
-            got: format!("{}x{}", m.nrows(), m.ncols()),
-        });
-    }
-    check_finite(what, m)
-}
-
-/// Errors on the first NaN or infinite entry of `m`.
-pub(crate) fn check_finite(what: &str, m: MatRef<'_, f64>) -> Result<()> {
-    for j in 0..m.ncols() {
-        for i in 0..m.nrows() {
-            let value = m[(i, j)];
-            if !value.is_finite() {
-                return Err(SynthError::NonFinite {
-                    what: format!("{what}[{i},{j}]"),
-                    value,
-                });
-            }
-        }
-    }
-    Ok(())
-}
-
-/// Relative asymmetry `|M - M^T|_F / max(|M|_F, tiny)` of a square matrix.
-pub(crate) fn asymmetry(m: MatRef<'_, f64>) -> f64 {
-    let n = m.nrows();
-    let mut d = 0.0;
-    for j in 0..n {
-        for i in 0..j {
-            let e = m[(i, j)] - m[(j, i)];
-            d += 2.0 * e * e;
-        }
-    }
-    d.sqrt() / m.norm_l2().max(f64::MIN_POSITIVE)
-}
-
-/// Relative tolerance for symmetry checks of inputs.
-pub(crate) const SYMMETRY_TOL: f64 = 1e-10;
-
-/// Errors unless the square matrix `m` is symmetric to [`SYMMETRY_TOL`].
-pub(crate) fn check_symmetric(what: &str, m: MatRef<'_, f64>) -> Result<()> {
-    let asym = asymmetry(m);
-    if asym > SYMMETRY_TOL {
-        return Err(SynthError::NotSymmetric {
-            what: what.to_string(),
-            asymmetry: asym,
-        });
-    }
-    Ok(())
-}
-
-/// `(M + M^T) / 2` in place.
-pub(crate) fn symmetrize(m: &mut Mat<f64>) {
-    let n = m.nrows();
-    for j in 0..n {
-        for i in 0..j {
-            let v = 0.5 * (m[(i, j)] + m[(j, i)]);
-            m[(i, j)] = v;
-            m[(j, i)] = v;
-        }
-    }
 }

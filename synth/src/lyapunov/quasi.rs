@@ -5,7 +5,7 @@ use faer::linalg::matmul::matmul;
 use faer::reborrow::{Reborrow, ReborrowMut};
 use faer::{Accum, Mat, MatMut, MatRef, Par};
 
-use super::schur::blocks;
+use crate::linalg::schur::blocks;
 
 /// Solves the `k x k` system `m x = b` (`k <= 4`) in place by Gaussian elimination with
 /// complete pivoting. Pivots below `smin` are replaced by `smin`; returns whether that

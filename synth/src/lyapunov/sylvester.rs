@@ -3,9 +3,10 @@
 use faer::MatRef;
 
 use super::quasi::sylvester_quasi;
-use super::schur::real_schur;
-use super::{check_shape, check_square, min_gap, LyapunovSolution, LyapunovStatus};
+use super::{min_gap, LyapunovSolution, LyapunovStatus};
 use crate::error::Result;
+use crate::linalg::checks::{check_shape, check_square};
+use crate::linalg::schur::real_schur;
 
 /// Solves `A X + X B = C` for `X` (`A` is `n x n`, `B` is `m x m`, `C` is `n x m`;
 /// SciPy's `solve_sylvester(A, B, C)` convention).

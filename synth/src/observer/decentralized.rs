@@ -13,7 +13,8 @@
 use faer::{c64, Mat};
 
 use crate::error::{check_positive, Result};
-use crate::place::{self, kernels::eigenvalues, PlaceStatus};
+use crate::linalg::kernels::eigenvalues;
+use crate::place::{self, PlaceStatus};
 
 /// The observer gains and the evidence for their poles.
 #[derive(Debug, Clone, PartialEq)]

@@ -7,9 +7,9 @@
 
 use faer::{Mat, MatRef};
 
-use super::kernels::svd_full;
 use super::{check_inputs, finish, uncontrollable_outcome, PlaceSolution, PlaceStatus, Pole};
 use crate::error::{Result, SynthError};
+use crate::linalg::kernels::svd_full;
 use crate::structure::ctrb;
 
 /// Ackermann's formula `K = [0 ... 0 1] ctrb(A, b)^{-1} p(A)` for a single input.

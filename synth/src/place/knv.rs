@@ -15,9 +15,9 @@
 
 use faer::{c64, Mat, MatRef};
 
-use super::kernels::svd_full;
 use super::Pole;
 use crate::error::Result;
+use crate::linalg::kernels::svd_full;
 
 /// What KNV0 produced.
 #[derive(Debug, Clone)]

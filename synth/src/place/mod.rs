@@ -25,17 +25,22 @@
 //! [GV13] G. H. Golub, C. F. Van Loan, Matrix Computations, 4th ed., 2013.
 
 pub mod acker;
-pub(crate) mod kernels;
 pub mod knv;
+mod matching;
+mod poles;
 pub(crate) mod refine;
 pub mod siso;
 
 use faer::{c64, Mat, MatRef};
 
 pub use acker::acker;
+pub(crate) use matching::{hungarian, matched_errors, matched_pole_error};
+pub(crate) use poles::{expand, max_multiplicity, pair_tol, parse_poles, Pole};
+pub use poles::{pole_tolerance, PLACE_TOL};
 
-use crate::error::{Result, SynthError};
-use kernels::{check_cols, check_rows, check_square, eigenvalues, fro, svd_full};
+use crate::error::Result;
+use crate::linalg::checks::{check_cols, check_rows, check_square};
+use crate::linalg::kernels::{eigenvalues, fro, svd_full};
 
 /// What became of a pole-placement request.
 #[derive(Debug, Clone, PartialEq)]
@@ -123,262 +128,6 @@ pub struct PlaceObserverSolution {
     pub iterations: usize,
     /// As [`PlaceSolution::eigenvector_condition`].
     pub eigenvector_condition: Option<f64>,
-}
-
-/// A requested pole: real, or a complex pair `sigma +- i omega` with `omega > 0`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) enum Pole {
-    /// A real pole.
-    Real(f64),
-    /// A conjugate pair `(sigma, omega)`, `omega > 0`.
-    Pair(f64, f64),
-}
-
-impl Pole {
-    fn complex(self) -> c64 {
-        match self {
-            Pole::Real(s) => c64::new(s, 0.0),
-            Pole::Pair(s, w) => c64::new(s, w),
-        }
-    }
-}
-
-/// Relative backward tolerance of pole placement: a simple pole counts as placed when
-/// `|lambda - p| / max(1, |p|) <= PLACE_TOL`, a `k`-fold one within `PLACE_TOL^(1/k)`
-/// (see the module documentation for why).
-pub const PLACE_TOL: f64 = 1e-6;
-
-/// The tolerance of a pole requested `multiplicity` times: `PLACE_TOL^(1/multiplicity)`.
-#[must_use]
-pub fn pole_tolerance(multiplicity: usize) -> f64 {
-    PLACE_TOL.powf(1.0 / multiplicity.max(1) as f64)
-}
-
-fn pair_tol(re: f64, im: f64) -> f64 {
-    1e-9 * re.hypot(im).max(1.0)
-}
-
-/// Validates `n` poles `(re, im)` and groups them: real poles first (sorted), then
-/// conjugate pairs (sorted by real part).
-pub(crate) fn parse_poles(poles: &[(f64, f64)], n: usize) -> Result<Vec<Pole>> {
-    if poles.len() != n {
-        return Err(SynthError::DimensionMismatch {
-            what: "poles".into(),
-            expected: format!("{n} poles (one per state)"),
-            got: format!("{} poles", poles.len()),
-        });
-    }
-    for (i, &(re, im)) in poles.iter().enumerate() {
-        for value in [re, im] {
-            if !value.is_finite() {
-                return Err(SynthError::NonFinite {
-                    what: format!("poles[{i}]"),
-                    value,
-                });
-            }
-        }
-    }
-    let mut used = vec![false; n];
-    let mut reals = Vec::new();
-    let mut pairs = Vec::new();
-    for i in 0..n {
-        if used[i] {
-            continue;
-        }
-        let (re, im) = poles[i];
-        used[i] = true;
-        if im == 0.0 {
-            reals.push(Pole::Real(re));
-            continue;
-        }
-        let tol = pair_tol(re, im);
-        let partner = (0..n).find(|&j| {
-            !used[j] && (poles[j].0 - re).abs() <= tol && (poles[j].1 + im).abs() <= tol
-        });
-        match partner {
-            Some(j) => {
-                used[j] = true;
-                let sigma = 0.5 * (re + poles[j].0);
-                let omega = 0.5 * (im.abs() + poles[j].1.abs());
-                pairs.push(Pole::Pair(sigma, omega));
-            }
-            None => {
-                return Err(SynthError::OutOfRange {
-                    what: format!("poles[{i}] imaginary part"),
-                    expected: format!("a conjugate partner ({re}, {}) in the list", -im),
-                    got: im,
-                })
-            }
-        }
-    }
-    let key = |p: &Pole| match *p {
-        Pole::Real(s) => (s, 0.0),
-        Pole::Pair(s, w) => (s, w),
-    };
-    reals.sort_by(|x, y| {
-        key(x)
-            .partial_cmp(&key(y))
-            .unwrap_or(std::cmp::Ordering::Equal)
-    });
-    pairs.sort_by(|x, y| {
-        key(x)
-            .partial_cmp(&key(y))
-            .unwrap_or(std::cmp::Ordering::Equal)
-    });
-    reals.extend(pairs);
-    Ok(reals)
-}
-
-/// The poles as `n` complex numbers, pairs expanded to `sigma + i omega, sigma - i omega`.
-pub(crate) fn expand(poles: &[Pole]) -> Vec<c64> {
-    let mut out = Vec::new();
-    for p in poles {
-        let z = p.complex();
-        out.push(z);
-        if let Pole::Pair(..) = p {
-            out.push(z.conj());
-        }
-    }
-    out
-}
-
-/// The largest multiplicity among the poles, with the pole.
-pub(crate) fn max_multiplicity(poles: &[Pole]) -> (usize, Pole) {
-    let mut best = (0, Pole::Real(0.0));
-    for p in poles {
-        let z = p.complex();
-        let count = poles
-            .iter()
-            .filter(|q| (q.complex() - z).norm() <= pair_tol(z.re, z.im))
-            .count();
-        if count > best.0 {
-            best = (count, *p);
-        }
-    }
-    best
-}
-
-/// Minimum-cost assignment (Hungarian algorithm, O(n^3)) of the rows of a square cost
-/// matrix to its columns; returns `col_of_row`.
-fn hungarian(cost: &[Vec<f64>]) -> Vec<usize> {
-    let n = cost.len();
-    let inf = f64::INFINITY;
-    let mut u = vec![0.0; n + 1];
-    let mut v = vec![0.0; n + 1];
-    let mut p = vec![0usize; n + 1];
-    let mut way = vec![0usize; n + 1];
-    for i in 1..=n {
-        p[0] = i;
-        let mut j0 = 0;
-        let mut minv = vec![inf; n + 1];
-        let mut used = vec![false; n + 1];
-        loop {
-            used[j0] = true;
-            let i0 = p[j0];
-            let mut delta = inf;
-            let mut j1 = 0;
-            for j in 1..=n {
-                if !used[j] {
-                    let cur = cost[i0 - 1][j - 1] - u[i0] - v[j];
-                    if cur < minv[j] {
-                        minv[j] = cur;
-                        way[j] = j0;
-                    }
-                    if minv[j] < delta {
-                        delta = minv[j];
-                        j1 = j;
-                    }
-                }
-            }
-            for j in 0..=n {
-                if used[j] {
-                    u[p[j]] += delta;
-                    v[j] -= delta;
-                } else {
-                    minv[j] -= delta;
-                }
-            }
-            j0 = j1;
-            if p[j0] == 0 {
-                break;
-            }
-        }
-        loop {
-            let j1 = way[j0];
-            p[j0] = p[j1];
-            j0 = j1;
-            if j0 == 0 {
-                break;
-            }
-        }
-    }
-    let mut col_of_row = vec![0; n];
-    for j in 1..=n {
-        if p[j] > 0 {
-            col_of_row[p[j] - 1] = j - 1;
-        }
-    }
-    col_of_row
-}
-
-/// `max_i |achieved - target| / max(|target|, 1)` under the minimum-cost matching.
-pub(crate) fn matched_pole_error(targets: &[c64], achieved: &[c64]) -> f64 {
-    matched_errors(targets, achieved).0
-}
-
-/// The matched error and, for the pole with the largest ratio of its error to its
-/// tolerance [`pole_tolerance`] (multiplicity counted among `targets`), that ratio and
-/// tolerance: `(max error, max ratio, tolerance of the worst pole)`.
-pub(crate) fn matched_errors(targets: &[c64], achieved: &[c64]) -> (f64, f64, f64) {
-    if targets.len() != achieved.len() || targets.is_empty() {
-        return if targets.len() == achieved.len() {
-            (0.0, 0.0, PLACE_TOL)
-        } else {
-            (f64::INFINITY, f64::INFINITY, PLACE_TOL)
-        };
-    }
-    let cost = error_matrix(targets, achieved);
-    let assign = hungarian(&cost);
-    let mut worst = (0.0_f64, -1.0_f64, PLACE_TOL);
-    for (i, &j) in assign.iter().enumerate() {
-        let t = targets[i];
-        let k = targets
-            .iter()
-            .filter(|z| (*z - t).norm() <= pair_tol(t.re, t.im))
-            .count();
-        let tol = pole_tolerance(k);
-        let e = cost[i][j];
-        let ratio = if e.is_finite() {
-            e / tol
-        } else {
-            f64::INFINITY
-        };
-        worst.0 = worst.0.max(if e.is_nan() { f64::INFINITY } else { e });
-        if ratio > worst.1 {
-            worst.1 = ratio;
-            worst.2 = tol;
-        }
-    }
-    worst
-}
-
-fn error_matrix(targets: &[c64], achieved: &[c64]) -> Vec<Vec<f64>> {
-    targets
-        .iter()
-        .map(|t| {
-            achieved
-                .iter()
-                .map(|a| {
-                    let e = (a - t).norm() / t.norm().max(1.0);
-                    if e.is_nan() {
-                        f64::INFINITY
-                    } else {
-                        e
-                    }
-                })
-                .collect()
-        })
-        .collect()
 }
 
 /// Builds a [`PlaceSolution`] from a gain: computes `eig(A - B K)` and the matched error;
@@ -551,10 +300,10 @@ fn input_directions(v: MatRef<'_, f64>, r: usize) -> Vec<Vec<f64>> {
 /// fixed modes, and a zero `K`.
 ///
 /// # Errors
-/// [`SynthError::NotSquare`] for a non-square `A`; [`SynthError::DimensionMismatch`] if
-/// `B` does not have `n` rows or there are not `n` poles; [`SynthError::NonFinite`] for
-/// NaN or infinite entries; [`SynthError::OutOfRange`] for a complex pole without its
-/// conjugate; [`SynthError::Decomposition`] if an SVD or eigenvalue computation fails.
+/// [`SynthError::NotSquare`](crate::SynthError::NotSquare) for a non-square `A`; [`SynthError::DimensionMismatch`](crate::SynthError::DimensionMismatch) if
+/// `B` does not have `n` rows or there are not `n` poles; [`SynthError::NonFinite`](crate::SynthError::NonFinite) for
+/// NaN or infinite entries; [`SynthError::OutOfRange`](crate::SynthError::OutOfRange) for a complex pole without its
+/// conjugate; [`SynthError::Decomposition`](crate::SynthError::Decomposition) if an SVD or eigenvalue computation fails.
 ///
 /// # Examples
 /// ```

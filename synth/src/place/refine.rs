@@ -16,7 +16,7 @@
 
 use faer::{c64, Mat, MatRef};
 
-use super::kernels::svd_full;
+use crate::linalg::kernels::svd_full;
 
 /// One Newton step from `k` towards `targets` (the `n` requested poles, expanded);
 /// `None` when the eigenvectors are not available or the step is not finite.

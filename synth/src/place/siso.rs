@@ -12,7 +12,7 @@
 use faer::{Mat, MatRef};
 
 use super::Pole;
-use crate::place::kernels::fro;
+use crate::linalg::kernels::fro;
 use crate::structure::default_rank_tol;
 
 /// Householder reflector `I - tau v v^T` mapping `x` to `beta e_1`.

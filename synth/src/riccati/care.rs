@@ -3,80 +3,14 @@
 use faer::{Mat, MatRef, Side};
 
 use super::diagnostics::classify_care;
+use super::driver::{solve_br, solve_g_form};
 use super::newton::refine_care;
 use super::sign::sign_care;
 use super::{CareOptions, RiccatiSolution, RiccatiStatus};
-use crate::error::{Result, SynthError};
-use crate::lyapunov::{check_shape, check_square, check_symmetric};
-
-/// The inputs of a B/R-form Riccati equation reduced to the G form.
-pub(crate) struct Reduced {
-    /// `A - B R^-1 S^T`.
-    pub(crate) a: Mat<f64>,
-    /// `B R^-1 B^T`.
-    pub(crate) g: Mat<f64>,
-    /// `Q - S R^-1 S^T`.
-    pub(crate) q: Mat<f64>,
-}
-
-/// Checks `(A, B, Q, R, S)` and reduces to `(A - B R^-1 S^T, B R^-1 B^T, Q - S R^-1 S^T)`.
-pub(crate) fn reduce(
-    a: MatRef<'_, f64>,
-    b: MatRef<'_, f64>,
-    q: MatRef<'_, f64>,
-    r: MatRef<'_, f64>,
-    s: Option<MatRef<'_, f64>>,
-) -> Result<Reduced> {
-    let n = check_square("A", a)?;
-    if b.nrows() != n {
-        return Err(SynthError::DimensionMismatch {
-            what: "B".into(),
-            expected: format!("{n} rows (as A)"),
-            got: format!("{}x{}", b.nrows(), b.ncols()),
-        });
-    }
-    let m = b.ncols();
-    check_shape("B", b, n, m)?;
-    check_shape("Q", q, n, n)?;
-    check_symmetric("Q", q)?;
-    check_shape("R", r, m, m)?;
-    check_symmetric("R", r)?;
-    if let Some(s) = s {
-        check_shape("S", s, n, m)?;
-    }
-    let Ok(llt) = r.llt(Side::Lower) else {
-        let min_eigenvalue = r
-            .self_adjoint_eigenvalues(Side::Lower)
-            .ok()
-            .and_then(|v| v.first().copied())
-            .unwrap_or(f64::NAN);
-        return Err(SynthError::NotPositiveDefinite {
-            what: "R".into(),
-            required: "positive definite".into(),
-            min_eigenvalue,
-        });
-    };
-    // R^-1 [B^T, S^T]
-    let mut rhs = Mat::<f64>::zeros(m, if s.is_some() { 2 * n } else { n });
-    rhs.as_mut().subcols_mut(0, n).copy_from(b.transpose());
-    if let Some(s) = s {
-        rhs.as_mut().subcols_mut(n, n).copy_from(s.transpose());
-    }
-    faer::linalg::solvers::Solve::solve_in_place(&llt, rhs.as_mut());
-    let rinv_bt = rhs.as_ref().subcols(0, n);
-    let mut g = b * rinv_bt;
-    crate::lyapunov::symmetrize(&mut g);
-    let (a, q) = match s {
-        Some(s) => {
-            let rinv_st = rhs.as_ref().subcols(n, n);
-            let mut qt = q - s * rinv_st;
-            crate::lyapunov::symmetrize(&mut qt);
-            (a - b * rinv_st, qt)
-        }
-        None => (a.to_owned(), q.to_owned()),
-    };
-    Ok(Reduced { a, g, q })
-}
+use crate::error::Result;
+use crate::linalg::checks::is_psd;
+use crate::linalg::kernels::symmetrize;
+use crate::structure::Domain;
 
 /// Solves `A^T X + X A - (X B + S) R^-1 (B^T X + S^T) + Q = 0` for the stabilizing `X`
 /// (`A - B K` Hurwitz, `K = R^-1 (B^T X + S^T)`); `S = 0` unless given in `opts`.
@@ -103,9 +37,9 @@ pub(crate) fn reduce(
 /// problem `N` times is `N` calls.
 ///
 /// # Errors
-/// [`SynthError::NotSquare`] for `A`; [`SynthError::DimensionMismatch`] for `B`, `Q`,
-/// `R` or `S`; [`SynthError::NotSymmetric`] for `Q` or `R` (relative tolerance 1e-10);
-/// [`SynthError::NotPositiveDefinite`] for `R`; [`SynthError::NonFinite`].
+/// [`SynthError::NotSquare`](crate::SynthError::NotSquare) for `A`; [`SynthError::DimensionMismatch`](crate::SynthError::DimensionMismatch) for `B`, `Q`,
+/// `R` or `S`; [`SynthError::NotSymmetric`](crate::SynthError::NotSymmetric) for `Q` or `R` (relative tolerance 1e-10);
+/// [`SynthError::NotPositiveDefinite`](crate::SynthError::NotPositiveDefinite) for `R`; [`SynthError::NonFinite`](crate::SynthError::NonFinite).
 /// No stabilizing solution is not an error but a [`RiccatiStatus`] with evidence.
 ///
 /// # Examples
@@ -134,22 +68,7 @@ pub fn care(
     r: MatRef<'_, f64>,
     opts: &CareOptions<'_>,
 ) -> Result<RiccatiSolution> {
-    let red = reduce(a, b, q, r, opts.s)?;
-    let mut sol = solve_g(red.a.as_ref(), red.g.as_ref(), red.q.as_ref(), opts);
-    if sol.status == RiccatiStatus::Ok {
-        // K = R^-1 (B^T X + S^T)
-        let mut k = b.transpose() * &sol.x;
-        if let Some(s) = opts.s {
-            k += s.transpose();
-        }
-        if let Ok(llt) = r.llt(Side::Lower) {
-            faer::linalg::solvers::Solve::solve_in_place(&llt, k.as_mut());
-        }
-        sol.k = k;
-    } else {
-        sol.k = Mat::from_fn(b.ncols(), a.nrows(), |_, _| f64::NAN);
-    }
-    Ok(sol)
+    solve_br(Domain::Continuous, a, b, q, r, opts)
 }
 
 /// Solves `A^T X + X A - X G X + Q = 0` for the stabilizing `X` (`A - G X` Hurwitz), with
@@ -159,8 +78,8 @@ pub fn care(
 /// `k` of the result is `0 x n`. `opts.s` must be `None`.
 ///
 /// # Errors
-/// [`SynthError::NotSquare`] for `A`; [`SynthError::DimensionMismatch`] for `G`, `Q`
-/// or a given `S`; [`SynthError::NotSymmetric`] for `G` or `Q`; [`SynthError::NonFinite`].
+/// [`SynthError::NotSquare`](crate::SynthError::NotSquare) for `A`; [`SynthError::DimensionMismatch`](crate::SynthError::DimensionMismatch) for `G`, `Q`
+/// or a given `S`; [`SynthError::NotSymmetric`](crate::SynthError::NotSymmetric) for `G` or `Q`; [`SynthError::NonFinite`](crate::SynthError::NonFinite).
 ///
 /// # Examples
 /// ```
@@ -179,46 +98,7 @@ pub fn care_g(
     q: MatRef<'_, f64>,
     opts: &CareOptions<'_>,
 ) -> Result<RiccatiSolution> {
-    let (gs, qs) = g_form_inputs(a, g, q, opts)?;
-    Ok(solve_g(a, gs.as_ref(), qs.as_ref(), opts))
-}
-
-/// The G-form solver on checked, symmetric inputs: balances ([`super::balance`]),
-/// solves and decides the outcome on the balanced problem, and maps `X`, the poles and
-/// the reported modes back. The residual is that of the balanced equation.
-pub(crate) fn solve_g(
-    a: MatRef<'_, f64>,
-    g: MatRef<'_, f64>,
-    q: MatRef<'_, f64>,
-    opts: &CareOptions<'_>,
-) -> RiccatiSolution {
-    let bal = super::balance::balance(a, g, q, true);
-    let mut sol = solve_balanced(bal.a.as_ref(), bal.g.as_ref(), bal.q.as_ref(), opts);
-    let c = bal.c;
-    if sol.status == RiccatiStatus::Ok {
-        sol.x = bal.unscale_x(sol.x.as_ref());
-        crate::lyapunov::symmetrize(&mut sol.x);
-    }
-    for p in &mut sol.closed_loop_poles {
-        *p = (p.0 / c, p.1 / c);
-    }
-    sol.spectral_abscissa /= c;
-    match &mut sol.status {
-        RiccatiStatus::NotStabilizable { mode, .. } | RiccatiStatus::NotDetectable { mode, .. } => {
-            *mode = (mode.0 / c, mode.1 / c);
-        }
-        _ => {}
-    }
-    sol.status = super::diagnostics::confirm_verdict(
-        sol.status,
-        a,
-        g,
-        q,
-        crate::structure::Domain::Continuous,
-        sol.condition_estimate,
-        sol.residual,
-    );
-    sol
+    solve_g_form(Domain::Continuous, a, g, q, opts)
 }
 
 /// A refined candidate: the Newton result, its closed-loop poles, their spectral
@@ -226,7 +106,7 @@ pub(crate) fn solve_g(
 type Candidate = (super::newton::Refined, Vec<(f64, f64)>, f64, bool);
 
 /// The solver proper, on a balanced problem.
-fn solve_balanced(
+pub(super) fn solve_balanced(
     a: MatRef<'_, f64>,
     g: MatRef<'_, f64>,
     q: MatRef<'_, f64>,
@@ -268,7 +148,7 @@ fn solve_balanced(
         let Some(mut x0) = x0 else {
             continue;
         };
-        crate::lyapunov::symmetrize(&mut x0);
+        symmetrize(&mut x0);
         let refined = refine_care(a, g, q, x0, opts.max_refinement_steps);
         let ac = a - g * &refined.x;
         let poles: Vec<(f64, f64)> = match ac.eigenvalues() {
@@ -351,14 +231,10 @@ fn fail_status(
 ) -> RiccatiStatus {
     match classify_care(a, g, q) {
         (Some(status), _) => status,
-        (None, _)
-            if plausible || super::diagnostics::is_psd(g) && super::diagnostics::is_psd(q) =>
-        {
-            RiccatiStatus::IllConditioned {
-                condition_estimate,
-                residual,
-            }
-        }
+        (None, _) if plausible || is_psd(g) && is_psd(q) => RiccatiStatus::IllConditioned {
+            condition_estimate,
+            residual,
+        },
         (None, min_re) => RiccatiStatus::NoStabilizingSolution {
             reason: format!(
                 "the stable invariant subspace is not a graph (U1 singular) or too ill \
@@ -369,29 +245,19 @@ fn fail_status(
     }
 }
 
-/// Checks the G-form inputs of [`care_g`] and [`super::dare_g`] (`A` square, `G` and `Q`
-/// `n x n` symmetric, finite, no cross term) and returns `G` and `Q` symmetrized.
-pub(super) fn g_form_inputs(
-    a: MatRef<'_, f64>,
-    g: MatRef<'_, f64>,
-    q: MatRef<'_, f64>,
-    opts: &CareOptions<'_>,
-) -> Result<(Mat<f64>, Mat<f64>)> {
-    let n = check_square("A", a)?;
-    check_shape("G", g, n, n)?;
-    check_symmetric("G", g)?;
-    check_shape("Q", q, n, n)?;
-    check_symmetric("Q", q)?;
-    if let Some(s) = opts.s {
-        return Err(SynthError::DimensionMismatch {
-            what: "S".into(),
-            expected: "none (the G form has no cross term)".into(),
-            got: format!("{}x{}", s.nrows(), s.ncols()),
-        });
+/// The CARE gain `K = R^-1 (B^T X + S^T)` of a stabilizing `X`.
+pub(super) fn gain(
+    b: MatRef<'_, f64>,
+    r: MatRef<'_, f64>,
+    s: Option<MatRef<'_, f64>>,
+    x: MatRef<'_, f64>,
+) -> Mat<f64> {
+    let mut k = b.transpose() * x;
+    if let Some(s) = s {
+        k += s.transpose();
     }
-    let mut gs = g.to_owned();
-    crate::lyapunov::symmetrize(&mut gs);
-    let mut qs = q.to_owned();
-    crate::lyapunov::symmetrize(&mut qs);
-    Ok((gs, qs))
+    if let Ok(llt) = r.llt(Side::Lower) {
+        faer::linalg::solvers::Solve::solve_in_place(&llt, k.as_mut());
+    }
+    k
 }

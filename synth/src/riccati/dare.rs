@@ -3,12 +3,14 @@
 use faer::linalg::solvers::{DenseSolveCore, Solve};
 use faer::{Mat, MatRef};
 
-use super::care::{g_form_inputs, reduce};
 use super::diagnostics::{classify_dare, dare_residual};
+use super::driver::{solve_br, solve_g_form};
 use super::newton::refine_dare;
 use super::sda::sda_dare;
 use super::{DareOptions, RiccatiSolution, RiccatiStatus};
 use crate::error::Result;
+use crate::linalg::checks::is_psd;
+use crate::structure::Domain;
 
 /// Solves `A^T X A - X - (A^T X B + S)(R + B^T X B)^-1 (B^T X A + S^T) + Q = 0` for the
 /// stabilizing `X` (`A - B K` Schur stable, `K = (R + B^T X B)^-1 (B^T X A + S^T)`).
@@ -48,22 +50,7 @@ pub fn dare(
     r: MatRef<'_, f64>,
     opts: &DareOptions<'_>,
 ) -> Result<RiccatiSolution> {
-    let red = reduce(a, b, q, r, opts.s)?;
-    let mut sol = solve_g(red.a.as_ref(), red.g.as_ref(), red.q.as_ref(), opts);
-    if sol.status == RiccatiStatus::Ok {
-        // K = (R + B^T X B)^-1 (B^T X A + S^T)
-        let btx = b.transpose() * &sol.x;
-        let lhs = r + &btx * b;
-        let mut k = &btx * a;
-        if let Some(s) = opts.s {
-            k += s.transpose();
-        }
-        lhs.partial_piv_lu().solve_in_place(k.as_mut());
-        sol.k = k;
-    } else {
-        sol.k = Mat::from_fn(b.ncols(), a.nrows(), |_, _| f64::NAN);
-    }
-    Ok(sol)
+    solve_br(Domain::Discrete, a, b, q, r, opts)
 }
 
 /// Solves `X = A^T X (I + G X)^-1 A + Q` for the stabilizing `X` (`(I + G X)^-1 A` Schur
@@ -92,38 +79,11 @@ pub fn dare_g(
     q: MatRef<'_, f64>,
     opts: &DareOptions<'_>,
 ) -> Result<RiccatiSolution> {
-    let (gs, qs) = g_form_inputs(a, g, q, opts)?;
-    Ok(solve_g(a, gs.as_ref(), qs.as_ref(), opts))
+    solve_g_form(Domain::Discrete, a, g, q, opts)
 }
 
-/// The G-form solver: balances ([`super::balance`], no time scale), solves and decides
-/// the outcome on the balanced problem, and maps `X` back (the poles are invariant).
-/// The residual is that of the balanced equation.
-fn solve_g(
-    a: MatRef<'_, f64>,
-    g: MatRef<'_, f64>,
-    q: MatRef<'_, f64>,
-    opts: &DareOptions<'_>,
-) -> RiccatiSolution {
-    let bal = super::balance::balance(a, g, q, false);
-    let mut sol = solve_balanced(bal.a.as_ref(), bal.g.as_ref(), bal.q.as_ref(), opts);
-    if sol.status == RiccatiStatus::Ok {
-        sol.x = bal.unscale_x(sol.x.as_ref());
-        crate::lyapunov::symmetrize(&mut sol.x);
-    }
-    sol.status = super::diagnostics::confirm_verdict(
-        sol.status,
-        a,
-        g,
-        q,
-        crate::structure::Domain::Discrete,
-        sol.condition_estimate,
-        sol.residual,
-    );
-    sol
-}
-
-fn solve_balanced(
+/// The solver proper, on a balanced problem.
+pub(super) fn solve_balanced(
     a: MatRef<'_, f64>,
     g: MatRef<'_, f64>,
     q: MatRef<'_, f64>,
@@ -194,14 +154,10 @@ fn fail_status(
 ) -> RiccatiStatus {
     match classify_dare(a, g, q) {
         (Some(status), _) => status,
-        (None, _)
-            if plausible || super::diagnostics::is_psd(g) && super::diagnostics::is_psd(q) =>
-        {
-            RiccatiStatus::IllConditioned {
-                condition_estimate: f64::NAN,
-                residual,
-            }
-        }
+        (None, _) if plausible || is_psd(g) && is_psd(q) => RiccatiStatus::IllConditioned {
+            condition_estimate: f64::NAN,
+            residual,
+        },
         (None, dist) => RiccatiStatus::NoStabilizingSolution {
             reason: format!(
                 "the stable deflating subspace is not a graph or too ill conditioned; \
@@ -210,4 +166,22 @@ fn fail_status(
             min_abs_real_part_hamiltonian_eig: dist,
         },
     }
+}
+
+/// The DARE gain `K = (R + B^T X B)^-1 (B^T X A + S^T)` of a stabilizing `X`.
+pub(super) fn gain(
+    a: MatRef<'_, f64>,
+    b: MatRef<'_, f64>,
+    r: MatRef<'_, f64>,
+    s: Option<MatRef<'_, f64>>,
+    x: MatRef<'_, f64>,
+) -> Mat<f64> {
+    let btx = b.transpose() * x;
+    let lhs = r + &btx * b;
+    let mut k = &btx * a;
+    if let Some(s) = s {
+        k += s.transpose();
+    }
+    lhs.partial_piv_lu().solve_in_place(k.as_mut());
+    k
 }

@@ -3,6 +3,7 @@
 use faer::{Mat, MatRef};
 
 use super::RiccatiStatus;
+use crate::linalg::checks::is_psd;
 
 /// `R(X) = A^T X + X A - X G X + Q` and its relative size
 /// `|R|_F / max(1, |Q|_F + 2 |A^T X|_F + |X G X|_F)`.
@@ -44,16 +45,6 @@ pub(crate) fn dare_residual(
         return None;
     }
     Some((r, rel, ac))
-}
-
-/// Whether the symmetric `m` is positive semidefinite to `1e-12 |m|_F` (the tolerance
-/// of the weight checks, [`crate::lqr::WEIGHT_TOL`]).
-pub(crate) fn is_psd(m: MatRef<'_, f64>) -> bool {
-    let tol = crate::lqr::WEIGHT_TOL * m.norm_l2();
-    m.self_adjoint_eigenvalues(faer::Side::Lower)
-        .ok()
-        .and_then(|v| v.first().copied())
-        .is_some_and(|l| l >= -tol)
 }
 
 /// A mode `(re, im)` that fails stabilizability, and one that fails detectability.

@@ -11,6 +11,8 @@
 //! - `balance.rs`: symplectic diagonal balancing of `(A, G, Q)` [B01] before either
 //!   solver, so that the answer and the structure verdicts do not depend on the units
 //!   of the states or on a common scale of `Q` against `G`.
+//! - `driver.rs`: what CARE and DARE share: input checks, the reduction to the G form,
+//!   balancing, the map back, the verdict and the gain.
 //! - `diagnostics.rs`: residuals and, when no stabilizing solution comes out, the
 //!   Hamiltonian (or symplectic pencil) eigenvalue evidence that says why.
 //!
@@ -43,6 +45,7 @@ pub(crate) mod balance;
 pub mod care;
 pub mod dare;
 pub(crate) mod diagnostics;
+mod driver;
 pub(crate) mod newton;
 pub(crate) mod sda;
 pub(crate) mod sign;

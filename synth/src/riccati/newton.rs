@@ -5,8 +5,9 @@
 use faer::{Mat, MatRef};
 
 use super::diagnostics::{care_residual, dare_residual};
-use crate::lyapunov::schur::real_schur;
-use crate::lyapunov::{dlyap, lyap, symmetrize};
+use crate::linalg::kernels::symmetrize;
+use crate::linalg::schur::real_schur;
+use crate::lyapunov::{dlyap, lyap};
 
 /// A refined `X`, the accepted steps and its relative residual.
 pub(crate) struct Refined {

@@ -3,7 +3,7 @@
 use faer::linalg::solvers::Solve;
 use faer::{Mat, MatRef};
 
-use crate::lyapunov::{asymmetry, symmetrize};
+use crate::linalg::kernels::{asymmetry, symmetrize};
 
 /// What the doubling stage produced.
 pub(crate) struct SdaStage {

@@ -3,7 +3,7 @@
 use faer::linalg::solvers::{DenseSolveCore, SolveLstsq};
 use faer::{Mat, MatRef};
 
-use crate::lyapunov::asymmetry;
+use crate::linalg::kernels::asymmetry;
 
 /// What the sign-function stage produced.
 pub(crate) struct SignStage {

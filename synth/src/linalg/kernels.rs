@@ -1,5 +1,5 @@
-//! Small dense kernels shared by the pole-placement and structure routines: SVD and
-//! eigenvalues with explicit sequential parallelism, input checks, norms.
+//! Dense kernels shared by the linear synthesis: SVD and eigenvalues with explicit
+//! sequential parallelism, norms, asymmetry and symmetrization.
 
 use faer::diag::Diag;
 use faer::dyn_stack::{MemBuffer, MemStack};
@@ -116,29 +116,27 @@ pub(crate) fn fro(a: MatRef<'_, f64>) -> f64 {
     s.sqrt()
 }
 
-// The shared input checks of the dense solvers (one definition, in `lyapunov`).
-pub(crate) use crate::lyapunov::{check_finite, check_square};
-
-/// Checks that `b` has `n` rows (and finite entries).
-pub(crate) fn check_rows(what: &str, b: MatRef<'_, f64>, n: usize) -> Result<()> {
-    if b.nrows() != n {
-        return Err(SynthError::DimensionMismatch {
-            what: what.to_string(),
-            expected: format!("{n} rows"),
-            got: format!("{}x{}", b.nrows(), b.ncols()),
-        });
+/// Relative asymmetry `|M - M^T|_F / max(|M|_F, tiny)` of a square matrix.
+pub(crate) fn asymmetry(m: MatRef<'_, f64>) -> f64 {
+    let n = m.nrows();
+    let mut d = 0.0;
+    for j in 0..n {
+        for i in 0..j {
+            let e = m[(i, j)] - m[(j, i)];
+            d += 2.0 * e * e;
+        }
     }
-    check_finite(what, b)
+    d.sqrt() / m.norm_l2().max(f64::MIN_POSITIVE)
 }
 
-/// Checks that `c` has `n` columns (and finite entries).
-pub(crate) fn check_cols(what: &str, c: MatRef<'_, f64>, n: usize) -> Result<()> {
-    if c.ncols() != n {
-        return Err(SynthError::DimensionMismatch {
-            what: what.to_string(),
-            expected: format!("{n} columns"),
-            got: format!("{}x{}", c.nrows(), c.ncols()),
-        });
+/// `(M + M^T) / 2` in place.
+pub(crate) fn symmetrize(m: &mut Mat<f64>) {
+    let n = m.nrows();
+    for j in 0..n {
+        for i in 0..j {
+            let v = 0.5 * (m[(i, j)] + m[(j, i)]);
+            m[(i, j)] = v;
+            m[(j, i)] = v;
+        }
     }
-    check_finite(what, c)
 }
