@@ -25,4 +25,7 @@ pub use error::{PlantError, Result};
 pub use motor::DcMotor;
 pub use sim::{simulate, SimOptions, SimStatus};
 pub use system::{NaturalSystem, OutputMap, Terms};
-pub use tendon::{ElasticTendonPositioner, StiffTendonPositioner, TendonGeometry, TendonParams};
+pub use tendon::{
+    ElasticTendonPositioner, StiffTendonPositioner, Tendon, TendonGeometry, TendonKinematics,
+    TendonParams,
+};

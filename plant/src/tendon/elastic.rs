@@ -2,7 +2,7 @@
 
 use nalgebra::{DMatrix, DVector, Vector2};
 
-use super::geometry::TendonGeometry;
+use super::geometry::{Tendon, TendonGeometry};
 use super::stiff::sign;
 use super::TendonParams;
 use crate::error::{
@@ -162,8 +162,10 @@ impl ElasticTendonPositioner {
         (Vector2::new(q[0], q[1]), &q[2..])
     }
 
-    fn dirs(&self, p: Vector2<f64>) -> (Vec<f64>, Vec<Vector2<f64>>) {
-        self.geometry.directions(p)
+    /// `l_i` and `b_i` of every tendon at the workpiece position `p`, from
+    /// [`TendonGeometry::tendons`] (no allocation, no checks; `bdot_i` unused).
+    fn tendons(&self, p: Vector2<f64>) -> impl Iterator<Item = Tendon> + '_ {
+        self.geometry.tendons(p, Vector2::zeros())
     }
 
     /// Tendon extensions `e_i = l_i(q) - l_i0 + r theta_i` (m); `e_i <= 0` is slack.
@@ -173,10 +175,11 @@ impl ElasticTendonPositioner {
     pub fn extensions(&self, q: &[f64]) -> Result<Vec<f64>> {
         self.check_configuration(q)?;
         let (p, th) = self.split(q);
-        let (l, _) = self.dirs(p);
         let r = self.params.pulley_radius;
-        Ok((0..self.n_tendons())
-            .map(|i| l[i] - self.free_lengths[i] + r * th[i])
+        Ok(self
+            .tendons(p)
+            .enumerate()
+            .map(|(i, t)| t.length - self.free_lengths[i] + r * th[i])
             .collect())
     }
 
@@ -188,16 +191,17 @@ impl ElasticTendonPositioner {
     pub fn tensions(&self, q: &[f64], qd: &[f64]) -> Result<Vec<f64>> {
         self.check_state(q, qd)?;
         let (p, th) = self.split(q);
-        let (l, b) = self.dirs(p);
         let qdv = Vector2::new(qd[0], qd[1]);
         let r = self.params.pulley_radius;
-        Ok((0..self.n_tendons())
-            .map(|i| {
-                let e = l[i] - self.free_lengths[i] + r * th[i];
+        Ok(self
+            .tendons(p)
+            .enumerate()
+            .map(|(i, t)| {
+                let e = t.length - self.free_lengths[i] + r * th[i];
                 if e <= 0.0 {
                     return 0.0;
                 }
-                let ed = -b[i].dot(&qdv) + r * qd[2 + i];
+                let ed = -t.direction.dot(&qdv) + r * qd[2 + i];
                 (self.stiffness * e + self.damping * ed).max(0.0)
             })
             .collect())
@@ -220,15 +224,14 @@ impl ElasticTendonPositioner {
         let f = self.tensions(q, qd)?;
         let e = self.extensions(q)?;
         let (p, _) = self.split(q);
-        let (_, b) = self.dirs(p);
         let r = self.params.pulley_radius;
         let alpha = self.params.coulomb_friction;
         let mut out = DVector::zeros(2 + n);
-        for i in 0..n {
+        for (i, t) in self.tendons(p).enumerate() {
             // Damping part of the tension: total minus the spring part.
             let fd = f[i] - self.stiffness * e[i].max(0.0);
-            out[0] += b[i].x * fd;
-            out[1] += b[i].y * fd;
+            out[0] += t.direction.x * fd;
+            out[1] += t.direction.y * fd;
             out[2 + i] = torques[i] - r * fd - alpha * r * sign(qd[2 + i]);
         }
         Ok(out)
@@ -297,13 +300,12 @@ impl NaturalSystem for ElasticTendonPositioner {
         let n = self.nq();
         check_out_vec("g", g, n)?;
         let (p, th) = self.split(q);
-        let (l, b) = self.dirs(p);
         let r = self.params.pulley_radius;
         g.fill(0.0);
-        for i in 0..self.n_tendons() {
-            let fs = self.stiffness * (l[i] - self.free_lengths[i] + r * th[i]).max(0.0);
-            g[0] -= b[i].x * fs;
-            g[1] -= b[i].y * fs;
+        for (i, t) in self.tendons(p).enumerate() {
+            let fs = self.stiffness * (t.length - self.free_lengths[i] + r * th[i]).max(0.0);
+            g[0] -= t.direction.x * fs;
+            g[1] -= t.direction.y * fs;
             g[2 + i] = r * fs;
         }
         Ok(())
@@ -330,12 +332,11 @@ impl NaturalSystem for ElasticTendonPositioner {
         check_vec("qdd", qdd, n)?;
         check_out_vec("tau", tau, n)?;
         let (p, th) = self.split(q);
-        let (l, b) = self.dirs(p);
         let r = self.params.pulley_radius;
         let mut force = Vector2::new(qdd[0], qdd[1]) * self.params.mass;
-        for i in 0..self.n_tendons() {
-            let fs = self.stiffness * (l[i] - self.free_lengths[i] + r * th[i]).max(0.0);
-            force -= b[i] * fs;
+        for (i, t) in self.tendons(p).enumerate() {
+            let fs = self.stiffness * (t.length - self.free_lengths[i] + r * th[i]).max(0.0);
+            force -= t.direction * fs;
             tau[2 + i] = self.params.rotor_inertia * qdd[2 + i] + r * fs;
         }
         tau[0] = force.x;

@@ -3,11 +3,62 @@
 use nalgebra::{DMatrix, Vector2};
 
 use crate::error::{check_finite, check_vec, PlantError, Result};
+use crate::system::check_out_mat;
 
 /// Smallest distance (m) a workpiece may come to a passage point before a state
 /// is refused: below it the tendon direction `b_i = d_i / l_i` is numerically
 /// meaningless.
 pub const MIN_TENDON_LENGTH: f64 = 1e-9;
+
+/// One tendon at a state `(q, qd)`, as [`TendonGeometry::tendons`] computes it
+/// (docs/models.md 2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tendon {
+    /// Length `l_i = |P_i - q|` (m).
+    pub length: f64,
+    /// Unit direction `b_i = (P_i - q) / l_i`, column `i` of `W(q)`.
+    pub direction: Vector2<f64>,
+    /// `bdot_i = -(I - b_i b_i^T) qd / l_i` (1/s), column `i` of `Wdot(q, qd)`.
+    pub direction_rate: Vector2<f64>,
+}
+
+/// How a tendon length `l_i = |d_i|` is evaluated. Both are the Euclidean norm
+/// and differ only in the last bit; each caller keeps the one it has always
+/// used, so that no result moves (the default report is pinned byte for byte).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum LengthFormula {
+    /// `sqrt(dx^2 + dy^2)`: the models' dynamics and the allocating accessors
+    /// ([`TendonGeometry::structure_matrix`], ...).
+    #[default]
+    SqrtSum,
+    /// `hypot(dx, dy)` (libm, no intermediate overflow): the torque allocator's
+    /// and the wrench-feasible workspace's `W(q)`.
+    Hypot,
+}
+
+/// Caller-owned buffers for [`TendonGeometry::kinematics_into`]: the tendon
+/// lengths, `W(q)` and `Wdot(q, qd)` at one state. Built once per rig (and
+/// thread), overwritten at every state.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct TendonKinematics {
+    /// Tendon lengths `l_i` (m).
+    pub lengths: Vec<f64>,
+    /// The structure matrix `W(q) = [b_1 ... b_nt]` (2 x n_t).
+    pub w: DMatrix<f64>,
+    /// Its time derivative `Wdot(q, qd) = [bdot_1 ... bdot_nt]` (2 x n_t, 1/s).
+    pub wdot: DMatrix<f64>,
+}
+
+impl TendonKinematics {
+    /// Zeroed buffers for `n_tendons` tendons.
+    pub fn new(n_tendons: usize) -> Self {
+        Self {
+            lengths: vec![0.0; n_tendons],
+            w: DMatrix::zeros(2, n_tendons),
+            wdot: DMatrix::zeros(2, n_tendons),
+        }
+    }
+}
 
 /// The fixed passage points `P_i` of a planar tendon positioner and the derived
 /// workspace (docs/models.md 2).
@@ -225,68 +276,134 @@ impl TendonGeometry {
         best
     }
 
-    /// Tendon lengths `l_i = |P_i - q|` and unit directions `b_i`, without checks.
-    pub(crate) fn directions(&self, q: Vector2<f64>) -> (Vec<f64>, Vec<Vector2<f64>>) {
-        self.unit_vectors(q).map(|(b, l)| (l, b)).unzip()
+    /// Every tendon's length `l_i`, direction `b_i` and direction rate `bdot_i` at
+    /// `(q, qd)`, in tendon order: the one place these are computed (docs/models.md 2).
+    ///
+    /// ```text
+    /// d_i = P_i - q,   l_i = |d_i|,   b_i = d_i / l_i,   bdot_i = -(I - b_i b_i^T) qd / l_i
+    /// ```
+    ///
+    /// Computed on the fly: no allocation, and no checks, so `q` must have passed
+    /// [`TendonGeometry::check_configuration`] (at a passage point `b_i` is NaN).
+    /// A caller that needs only `l_i` and `b_i` passes `qd = 0`; the unused
+    /// `bdot_i` is optimized away once the iterator is inlined.
+    ///
+    /// # Examples
+    /// ```
+    /// use agon_plant::TendonGeometry;
+    /// use nalgebra::Vector2;
+    /// // Thesis rig at the origin moving along x: tendons 2 and 4 (on the y axis,
+    /// // length a = 0.08 m) turn at -qd / a, tendons 1 and 3 not at all.
+    /// let g = TendonGeometry::square(0.08).unwrap();
+    /// let t: Vec<_> = g.tendons(Vector2::zeros(), Vector2::new(1.0, 0.0)).collect();
+    /// assert_eq!(t[2].direction, Vector2::new(1.0, 0.0));
+    /// assert_eq!(t[1].direction_rate, Vector2::new(-1.0 / 0.08, 0.0));
+    /// assert_eq!(t[0].direction_rate, Vector2::zeros());
+    /// ```
+    ///
+    /// # References
+    /// [Y97] ch. 2; docs/models.md 2 (the signs of `W`) and 2.1 (`Wdot`).
+    pub fn tendons(&self, q: Vector2<f64>, qd: Vector2<f64>) -> impl Iterator<Item = Tendon> + '_ {
+        self.tendons_with(LengthFormula::SqrtSum, q, qd)
     }
 
-    /// `(b_i, l_i)` for every tendon, computed on the fly (no allocation, no checks).
-    pub(crate) fn unit_vectors(
+    /// [`TendonGeometry::tendons`] with the lengths evaluated by `formula`.
+    pub fn tendons_with(
         &self,
+        formula: LengthFormula,
         q: Vector2<f64>,
-    ) -> impl Iterator<Item = (Vector2<f64>, f64)> + '_ {
+        qd: Vector2<f64>,
+    ) -> impl Iterator<Item = Tendon> + '_ {
         self.passage.iter().map(move |p| {
             let d = p - q;
-            let l = d.norm();
-            (d / l, l)
+            let l = match formula {
+                LengthFormula::SqrtSum => d.norm(),
+                LengthFormula::Hypot => d.x.hypot(d.y),
+            };
+            let b = d / l;
+            Tendon {
+                length: l,
+                direction: b,
+                direction_rate: -(qd - b * b.dot(&qd)) / l,
+            }
         })
     }
 
-    /// The structure matrix `W(q) = [b_1 ... b_nt]` (2 x n_t).
+    /// Writes `l(q)`, `W(q) = [b_1 ... b_nt]` and `Wdot(q, qd)` (columns `bdot_i`)
+    /// into the caller's buffers, from [`TendonGeometry::tendons_with`]; allocates nothing.
+    ///
+    /// # Errors
+    /// As [`TendonGeometry::check_configuration`], a wrong `qd`, or
+    /// [`PlantError::DimensionMismatch`] when `out` was built for another tendon count.
+    ///
+    /// # Examples
+    /// ```
+    /// use agon_plant::tendon::{LengthFormula, TendonKinematics};
+    /// use agon_plant::TendonGeometry;
+    /// let g = TendonGeometry::square(0.08).unwrap();
+    /// let mut k = TendonKinematics::new(g.n_tendons());
+    /// g.kinematics_into(&[0.0, 0.0], &[0.0, 1.0], LengthFormula::SqrtSum, &mut k).unwrap();
+    /// assert_eq!(k.lengths, vec![0.08; 4]);
+    /// assert_eq!((k.w[(0, 2)], k.w[(1, 2)]), (1.0, 0.0)); // b_3 points to P_3 = (a, 0)
+    /// assert_eq!(k.wdot[(1, 0)], -1.0 / 0.08); // tendon 1 turns as q moves along y
+    /// ```
+    pub fn kinematics_into(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        formula: LengthFormula,
+        out: &mut TendonKinematics,
+    ) -> Result<()> {
+        self.check_configuration(q)?;
+        check_vec("qd", qd, 2)?;
+        let n = self.n_tendons();
+        if out.lengths.len() != n {
+            return Err(PlantError::DimensionMismatch {
+                what: "tendon lengths (output buffer)".into(),
+                expected: n,
+                got: out.lengths.len(),
+            });
+        }
+        check_out_mat("W buffer", &out.w, 2, n)?;
+        check_out_mat("Wdot buffer", &out.wdot, 2, n)?;
+        let (qv, qdv) = (Vector2::new(q[0], q[1]), Vector2::new(qd[0], qd[1]));
+        for (i, t) in self.tendons_with(formula, qv, qdv).enumerate() {
+            out.lengths[i] = t.length;
+            out.w.set_column(i, &t.direction);
+            out.wdot.set_column(i, &t.direction_rate);
+        }
+        Ok(())
+    }
+
+    /// The structure matrix `W(q) = [b_1 ... b_nt]` (2 x n_t), allocated; a
+    /// loop over states should reuse a [`TendonKinematics`] instead.
     ///
     /// # Errors
     /// As [`TendonGeometry::check_configuration`].
     pub fn structure_matrix(&self, q: &[f64]) -> Result<DMatrix<f64>> {
-        self.check_configuration(q)?;
-        let qv = Vector2::new(q[0], q[1]);
-        let mut w = DMatrix::zeros(2, self.n_tendons());
-        for (i, p) in self.passage.iter().enumerate() {
-            let b = (p - qv).normalize();
-            w[(0, i)] = b.x;
-            w[(1, i)] = b.y;
-        }
-        Ok(w)
+        Ok(self.kinematics(q, &[0.0, 0.0])?.w)
     }
 
-    /// `Wdot(q, qd)`, columns `bdot_i = -(I - b_i b_i^T) qd / l_i` (docs/models.md 2).
+    /// `Wdot(q, qd)`, columns `bdot_i = -(I - b_i b_i^T) qd / l_i` (docs/models.md 2), allocated.
     ///
     /// # Errors
     /// As [`TendonGeometry::check_configuration`], or a wrong `qd`.
     pub fn structure_matrix_dot(&self, q: &[f64], qd: &[f64]) -> Result<DMatrix<f64>> {
-        self.check_configuration(q)?;
-        check_vec("qd", qd, 2)?;
-        let qv = Vector2::new(q[0], q[1]);
-        let qdv = Vector2::new(qd[0], qd[1]);
-        let mut w = DMatrix::zeros(2, self.n_tendons());
-        for (i, p) in self.passage.iter().enumerate() {
-            let d = p - qv;
-            let l = d.norm();
-            let b = d / l;
-            let bd = -(qdv - b * b.dot(&qdv)) / l;
-            w[(0, i)] = bd.x;
-            w[(1, i)] = bd.y;
-        }
-        Ok(w)
+        Ok(self.kinematics(q, qd)?.wdot)
     }
 
-    /// Tendon lengths `l_i(q)`.
+    /// Tendon lengths `l_i(q)`, allocated.
     ///
     /// # Errors
     /// As [`TendonGeometry::check_configuration`].
     pub fn lengths(&self, q: &[f64]) -> Result<Vec<f64>> {
-        self.check_configuration(q)?;
-        let qv = Vector2::new(q[0], q[1]);
-        Ok(self.passage.iter().map(|p| (p - qv).norm()).collect())
+        Ok(self.kinematics(q, &[0.0, 0.0])?.lengths)
+    }
+
+    fn kinematics(&self, q: &[f64], qd: &[f64]) -> Result<TendonKinematics> {
+        let mut out = TendonKinematics::new(self.n_tendons());
+        self.kinematics_into(q, qd, LengthFormula::SqrtSum, &mut out)?;
+        Ok(out)
     }
 
     /// Corners of the workspace polygon (convex hull of the passage points), counter-clockwise.
@@ -423,6 +540,41 @@ mod tests {
         assert_eq!(length_text(7.0710678e-13), "7.071e-13");
         assert_eq!(length_text(12.5), "12.5");
         assert_eq!(length_text(1e-12), "1e-12");
+    }
+
+    /// `Wdot` from the one geometry function against a central difference of
+    /// `W(q + s qd)` in `s` (docs/models.md 2: `dW/dt = Wdot`), on a rig that is
+    /// not the square; the two length formulas agree to rounding, and a buffer
+    /// for another tendon count is refused, not indexed out of bounds.
+    #[test]
+    fn kinematics_into_is_w_and_its_derivative() {
+        let g = TendonGeometry::new(&[[-0.1, -0.02], [0.07, -0.09], [0.03, 0.11]]).unwrap();
+        let (q, qd) = ([0.01, -0.005], [0.3, -0.7]);
+        let mut k = TendonKinematics::new(3);
+        g.kinematics_into(&q, &qd, LengthFormula::SqrtSum, &mut k)
+            .unwrap();
+        let h = 1e-6;
+        let w_at = |s: f64| {
+            g.structure_matrix(&[q[0] + s * qd[0], q[1] + s * qd[1]])
+                .unwrap()
+        };
+        let fd = (w_at(h) - w_at(-h)) / (2.0 * h);
+        assert!((&fd - &k.wdot).amax() < 1e-8, "{fd} vs {}", k.wdot);
+        for i in 0..3 {
+            let p = g.passage_points()[i];
+            let d = Vector2::new(p.x - q[0], p.y - q[1]);
+            assert_eq!(k.lengths[i], d.norm());
+            assert_eq!((k.w[(0, i)], k.w[(1, i)]), (d.x / d.norm(), d.y / d.norm()));
+        }
+        let mut kh = TendonKinematics::new(3);
+        g.kinematics_into(&q, &qd, LengthFormula::Hypot, &mut kh)
+            .unwrap();
+        assert!((&kh.w - &k.w).amax() <= 4.0 * f64::EPSILON);
+        let mut wrong = TendonKinematics::new(4);
+        assert!(matches!(
+            g.kinematics_into(&q, &qd, LengthFormula::SqrtSum, &mut wrong),
+            Err(PlantError::DimensionMismatch { .. })
+        ));
     }
 
     #[test]

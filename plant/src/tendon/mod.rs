@@ -1,7 +1,8 @@
 //! The planar tendon ("agonistic") positioner of [Y97]: a point workpiece pulled
 //! by `n_t >= 3` tendons through fixed passage points by DC motors.
 //!
-//! - [`TendonGeometry`]: passage points, `W(q)`, `Wdot`, the workspace.
+//! - [`TendonGeometry`]: passage points, the workspace, and (in
+//!   [`TendonGeometry::tendons`], the one place) `l_i`, `b_i`, `bdot_i`, hence `W(q)`, `Wdot`.
 //! - [`StiffTendonPositioner`]: inextensible tendons, a 2-DOF natural system [Y97 2.1].
 //! - [`ElasticTendonPositioner`]: elastic tendons with slack, `2 + n_t` DOF [Y97 2.2].
 
@@ -12,7 +13,7 @@ mod stiff;
 
 pub use dynamics::{ElasticTendonDynamics, StiffTendonDynamics, LEFT_WORKSPACE};
 pub use elastic::ElasticTendonPositioner;
-pub use geometry::{TendonGeometry, MIN_TENDON_LENGTH};
+pub use geometry::{LengthFormula, Tendon, TendonGeometry, TendonKinematics, MIN_TENDON_LENGTH};
 pub use stiff::StiffTendonPositioner;
 
 use crate::error::{check_nonnegative, check_positive, Result};

@@ -2,7 +2,7 @@
 
 use nalgebra::{DMatrix, DVector, Vector2};
 
-use super::geometry::TendonGeometry;
+use super::geometry::{Tendon, TendonGeometry};
 use super::TendonParams;
 use crate::error::{check_vec, Result};
 use crate::system::{check_out_mat, check_out_vec, NaturalSystem, OutputMap};
@@ -56,13 +56,11 @@ impl StiffTendonPositioner {
         self.geometry.n_tendons()
     }
 
-    /// `(b_i, l_i)` for every tendon, computed on the fly (no allocation).
-    fn unit_vectors(&self, q: &[f64]) -> impl Iterator<Item = (Vector2<f64>, f64)> + '_ {
-        self.geometry.unit_vectors(Vector2::new(q[0], q[1]))
-    }
-
-    fn dirs(&self, q: &[f64]) -> (Vec<f64>, Vec<Vector2<f64>>) {
-        self.geometry.directions(Vector2::new(q[0], q[1]))
+    /// `l_i`, `b_i`, `bdot_i` of every tendon at `(q, qd)` from
+    /// [`TendonGeometry::tendons`] (no allocation, no checks).
+    fn tendons(&self, q: &[f64], qd: &[f64]) -> impl Iterator<Item = Tendon> + '_ {
+        self.geometry
+            .tendons(Vector2::new(q[0], q[1]), Vector2::new(qd[0], qd[1]))
     }
 
     /// Pulley accelerations `thetadd_i = (b_i^T qdd + bdot_i^T qd) / r`, from
@@ -73,15 +71,12 @@ impl StiffTendonPositioner {
     pub fn pulley_accelerations(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> Result<Vec<f64>> {
         self.check_state(q, qd)?;
         check_vec("qdd", qdd, 2)?;
-        let (l, b) = self.dirs(q);
         let qdv = Vector2::new(qd[0], qd[1]);
         let qddv = Vector2::new(qdd[0], qdd[1]);
         let r = self.params.pulley_radius;
-        Ok((0..self.n_tendons())
-            .map(|i| {
-                let bd = -(qdv - b[i] * b[i].dot(&qdv)) / l[i];
-                (b[i].dot(&qddv) + bd.dot(&qdv)) / r
-            })
+        Ok(self
+            .tendons(q, qd)
+            .map(|t| (t.direction.dot(&qddv) + t.direction_rate.dot(&qdv)) / r)
             .collect())
     }
 
@@ -91,10 +86,12 @@ impl StiffTendonPositioner {
     /// As [`NaturalSystem::check_state`].
     pub fn pulley_speeds(&self, q: &[f64], qd: &[f64]) -> Result<Vec<f64>> {
         self.check_state(q, qd)?;
-        let (_, b) = self.dirs(q);
         let qdv = Vector2::new(qd[0], qd[1]);
         let r = self.params.pulley_radius;
-        Ok(b.iter().map(|bi| bi.dot(&qdv) / r).collect())
+        Ok(self
+            .tendons(q, qd)
+            .map(|t| t.direction.dot(&qdv) / r)
+            .collect())
     }
 
     /// Pulley Coulomb friction torques `alpha r sign(ldot_i)` (zero without
@@ -145,11 +142,10 @@ impl StiffTendonPositioner {
     ) -> Result<DVector<f64>> {
         check_vec("T (motor torques)", torques, self.n_tendons())?;
         let fric = self.friction_torques(q, qd)?;
-        let (_, b) = self.dirs(q);
         let r = self.params.pulley_radius;
         let mut w = Vector2::zeros();
-        for i in 0..self.n_tendons() {
-            w += b[i] * (r * (torques[i] + fric[i]));
+        for ((t, tau), tau_fric) in self.tendons(q, qd).zip(torques).zip(&fric) {
+            w += t.direction * (r * (tau + tau_fric));
         }
         Ok(DVector::from_column_slice(w.as_slice()))
     }
@@ -192,8 +188,9 @@ impl NaturalSystem for StiffTendonPositioner {
         let p = &self.params;
         let d = p.mass * p.pulley_radius * p.pulley_radius;
         let mut acc = nalgebra::Matrix2::identity() * d;
-        for (bi, _) in self.unit_vectors(q) {
-            acc += bi * bi.transpose() * p.rotor_inertia;
+        for t in self.tendons(q, &[0.0, 0.0]) {
+            let b = t.direction;
+            acc += b * b.transpose() * p.rotor_inertia;
         }
         m.copy_from(&acc);
         Ok(())
@@ -202,11 +199,9 @@ impl NaturalSystem for StiffTendonPositioner {
     fn coriolis_matrix(&self, q: &[f64], qd: &[f64], c: &mut DMatrix<f64>) -> Result<()> {
         self.check_state(q, qd)?;
         check_out_mat("C", c, 2, 2)?;
-        let qdv = Vector2::new(qd[0], qd[1]);
         let mut acc = nalgebra::Matrix2::zeros();
-        for (b, l) in self.unit_vectors(q) {
-            let bd = -(qdv - b * b.dot(&qdv)) / l;
-            acc += b * bd.transpose();
+        for t in self.tendons(q, qd) {
+            acc += t.direction * t.direction_rate.transpose();
         }
         c.copy_from(&(acc * self.params.rotor_inertia));
         Ok(())
@@ -222,10 +217,9 @@ impl NaturalSystem for StiffTendonPositioner {
     fn mass_matrix_dot(&self, q: &[f64], qd: &[f64], mdot: &mut DMatrix<f64>) -> Result<()> {
         self.check_state(q, qd)?;
         check_out_mat("Mdot", mdot, 2, 2)?;
-        let qdv = Vector2::new(qd[0], qd[1]);
         let mut acc = nalgebra::Matrix2::zeros();
-        for (b, l) in self.unit_vectors(q) {
-            let bd = -(qdv - b * b.dot(&qdv)) / l;
+        for t in self.tendons(q, qd) {
+            let (b, bd) = (t.direction, t.direction_rate);
             acc += bd * b.transpose() + b * bd.transpose();
         }
         mdot.copy_from(&(acc * self.params.rotor_inertia));
@@ -243,12 +237,11 @@ impl NaturalSystem for StiffTendonPositioner {
     ) -> Result<()> {
         check_out_vec("tau", tau, 2)?;
         let thdd = self.pulley_accelerations(q, qd, qdd)?;
-        let (_, b) = self.dirs(q);
         let p = &self.params;
         let r = p.pulley_radius;
         let mut w = Vector2::new(qdd[0], qdd[1]) * (p.mass * r * r);
-        for i in 0..b.len() {
-            w += b[i] * (r * p.rotor_inertia * thdd[i]);
+        for (t, thdd_i) in self.tendons(q, qd).zip(&thdd) {
+            w += t.direction * (r * p.rotor_inertia * thdd_i);
         }
         tau.copy_from_slice(w.as_slice());
         Ok(())
