@@ -110,19 +110,22 @@ pub fn workspace_map(
     }
     let n = p.n_tendons();
     let g = design.workspace.grid;
-    let map = agon_synth::wrench_feasible_map(
-        &p.geometry,
-        p.params.pulley_radius,
-        &vec![t_min; n],
-        &vec![t_max; n],
-        &design.workspace.wrench,
-        g,
-        g,
-    )
-    .map_err(|e| ReportError::InvalidInput {
-        what: "[workspace]".into(),
-        reason: e.to_string(),
-    })?;
+    let map = agon_synth::TorqueBounds::uniform(n, t_min, t_max)
+        .map_err(agon_synth::SynthError::from)
+        .and_then(|bounds| {
+            agon_synth::wrench_feasible_map(
+                &p.geometry,
+                p.params.pulley_radius,
+                &bounds,
+                &design.workspace.wrench,
+                g,
+                g,
+            )
+        })
+        .map_err(|e| ReportError::InvalidInput {
+            what: "[workspace]".into(),
+            reason: e.to_string(),
+        })?;
     let what = format!(
         "Required net forces: {}; motor torques in [{t_min}, {t_max}] N m (tensions T / r).",
         describe(&design.workspace.wrench)

@@ -4,17 +4,8 @@ use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
 use crate::error::{check_len, Result, SynthError};
-
-/// A motor torque that left its bounds.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct BoundViolation {
-    /// Motor index (0-based).
-    pub motor: usize,
-    /// The torque (N m).
-    pub torque: f64,
-    /// The bound it crossed (N m).
-    pub bound: f64,
-}
+pub use crate::torque_bounds::BoundViolation;
+use crate::torque_bounds::TorqueBounds;
 
 /// Result of the bias allocation: the torques and every bound they violate.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -31,18 +22,18 @@ pub struct BiasAllocation {
 /// `B^+ w` is the minimum-norm solution of `B T = w` and the second term is the
 /// bias projected onto the null space of `B`, which adds internal tension without
 /// changing the net force. Nothing keeps the result positive: large wrenches make
-/// some torques negative, i.e. slack tendons. The violations of `[t_min, t_max]`
-/// are reported, never clipped.
+/// some torques negative, i.e. slack tendons. The violations of `bounds` (none
+/// without bounds) are reported, never clipped.
 ///
 /// # Errors
-/// Shape mismatches, non-finite input, `t_min > t_max`.
+/// Shape mismatches (bounds for another motor count among them), non-finite input.
 ///
 /// # Examples
 /// ```
 /// use nalgebra::DMatrix;
 /// // Thesis rig at the origin: W = [[-1, 0, 1, 0], [0, -1, 0, 1]], r = 0.01.
 /// let b = DMatrix::from_row_slice(2, 4, &[-0.01, 0.0, 0.01, 0.0, 0.0, -0.01, 0.0, 0.01]);
-/// let a = agon_synth::bias_allocation(&b, &[0.0, 0.0], &[0.055; 4], 0.0, f64::INFINITY).unwrap();
+/// let a = agon_synth::bias_allocation(&b, &[0.0, 0.0], &[0.055; 4], None).unwrap();
 /// assert!(a.torques.iter().all(|t| (t - 0.055).abs() < 1e-12));
 /// ```
 ///
@@ -52,18 +43,13 @@ pub fn bias_allocation(
     b: &DMatrix<f64>,
     w: &[f64],
     bias: &[f64],
-    t_min: f64,
-    t_max: f64,
+    bounds: Option<&TorqueBounds>,
 ) -> Result<BiasAllocation> {
     let (nw, nt) = (b.nrows(), b.ncols());
     check_len("w (generalized force)", w, nw)?;
     check_len("bias N", bias, nt)?;
-    if t_min.is_nan() || t_max.is_nan() || t_min > t_max {
-        return Err(SynthError::OutOfRange {
-            what: "torque bounds".into(),
-            expected: format!("t_min <= t_max (t_max = {t_max})"),
-            got: t_min,
-        });
+    if let Some(bounds) = bounds {
+        bounds.require_motors(nt)?;
     }
     if let Some(&value) = b.iter().find(|x| !x.is_finite()) {
         return Err(SynthError::NonFinite {
@@ -82,29 +68,10 @@ pub fn bias_allocation(
     let wv = DVector::from_column_slice(w);
     let nv = DVector::from_column_slice(bias);
     let t = &pinv * &wv + &nv - &pinv * (b * &nv);
-    let violations = t
-        .iter()
-        .enumerate()
-        .filter_map(|(i, &ti)| {
-            if ti < t_min {
-                Some(BoundViolation {
-                    motor: i,
-                    torque: ti,
-                    bound: t_min,
-                })
-            } else if ti > t_max {
-                Some(BoundViolation {
-                    motor: i,
-                    torque: ti,
-                    bound: t_max,
-                })
-            } else {
-                None
-            }
-        })
-        .collect();
+    let torques: Vec<f64> = t.iter().copied().collect();
+    let violations = bounds.map_or_else(Vec::new, |bounds| bounds.violations(&torques));
     Ok(BiasAllocation {
-        torques: t.iter().copied().collect(),
+        torques,
         violations,
     })
 }

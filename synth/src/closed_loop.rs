@@ -8,7 +8,7 @@ use nalgebra::DVector;
 use serde::Serialize;
 
 use crate::allocation::{
-    Allocation, AllocationStatus, Allocator, Method as AllocMethod, Objective,
+    Allocation, AllocationStatus, Allocator, Method as AllocMethod, Objective, TorqueBounds,
 };
 use crate::bias_allocation::bias_allocation;
 use crate::design::{AllocationKind, Design, IntegratorKind, LawKind, PlantModel};
@@ -27,7 +27,7 @@ pub struct StiffTendonController<'a> {
     scaled: ScaledGains,
     trajectory: &'a Trajectory,
     allocation: AllocationKind,
-    bounds: [f64; 2],
+    bounds: TorqueBounds,
     bias_torque: f64,
     allocator: Option<Allocator>,
     alloc_out: Allocation,
@@ -46,7 +46,8 @@ impl<'a> StiffTendonController<'a> {
     /// allocation; PD+ gains are scaled by `M(q_d(0))` [Y97 (3.17)].
     ///
     /// # Errors
-    /// The model's errors at `q_d(0)`; the allocator's for bad bounds.
+    /// The model's errors at `q_d(0)`; [`SynthError::TorqueBounds`] for bounds that break
+    /// the rule of [`TorqueBounds`]; the allocator's.
     pub fn new(
         model: &'a StiffTendonPositioner,
         controller: &crate::design::ControllerDesign,
@@ -55,6 +56,7 @@ impl<'a> StiffTendonController<'a> {
         let m0 = mass_matrix_at(model, &trajectory.at(0.0).q)?;
         let n = model.n_tendons();
         let [t_min, t_max] = controller.torque_bounds;
+        let bounds = TorqueBounds::uniform(n, t_min, t_max)?;
         let allocator = match controller.allocation {
             AllocationKind::Qp { torque_ref, .. } => {
                 let objective = match torque_ref {
@@ -62,10 +64,8 @@ impl<'a> StiffTendonController<'a> {
                     None => Objective::MinNorm,
                 };
                 Some(Allocator::new(
-                    n,
                     model.params.pulley_radius,
-                    &vec![t_min; n],
-                    &vec![t_max; n],
+                    bounds.clone(),
                     objective,
                 )?)
             }
@@ -78,7 +78,7 @@ impl<'a> StiffTendonController<'a> {
             scaled: scale_gains(&controller.gains, &m0),
             trajectory,
             allocation: controller.allocation,
-            bounds: controller.torque_bounds,
+            bounds,
             bias_torque: controller.bias_torque,
             allocator,
             alloc_out: Allocation::empty(),
@@ -107,7 +107,7 @@ impl<'a> StiffTendonController<'a> {
         self.law_wrench(t, q, qd)?;
         let b = self.model.geometry.structure_matrix(q)? * self.model.params.pulley_radius;
         let bias = vec![self.bias_torque; self.model.n_tendons()];
-        Ok(bias_allocation(&b, self.w.as_slice(), &bias, self.bounds[0], self.bounds[1])?.torques)
+        Ok(bias_allocation(&b, self.w.as_slice(), &bias, Some(&self.bounds))?.torques)
     }
 
     /// Motor torques at `(t, q, qd)` and whether they produce the law's wrench
@@ -137,8 +137,7 @@ impl<'a> StiffTendonController<'a> {
             AllocationKind::Bias { bias_torque } => {
                 let b = self.model.geometry.structure_matrix(q)? * self.model.params.pulley_radius;
                 let bias = vec![bias_torque; self.model.n_tendons()];
-                let a =
-                    bias_allocation(&b, self.w.as_slice(), &bias, self.bounds[0], self.bounds[1])?;
+                let a = bias_allocation(&b, self.w.as_slice(), &bias, Some(&self.bounds))?;
                 out.copy_from_slice(&a.torques);
                 Ok(a.violations.is_empty())
             }

@@ -1,4 +1,5 @@
-//! The one error type of `agon-synth`: malformed input to a synthesis routine.
+//! The errors of `agon-synth`: [`SynthError`] for malformed input to a synthesis routine,
+//! and [`BoundsError`] (one of its variants) for torque bounds.
 
 use agon_plant::error::Num;
 use agon_plant::PlantError;
@@ -14,6 +15,9 @@ pub enum SynthError {
     /// The model rejected a state or parameter.
     #[error(transparent)]
     Plant(#[from] PlantError),
+    /// Torque bounds broke the rule of [`crate::allocation::TorqueBounds`].
+    #[error(transparent)]
+    TorqueBounds(#[from] BoundsError),
     /// A vector or matrix had the wrong shape.
     #[error("{what}: expected {expected}, got {got}")]
     DimensionMismatch {
@@ -78,6 +82,90 @@ pub enum SynthError {
         /// Which decomposition.
         routine: String,
     },
+}
+
+/// Which of a motor's two torque bounds.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Bound {
+    /// The lower bound `T_min` (the pretension).
+    Min,
+    /// The upper bound `T_max`.
+    Max,
+}
+
+impl std::fmt::Display for Bound {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::Min => "T_min",
+            Self::Max => "T_max",
+        })
+    }
+}
+
+/// Torque bounds that break the rule `0 <= T_min <= T_max`, `T_min` finite,
+/// `T_max` finite or `+inf` (docs/models.md 6.1): which bound, which motor, and why.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum BoundsError {
+    /// A bound vector has another length than the other one or the rig.
+    #[error("{bound}: expected length {expected}, got length {got}")]
+    Length {
+        /// The bound vector of the wrong length.
+        bound: Bound,
+        /// The length expected (motors).
+        expected: usize,
+        /// The length given.
+        got: usize,
+    },
+    /// `T_min` is NaN or infinite, or `T_max` is NaN or `-inf`.
+    #[error("{bound}[{motor}]: value {} is not finite", Num(*value))]
+    NotFinite {
+        /// Which bound.
+        bound: Bound,
+        /// Motor index (0-based).
+        motor: usize,
+        /// The value.
+        value: f64,
+    },
+    /// `T_min < 0`: a tendon can only pull.
+    #[error(
+        "T_min[{motor}] (pretension): expected T_min >= 0 (tendons can only pull), got {}",
+        Num(*value)
+    )]
+    Negative {
+        /// Motor index (0-based).
+        motor: usize,
+        /// The value.
+        value: f64,
+    },
+    /// `T_min > T_max`.
+    #[error("T_min[{motor}]: expected T_min <= T_max = {}, got {}", Num(*max), Num(*min))]
+    Crossed {
+        /// Motor index (0-based).
+        motor: usize,
+        /// Its `T_min`.
+        min: f64,
+        /// Its `T_max`.
+        max: f64,
+    },
+    /// `T_max = +inf` where a path needs a finite upper bound.
+    #[error("T_max[{motor}]: value inf is not finite (a finite upper bound is needed here)")]
+    Unbounded {
+        /// Motor index (0-based).
+        motor: usize,
+    },
+}
+
+impl BoundsError {
+    /// The bound that is wrong: `T_min` for a crossed pair (it is the one
+    /// checked against `T_max`).
+    pub fn bound(&self) -> Bound {
+        match self {
+            Self::Length { bound, .. } | Self::NotFinite { bound, .. } => *bound,
+            Self::Negative { .. } | Self::Crossed { .. } => Bound::Min,
+            Self::Unbounded { .. } => Bound::Max,
+        }
+    }
 }
 
 /// Shorthand for results in this crate.

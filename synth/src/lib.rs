@@ -3,7 +3,8 @@
 //! - [`pd_gains`], [`scale_gains`]: PD gains from `(wn, zeta)` and `M(q0)` scaling [Y97 (3.17)].
 //! - [`computed_torque`], [`pd_plus`]: the control laws of [Y97] 3.1.1 / [K87].
 //! - [`bias_allocation`]: the thesis's closed-form allocation [Y97 (3.6)].
-//! - [`allocation`]: bounded minimum-norm torque allocation (Clarabel QP, 4-tendon fast path).
+//! - [`allocation`]: bounded minimum-norm torque allocation (Clarabel QP, 4-tendon fast path),
+//!   behind one bounds type, [`TorqueBounds`].
 //! - [`workspace_map`]: the wrench-feasible workspace on a grid.
 //! - [`Trajectory`]: reference trajectories.
 //! - [`design`]: the TOML design-file format.
@@ -34,14 +35,17 @@ pub mod observer;
 pub mod place;
 pub mod riccati;
 pub mod structure;
+mod torque_bounds;
 pub mod trajectory;
 pub mod workspace_map;
 
-pub use allocation::{Allocation, AllocationStatus, Allocator, BoundActivity, Method, Objective};
+pub use allocation::{
+    Allocation, AllocationStatus, Allocator, BoundActivity, Method, Objective, TorqueBounds,
+};
 pub use bias_allocation::{bias_allocation, BiasAllocation, BoundViolation};
 pub use closed_loop::{run_stiff_design, ClosedLoopRun, LoopSample, RunEnd};
 pub use design::{Design, DesignError, PlantModel};
-pub use error::{Result, SynthError};
+pub use error::{Bound, BoundsError, Result, SynthError};
 pub use gains::{pd_gains, scale_gains, PdGains, ScaledGains};
 pub use laws::{computed_torque, mass_matrix_at, pd_plus, LawWorkspace};
 pub use lqr::{dlqe, dlqr, kalman, lqe, lqr, LqeSolution, LqrSolution};

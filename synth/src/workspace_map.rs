@@ -18,11 +18,14 @@
 //! A net force `F` is producible iff the allocation with `w = r^2 F`
 //! (`w = r W T`, `T = r f`) is feasible.
 
-use agon_plant::TendonGeometry;
+use agon_plant::tendon::LengthFormula;
+use agon_plant::{TendonGeometry, TendonKinematics};
+use nalgebra::DMatrix;
 use ndarray::Array2;
 use serde::Serialize;
 
 use crate::error::{check_len, Result, SynthError};
+use crate::torque_bounds::TorqueBounds;
 
 /// The net forces (N) the workpiece must be able to receive.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -134,25 +137,11 @@ impl WrenchFeasibleMap {
     }
 }
 
-fn check_bounds(n: usize, t_min: &[f64], t_max: &[f64]) -> Result<()> {
-    check_len("T_min", t_min, n)?;
-    check_len("T_max", t_max, n)?;
-    for i in 0..n {
-        if t_min[i] < 0.0 {
-            return Err(SynthError::OutOfRange {
-                what: format!("T_min[{i}] (pretension)"),
-                expected: "T_min >= 0 (tendons can only pull)".into(),
-                got: t_min[i],
-            });
-        }
-        if t_min[i] > t_max[i] {
-            return Err(SynthError::OutOfRange {
-                what: format!("T_min[{i}]"),
-                expected: format!("T_min <= T_max = {}", t_max[i]),
-                got: t_min[i],
-            });
-        }
-    }
+/// The bounds this map needs: one pair per tendon, and a finite `T_max` (the
+/// zonotope must be bounded).
+fn check_bounds(geometry: &TendonGeometry, bounds: &TorqueBounds) -> Result<()> {
+    bounds.require_motors(geometry.n_tendons())?;
+    bounds.require_finite_upper()?;
     Ok(())
 }
 
@@ -160,18 +149,22 @@ fn check_bounds(n: usize, t_min: &[f64], t_max: &[f64]) -> Result<()> {
 /// feasible-force zonotope (see the module docs), in N.
 ///
 /// # Errors
-/// [`SynthError::Plant`] for `q` outside the workspace, dimension and range
-/// errors for the bounds (finite, `0 <= T_min <= T_max`), the radius and the set.
+/// [`SynthError::Plant`] for `q` outside the workspace,
+/// [`SynthError::TorqueBounds`] for bounds of another length than the tendon
+/// count or with an infinite `T_max`, dimension and range errors for the
+/// radius and the set.
 ///
 /// # Examples
 /// ```
 /// use agon_plant::TendonGeometry;
+/// use agon_synth::allocation::TorqueBounds;
 /// use agon_synth::workspace_map::{wrench_margin, WrenchSet};
 /// // Thesis rig at q = 0: forces along x range over f_3 - f_1 in [-19, 19] N
 /// // (f in [1, 20] N), so a disk of 1 N about 0 can grow by 18 N.
 /// let g = TendonGeometry::square(0.08).unwrap();
 /// let set = WrenchSet::Disk { center: [0.0, 0.0], radius: 1.0 };
-/// let m = wrench_margin(&g, 0.01, &[0.01; 4], &[0.2; 4], &set, &[0.0, 0.0]).unwrap();
+/// let bounds = TorqueBounds::uniform(4, 0.01, 0.2).unwrap();
+/// let m = wrench_margin(&g, 0.01, &bounds, &set, &[0.0, 0.0]).unwrap();
 /// assert!((m - 18.0).abs() < 1e-12);
 /// ```
 ///
@@ -182,40 +175,23 @@ fn check_bounds(n: usize, t_min: &[f64], t_max: &[f64]) -> Result<()> {
 pub fn wrench_margin(
     geometry: &TendonGeometry,
     pulley_radius: f64,
-    t_min: &[f64],
-    t_max: &[f64],
+    bounds: &TorqueBounds,
     set: &WrenchSet,
     q: &[f64],
 ) -> Result<f64> {
     crate::error::check_positive("pulley radius r", pulley_radius)?;
-    check_bounds(geometry.n_tendons(), t_min, t_max)?;
+    check_bounds(geometry, bounds)?;
     set.check()?;
-    geometry.check_configuration(q)?;
-    Ok(margin_unchecked(
-        geometry,
-        pulley_radius,
-        t_min,
-        t_max,
-        set,
-        q,
-    ))
+    let mut k = TendonKinematics::new(geometry.n_tendons());
+    geometry.kinematics_into(q, &[0.0, 0.0], LengthFormula::Hypot, &mut k)?;
+    Ok(margin_unchecked(&k.w, pulley_radius, bounds, set))
 }
 
-fn margin_unchecked(
-    geometry: &TendonGeometry,
-    r: f64,
-    t_min: &[f64],
-    t_max: &[f64],
-    set: &WrenchSet,
-    q: &[f64],
-) -> f64 {
-    let pts = geometry.passage_points();
-    let nt = pts.len();
-    let dirs = |i: usize| {
-        let (dx, dy) = (pts[i].x - q[0], pts[i].y - q[1]);
-        let l = dx.hypot(dy);
-        [dx / l, dy / l]
-    };
+/// The margin for the structure matrix `w_q = W(q)` of a checked `q`.
+fn margin_unchecked(w_q: &DMatrix<f64>, r: f64, bounds: &TorqueBounds, set: &WrenchSet) -> f64 {
+    let (t_min, t_max) = (bounds.lower(), bounds.upper());
+    let nt = w_q.ncols();
+    let dirs = |i: usize| [w_q[(0, i)], w_q[(1, i)]];
     let mut c = [0.0; 2];
     for i in 0..nt {
         let b = dirs(i);
@@ -268,15 +244,17 @@ fn margin_unchecked(
 /// workspace, NaN (and not feasible) outside.
 ///
 /// # Errors
-/// As [`wrench_margin`] for the bounds and the set; `nx, ny >= 2`.
+/// As [`wrench_margin`] for the radius, the bounds and the set; `nx, ny >= 2`.
 ///
 /// # Examples
 /// ```
 /// use agon_plant::TendonGeometry;
+/// use agon_synth::allocation::TorqueBounds;
 /// use agon_synth::workspace_map::{wrench_feasible_map, WrenchSet};
 /// let g = TendonGeometry::square(0.08).unwrap();
 /// let set = WrenchSet::Box { fx: [-1.0, 1.0], fy: [-1.0, 1.0] };
-/// let map = wrench_feasible_map(&g, 0.01, &[0.01; 4], &[0.2; 4], &set, 5, 5).unwrap();
+/// let bounds = TorqueBounds::uniform(4, 0.01, 0.2).unwrap();
+/// let map = wrench_feasible_map(&g, 0.01, &bounds, &set, 5, 5).unwrap();
 /// // The centre of the 5 x 5 grid is q = 0: margin 19 - 1 = 18 N along the x facets.
 /// assert!((map.margin[[2, 2]] - 18.0).abs() < 1e-12);
 /// assert!(map.margin[[0, 0]].is_nan()); // a corner of the bounding box
@@ -287,14 +265,13 @@ fn margin_unchecked(
 pub fn wrench_feasible_map(
     geometry: &TendonGeometry,
     pulley_radius: f64,
-    t_min: &[f64],
-    t_max: &[f64],
+    bounds: &TorqueBounds,
     set: &WrenchSet,
     nx: usize,
     ny: usize,
 ) -> Result<WrenchFeasibleMap> {
     crate::error::check_positive("pulley radius r", pulley_radius)?;
-    check_bounds(geometry.n_tendons(), t_min, t_max)?;
+    check_bounds(geometry, bounds)?;
     set.check()?;
     if nx < 2 || ny < 2 {
         return Err(SynthError::DimensionMismatch {
@@ -325,11 +302,15 @@ pub fn wrench_feasible_map(
     let y = lin(y0, y1, ny);
     let mut margin = Array2::from_elem((ny, nx), f64::NAN);
     let mut feasible = Array2::from_elem((ny, nx), false);
+    let mut k = TendonKinematics::new(geometry.n_tendons());
     for (iy, &yv) in y.iter().enumerate() {
         for (ix, &xv) in x.iter().enumerate() {
-            let q = [xv, yv];
-            if geometry.check_configuration(&q).is_ok() {
-                let m = margin_unchecked(geometry, pulley_radius, t_min, t_max, set, &q);
+            // Outside the workspace (the only way a grid point fails): NaN.
+            if geometry
+                .kinematics_into(&[xv, yv], &[0.0, 0.0], LengthFormula::Hypot, &mut k)
+                .is_ok()
+            {
+                let m = margin_unchecked(&k.w, pulley_radius, bounds, set);
                 margin[[iy, ix]] = m;
                 feasible[[iy, ix]] = m >= 0.0;
             }

@@ -2,9 +2,9 @@
 
 use agon_plant::{PlantError, TendonGeometry};
 use agon_synth::allocation::{
-    Allocation, AllocationStatus, Allocator, BoundActivity, Method, Objective,
+    Allocation, AllocationStatus, Allocator, BoundActivity, Method, Objective, TorqueBounds,
 };
-use agon_synth::SynthError;
+use agon_synth::{BoundsError, SynthError};
 use nalgebra::DMatrix;
 use proptest::prelude::*;
 
@@ -161,22 +161,36 @@ fn bad_input_is_an_error() {
     ));
     assert!(matches!(
         Allocator::uniform(4, R, 0.5, 0.1),
-        Err(SynthError::OutOfRange { what, .. }) if what.starts_with("T_min[0]")
+        Err(SynthError::TorqueBounds(BoundsError::Crossed { motor: 0, min, max }))
+            if min == 0.5 && max == 0.1
     ));
     assert!(matches!(
         Allocator::uniform(4, R, -0.1, 0.1),
-        Err(SynthError::OutOfRange { what, .. }) if what.contains("pretension")
+        Err(SynthError::TorqueBounds(BoundsError::Negative {
+            motor: 0,
+            ..
+        }))
     ));
     assert!(matches!(
-        Allocator::new(4, R, &[0.0; 3], &[1.0; 4], Objective::MinNorm),
+        TorqueBounds::new(&[0.0; 3], &[1.0; 4]),
+        Err(BoundsError::Length {
+            expected: 3,
+            got: 4,
+            ..
+        })
+    ));
+    assert!(matches!(
+        Allocator::new(
+            R,
+            TorqueBounds::uniform(2, 0.0, 1.0).unwrap(),
+            Objective::MinNorm
+        ),
         Err(SynthError::DimensionMismatch { .. })
     ));
     assert!(matches!(
         Allocator::new(
-            4,
             R,
-            &[0.0; 4],
-            &[1.0; 4],
+            TorqueBounds::uniform(4, 0.0, 1.0).unwrap(),
             Objective::Weighted { weights: vec![1.0, 0.0, 1.0, 1.0], reference: vec![0.0; 4] }
         ),
         Err(SynthError::OutOfRange { what, .. }) if what.contains("weight")
@@ -320,7 +334,7 @@ proptest! {
     fn qp_satisfies_kkt_and_fast_path_agrees((q, w, lo, hi, d, tr) in instance()) {
         let wm = w_at(q);
         let obj = Objective::Weighted { weights: d.to_vec(), reference: tr.to_vec() };
-        let mut al = Allocator::new(4, R, &lo, &hi, obj).unwrap();
+        let mut al = Allocator::new(R, TorqueBounds::new(&lo, &hi).unwrap(), obj).unwrap();
         let a = al.allocate(&wm, &w).unwrap();
         let f = al.allocate_with(Method::Fast, &wm, &w).unwrap();
         match &a.status {
@@ -352,7 +366,7 @@ proptest! {
     ) {
         let wm = w_at(q);
         let obj = Objective::Weighted { weights: d.to_vec(), reference: tr.to_vec() };
-        let mut al = Allocator::new(4, R, &lo, &hi, obj).unwrap();
+        let mut al = Allocator::new(R, TorqueBounds::new(&lo, &hi).unwrap(), obj).unwrap();
         let a = al.allocate_with(Method::Fast, &wm, &w).unwrap();
         prop_assume!(a.status == AllocationStatus::Ok);
         for j in 0..4 {
@@ -393,7 +407,7 @@ proptest! {
         let wm = g.structure_matrix(&q).unwrap();
         let lo = vec![0.02; nt];
         let hi = vec![0.5; nt];
-        let mut al = Allocator::new(nt, R, &lo, &hi, Objective::MinNorm).unwrap();
+        let mut al = Allocator::new(R, TorqueBounds::new(&lo, &hi).unwrap(), Objective::MinNorm).unwrap();
         let a = al.allocate_at(&g, &q, &[w.0, w.1]).unwrap();
         if a.status == AllocationStatus::Ok {
             check_kkt(&wm, [w.0, w.1], &a, &lo, &hi, &vec![1.0; nt], &vec![0.0; nt]);
@@ -417,7 +431,8 @@ fn clarabel_is_polished_onto_the_optimum_of_the_issue_case() {
     let w = [R * R * force[0], R * R * force[1]];
     let wm = w_at(q);
     let (lo, hi) = ([R * 0.1; 4], [R * 10.0; 4]);
-    let mut al = Allocator::new(4, R, &lo, &hi, Objective::MinNorm).unwrap();
+    let mut al =
+        Allocator::new(R, TorqueBounds::new(&lo, &hi).unwrap(), Objective::MinNorm).unwrap();
     let a = al.allocate(&wm, &w).unwrap();
     let f = al.allocate_with(Method::Fast, &wm, &w).unwrap();
     assert_eq!(a.status, AllocationStatus::Ok);
@@ -466,7 +481,8 @@ fn clarabel_matches_the_exact_fast_path_on_10000_random_cases() {
     let mut rng = SplitMix(0x5EED_0007);
     let g = rig();
     let (lo, hi) = ([R * 0.1; 4], [R * 10.0; 4]);
-    let mut al = Allocator::new(4, R, &lo, &hi, Objective::MinNorm).unwrap();
+    let mut al =
+        Allocator::new(R, TorqueBounds::new(&lo, &hi).unwrap(), Objective::MinNorm).unwrap();
     let (mut a, mut f) = (Allocation::empty(), Allocation::empty());
     let (mut feasible, mut worst) = (0, 0.0_f64);
     let start = std::time::Instant::now();

@@ -1,9 +1,9 @@
 //! Tests of the wrench-feasible workspace (`agon_synth::workspace_map`).
 
 use agon_plant::{PlantError, TendonGeometry};
-use agon_synth::allocation::{Allocator, Method};
+use agon_synth::allocation::{Allocator, Method, TorqueBounds};
 use agon_synth::workspace_map::{wrench_feasible_map, wrench_margin, WrenchSet};
-use agon_synth::SynthError;
+use agon_synth::{BoundsError, SynthError};
 
 /// Thesis rig [Y97 5.1]: a = 0.08 m, r = 0.01 m; T in [0.01, 0.2] N m (the brief's case).
 const A: f64 = 0.08;
@@ -13,6 +13,10 @@ const HI: [f64; 4] = [0.2; 4];
 
 fn rig() -> TendonGeometry {
     TendonGeometry::square(A).unwrap()
+}
+
+fn bounds() -> TorqueBounds {
+    TorqueBounds::new(&LO, &HI).unwrap()
 }
 
 /// Brute force: a net force F is producible at q iff the allocation of
@@ -31,12 +35,12 @@ fn box_map_sign_agrees_with_allocation_at_the_vertices() {
         fx: [-1.0, 1.0],
         fy: [-1.0, 1.0],
     };
-    let map = wrench_feasible_map(&g, R, &LO, &HI, &set, 41, 41).unwrap();
+    let map = wrench_feasible_map(&g, R, &bounds(), &set, 41, 41).unwrap();
     assert_eq!(map.margin.dim(), (41, 41));
     // Centre (index 20 is q = 0): 19 N of reach minus 1 N (analytic, see the doctest).
     assert!((map.margin[[20, 20]] - 18.0).abs() < 1e-12);
     assert!(map.feasible[[20, 20]]);
-    let mut al = Allocator::new(4, R, &LO, &HI, agon_synth::Objective::MinNorm).unwrap();
+    let mut al = Allocator::new(R, bounds(), agon_synth::Objective::MinNorm).unwrap();
     let (mut checked, mut infeasible) = (0, 0);
     for (iy, &y) in map.y.iter().enumerate() {
         for (ix, &x) in map.x.iter().enumerate() {
@@ -68,16 +72,16 @@ fn near_the_diamond_boundary_the_box_is_not_feasible() {
         fx: [-1.0, 1.0],
         fy: [-1.0, 1.0],
     };
-    let m = wrench_margin(&g, R, &LO, &HI, &set, &[0.0399, 0.0399]).unwrap();
+    let m = wrench_margin(&g, R, &bounds(), &set, &[0.0399, 0.0399]).unwrap();
     assert!(m < 0.0, "{m}");
-    let m0 = wrench_margin(&g, R, &LO, &HI, &set, &[0.0, 0.0]).unwrap();
+    let m0 = wrench_margin(&g, R, &bounds(), &set, &[0.0, 0.0]).unwrap();
     assert!(m0 > 0.0);
 }
 
 #[test]
 fn disk_margin_is_the_inradius_minus_the_radius() {
     let g = rig();
-    let mut al = Allocator::new(4, R, &LO, &HI, agon_synth::Objective::MinNorm).unwrap();
+    let mut al = Allocator::new(R, bounds(), agon_synth::Objective::MinNorm).unwrap();
     for q in [[0.0, 0.0], [0.02, -0.01], [-0.03, 0.025]] {
         let rho = 0.5;
         let c = [0.3, -0.2];
@@ -85,7 +89,7 @@ fn disk_margin_is_the_inradius_minus_the_radius() {
             center: c,
             radius: rho,
         };
-        let m = wrench_margin(&g, R, &LO, &HI, &set, &q).unwrap();
+        let m = wrench_margin(&g, R, &bounds(), &set, &q).unwrap();
         assert!(m > 0.0);
         // Every force on the circle of radius rho + m (less a hair) is producible ...
         let inside = (0..72).all(|k| {
@@ -109,8 +113,8 @@ fn list_margin_is_set_by_the_hardest_force() {
     let g = rig();
     let one = WrenchSet::List(vec![[1.0, 0.0]]);
     let two = WrenchSet::List(vec![[1.0, 0.0], [5.0, 0.0]]);
-    let m1 = wrench_margin(&g, R, &LO, &HI, &one, &[0.0, 0.0]).unwrap();
-    let m2 = wrench_margin(&g, R, &LO, &HI, &two, &[0.0, 0.0]).unwrap();
+    let m1 = wrench_margin(&g, R, &bounds(), &one, &[0.0, 0.0]).unwrap();
+    let m2 = wrench_margin(&g, R, &bounds(), &two, &[0.0, 0.0]).unwrap();
     // At q = 0 the x facets are at +-19 N (analytic): 18 and 14 N of slack.
     assert!((m1 - 18.0).abs() < 1e-12 && (m2 - 14.0).abs() < 1e-12);
 }
@@ -122,7 +126,7 @@ fn csv_has_the_documented_columns() {
         center: [0.0, 0.0],
         radius: 1.0,
     };
-    let map = wrench_feasible_map(&g, R, &LO, &HI, &set, 3, 4).unwrap();
+    let map = wrench_feasible_map(&g, R, &bounds(), &set, 3, 4).unwrap();
     let csv = map.to_csv();
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(lines[0], "x,y,margin,feasible");
@@ -137,31 +141,41 @@ fn bad_input_is_an_error() {
         radius: 1.0,
     };
     assert!(matches!(
-        wrench_margin(&g, R, &LO, &HI, &set, &[0.07, 0.07]),
+        wrench_margin(&g, R, &bounds(), &set, &[0.07, 0.07]),
         Err(SynthError::Plant(PlantError::OutsideWorkspace { .. }))
     ));
+    // Bounds are checked where they are built (TorqueBounds); the map adds its
+    // own needs: one pair per tendon and a finite T_max.
     assert!(matches!(
-        wrench_margin(&g, R, &[0.3; 4], &HI, &set, &[0.0, 0.0]),
-        Err(SynthError::OutOfRange { .. })
+        TorqueBounds::new(&[0.3; 4], &HI),
+        Err(BoundsError::Crossed { motor: 0, .. })
     ));
+    let open = TorqueBounds::new(&LO, &[f64::INFINITY; 4]).unwrap();
     assert!(matches!(
-        wrench_margin(&g, R, &LO, &[f64::INFINITY; 4], &set, &[0.0, 0.0]),
-        Err(SynthError::NonFinite { .. })
+        wrench_margin(&g, R, &open, &set, &[0.0, 0.0]),
+        Err(SynthError::TorqueBounds(BoundsError::Unbounded {
+            motor: 0
+        }))
     ));
+    let three = TorqueBounds::new(&LO[..3], &HI[..3]).unwrap();
     assert!(matches!(
-        wrench_margin(&g, R, &LO[..3], &HI, &set, &[0.0, 0.0]),
-        Err(SynthError::DimensionMismatch { .. })
+        wrench_margin(&g, R, &three, &set, &[0.0, 0.0]),
+        Err(SynthError::TorqueBounds(BoundsError::Length {
+            expected: 4,
+            got: 3,
+            ..
+        }))
     ));
     let bad = WrenchSet::Disk {
         center: [0.0, 0.0],
         radius: -1.0,
     };
     assert!(matches!(
-        wrench_margin(&g, R, &LO, &HI, &bad, &[0.0, 0.0]),
+        wrench_margin(&g, R, &bounds(), &bad, &[0.0, 0.0]),
         Err(SynthError::OutOfRange { .. })
     ));
     assert!(matches!(
-        wrench_feasible_map(&g, R, &LO, &HI, &set, 1, 5),
+        wrench_feasible_map(&g, R, &bounds(), &set, 1, 5),
         Err(SynthError::DimensionMismatch { .. })
     ));
 }

@@ -15,7 +15,10 @@ use serde::{Deserialize, Serialize};
 
 use super::{out, parse_list};
 use crate::Outcome;
-use agon_synth::allocation::{Allocation, AllocationStatus, Allocator, BoundActivity, Method};
+use agon_synth::allocation::{
+    Allocation, AllocationStatus, Allocator, BoundActivity, Method, TorqueBounds,
+};
+use agon_synth::BoundsError;
 
 /// Allocation methods.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -479,30 +482,36 @@ pub fn run(args: &AllocateArgs) -> anyhow::Result<Outcome> {
         d_max,
         "controller.torque_max",
     )?;
-    if t_min.value < 0.0 {
-        anyhow::bail!(
+    // The bounds' own rule (TorqueBounds), worded for where each bound came from;
+    // `allocate` also needs a finite tmax.
+    let bounds = match TorqueBounds::uniform(n, t_min.value, t_max.value)
+        .and_then(|b| b.require_finite_upper().map(|()| b))
+    {
+        Ok(b) => b,
+        Err(BoundsError::Negative { .. }) => anyhow::bail!(
             "{}: {} N m is negative: expected a torque >= 0 (a tendon can only pull)",
             t_min.origin,
             t_min.value
-        );
-    }
-    if !t_max.value.is_finite() {
-        anyhow::bail!("{}: expected a finite torque (N m)", t_max.origin);
-    }
-    if t_min.value > t_max.value {
-        let (blame, other, what) = if t_min.given || !t_max.given {
-            (&t_min, &t_max, "exceeds the largest torque")
-        } else {
-            (&t_max, &t_min, "is below the smallest torque")
-        };
-        anyhow::bail!(
-            "{}: {} N m {what} {} N m ({}): expected tmin <= tmax",
-            blame.origin,
-            blame.value,
-            other.value,
-            other.origin
-        );
-    }
+        ),
+        Err(BoundsError::Unbounded { .. }) => {
+            anyhow::bail!("{}: expected a finite torque (N m)", t_max.origin)
+        }
+        Err(BoundsError::Crossed { .. }) => {
+            let (blame, other, what) = if t_min.given || !t_max.given {
+                (&t_min, &t_max, "exceeds the largest torque")
+            } else {
+                (&t_max, &t_min, "is below the smallest torque")
+            };
+            anyhow::bail!(
+                "{}: {} N m {what} {} N m ({}): expected tmin <= tmax",
+                blame.origin,
+                blame.value,
+                other.value,
+                other.origin
+            );
+        }
+        Err(e) => anyhow::bail!("{} / {}: {e}", t_min.origin, t_max.origin),
+    };
     let objective = match &args.tref {
         Some(s) => {
             let t = number("--tref", s, "N m")?;
@@ -517,14 +526,8 @@ pub fn run(args: &AllocateArgs) -> anyhow::Result<Outcome> {
         }
         None => agon_synth::allocation::Objective::MinNorm,
     };
-    let mut allocator = Allocator::new(
-        n,
-        r,
-        &vec![t_min.value; n],
-        &vec![t_max.value; n],
-        objective,
-    )
-    .map_err(|e| anyhow::anyhow!("{} / {}: {e}", t_min.origin, t_max.origin))?;
+    let mut allocator = Allocator::new(r, bounds, objective)
+        .map_err(|e| anyhow::anyhow!("{} / {}: {e}", t_min.origin, t_max.origin))?;
     let m = method(args.method, design.controller.bias_torque);
     let solve = |al: &mut Allocator, q: &[f64], f: [f64; 2], a: &mut Allocation| {
         al.allocate_at_into(m, &geometry, q, &[r * r * f[0], r * r * f[1]], a)

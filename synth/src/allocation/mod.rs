@@ -6,7 +6,7 @@
 //! subject to  r W(q) T = w,    T_min <= T <= T_max
 //! ```
 //!
-//! - [`Allocator`]: built once per rig (tendon count, pulley radius, bounds,
+//! - [`Allocator`]: built once per rig (pulley radius, [`TorqueBounds`],
 //!   objective). It owns the Clarabel problem structure and all scratch memory;
 //!   each call only overwrites what changes with `q` and `w`.
 //! - [`Method`]: the QP through Clarabel (any tendon count), the exact
@@ -26,12 +26,14 @@ mod fast;
 mod kkt;
 mod nearest;
 
-use agon_plant::TendonGeometry;
+use agon_plant::tendon::LengthFormula;
+use agon_plant::{TendonGeometry, TendonKinematics};
 use nalgebra::DMatrix;
 use serde::Serialize;
 
-use crate::bias_allocation::{bias_allocation, BoundViolation};
+use crate::bias_allocation::bias_allocation;
 use crate::error::{check_len, Result, SynthError};
+pub use crate::torque_bounds::{BoundViolation, TorqueBounds};
 
 use self::clarabel::ClarabelQp;
 use self::nearest::NearestQp;
@@ -167,8 +169,9 @@ impl Allocation {
     }
 }
 
-/// A torque allocator for one rig: tendon count, pulley radius, per-motor
-/// bounds and the objective, with the QP structure and scratch memory.
+/// A torque allocator for one rig: pulley radius, per-motor [`TorqueBounds`]
+/// (their length is the tendon count) and the objective, with the QP structure
+/// and scratch memory.
 ///
 /// ```text
 /// T = argmin (T - T_ref)^T D (T - T_ref)   s.t.  r W T = w,  T_min <= T <= T_max
@@ -189,11 +192,12 @@ impl Allocation {
 /// # Examples
 /// ```
 /// use agon_plant::TendonGeometry;
-/// use agon_synth::allocation::{Allocator, AllocationStatus, Objective};
+/// use agon_synth::allocation::{Allocator, AllocationStatus, Objective, TorqueBounds};
 /// // The thesis rig at the origin with pretension 0.055 N m and no wrench:
 /// // every motor holds the bias torque of [Y97 (3.6)].
 /// let g = TendonGeometry::square(0.08).unwrap();
-/// let mut alloc = Allocator::new(4, 0.01, &[0.055; 4], &[1.0; 4], Objective::MinNorm).unwrap();
+/// let bounds = TorqueBounds::uniform(4, 0.055, 1.0).unwrap();
+/// let mut alloc = Allocator::new(0.01, bounds, Objective::MinNorm).unwrap();
 /// let a = alloc.allocate_at(&g, &[0.0, 0.0], &[0.0, 0.0]).unwrap();
 /// assert_eq!(a.status, AllocationStatus::Ok);
 /// assert!(a.torques.iter().all(|t| (t - 0.055).abs() < 1e-12));
@@ -206,32 +210,27 @@ impl Allocation {
 pub struct Allocator {
     nt: usize,
     r: f64,
-    t_min: Vec<f64>,
-    t_max: Vec<f64>,
+    bounds: TorqueBounds,
     weights: Vec<f64>,
     t_ref: Vec<f64>,
     qp: ClarabelQp,
     nearest: Option<NearestQp>,
-    /// `W(q)` scratch for [`Allocator::allocate_at`].
-    w_scratch: DMatrix<f64>,
+    /// `l`, `W(q)` (and an unused `Wdot`) scratch for [`Allocator::allocate_at`].
+    kinematics: TendonKinematics,
 }
 
 impl Allocator {
-    /// An allocator for `n_tendons` motors on pulleys of radius `pulley_radius`,
-    /// with per-motor torque bounds (`t_max` may be `+inf`).
+    /// An allocator for one motor per entry of `bounds` (at least 3) on pulleys
+    /// of radius `pulley_radius`; the bounds were checked when they were built
+    /// (`T_max` may be `+inf`).
     ///
     /// # Errors
-    /// [`SynthError::DimensionMismatch`] for bound, weight or reference vectors
-    /// of the wrong length or fewer than 3 tendons, [`SynthError::NonFinite`]
-    /// for NaN entries or an infinite `t_min` / `T_ref`, [`SynthError::OutOfRange`]
-    /// for a negative `t_min`, `t_min > t_max`, a non-positive radius or weight.
-    pub fn new(
-        n_tendons: usize,
-        pulley_radius: f64,
-        t_min: &[f64],
-        t_max: &[f64],
-        objective: Objective,
-    ) -> Result<Self> {
+    /// [`SynthError::DimensionMismatch`] for weight or reference vectors of the
+    /// wrong length or fewer than 3 tendons, [`SynthError::NonFinite`] for NaN
+    /// or infinite `T_ref` entries, [`SynthError::OutOfRange`] for a
+    /// non-positive radius or weight.
+    pub fn new(pulley_radius: f64, bounds: TorqueBounds, objective: Objective) -> Result<Self> {
+        let n_tendons = bounds.n_motors();
         if n_tendons < 3 {
             return Err(SynthError::DimensionMismatch {
                 what: "number of tendons".into(),
@@ -240,36 +239,6 @@ impl Allocator {
             });
         }
         crate::error::check_positive("pulley radius r", pulley_radius)?;
-        check_len("T_min", t_min, n_tendons)?;
-        if t_max.len() != n_tendons {
-            return Err(SynthError::DimensionMismatch {
-                what: "T_max".into(),
-                expected: format!("length {n_tendons}"),
-                got: format!("length {}", t_max.len()),
-            });
-        }
-        for i in 0..n_tendons {
-            if t_max[i].is_nan() || t_max[i] == f64::NEG_INFINITY {
-                return Err(SynthError::NonFinite {
-                    what: format!("T_max[{i}]"),
-                    value: t_max[i],
-                });
-            }
-            if t_min[i] < 0.0 {
-                return Err(SynthError::OutOfRange {
-                    what: format!("T_min[{i}] (pretension)"),
-                    expected: "T_min >= 0 (tendons can only pull)".into(),
-                    got: t_min[i],
-                });
-            }
-            if t_min[i] > t_max[i] {
-                return Err(SynthError::OutOfRange {
-                    what: format!("T_min[{i}]"),
-                    expected: format!("T_min <= T_max = {}", t_max[i]),
-                    got: t_min[i],
-                });
-            }
-        }
         let (weights, t_ref) = match objective {
             Objective::MinNorm => (vec![1.0; n_tendons], vec![0.0; n_tendons]),
             Objective::Reference(t_ref) => (vec![1.0; n_tendons], t_ref),
@@ -280,32 +249,26 @@ impl Allocator {
             crate::error::check_positive(&format!("weight D[{i}]"), d)?;
         }
         check_len("T_ref", &t_ref, n_tendons)?;
-        let qp = ClarabelQp::new(t_min, t_max, &weights, &t_ref)?;
+        let qp = ClarabelQp::new(bounds.lower(), bounds.upper(), &weights, &t_ref)?;
         Ok(Self {
             nt: n_tendons,
             r: pulley_radius,
-            t_min: t_min.to_vec(),
-            t_max: t_max.to_vec(),
+            bounds,
             weights,
             t_ref,
             qp,
             nearest: None,
-            w_scratch: DMatrix::zeros(2, n_tendons),
+            kinematics: TendonKinematics::new(n_tendons),
         })
     }
 
     /// The same bounds `[t_min, t_max]` on every motor and the minimum-norm objective.
     ///
     /// # Errors
-    /// As [`Allocator::new`].
+    /// [`SynthError::TorqueBounds`] as [`TorqueBounds::uniform`]; then as [`Allocator::new`].
     pub fn uniform(n_tendons: usize, pulley_radius: f64, t_min: f64, t_max: f64) -> Result<Self> {
-        Self::new(
-            n_tendons,
-            pulley_radius,
-            &vec![t_min; n_tendons],
-            &vec![t_max; n_tendons],
-            Objective::MinNorm,
-        )
+        let bounds = TorqueBounds::uniform(n_tendons, t_min, t_max)?;
+        Self::new(pulley_radius, bounds, Objective::MinNorm)
     }
 
     /// Number of motors.
@@ -318,14 +281,19 @@ impl Allocator {
         self.r
     }
 
+    /// The torque bounds.
+    pub fn bounds(&self) -> &TorqueBounds {
+        &self.bounds
+    }
+
     /// Lower torque bounds (N m).
     pub fn t_min(&self) -> &[f64] {
-        &self.t_min
+        self.bounds.lower()
     }
 
     /// Upper torque bounds (N m).
     pub fn t_max(&self) -> &[f64] {
-        &self.t_max
+        self.bounds.upper()
     }
 
     /// Replaces `T_ref` (e.g. with the previous sample's torques) without
@@ -405,16 +373,12 @@ impl Allocator {
                 got: geometry.n_tendons().to_string(),
             });
         }
-        geometry.check_configuration(q)?;
-        let mut ws = std::mem::replace(&mut self.w_scratch, DMatrix::zeros(0, 0));
-        for (i, p) in geometry.passage_points().iter().enumerate() {
-            let (dx, dy) = (p.x - q[0], p.y - q[1]);
-            let l = dx.hypot(dy);
-            ws[(0, i)] = dx / l;
-            ws[(1, i)] = dy / l;
-        }
-        let res = self.allocate_into(method, &ws, w, out);
-        self.w_scratch = ws;
+        let mut k = std::mem::take(&mut self.kinematics);
+        let res = match geometry.kinematics_into(q, &[0.0, 0.0], LengthFormula::Hypot, &mut k) {
+            Ok(()) => self.allocate_into(method, &k.w, w, out),
+            Err(e) => Err(e.into()),
+        };
+        self.kinematics = k;
         res
     }
 
@@ -513,8 +477,8 @@ impl Allocator {
         let qp = kkt::Qp {
             structure,
             v,
-            t_min: &self.t_min,
-            t_max: &self.t_max,
+            t_min: self.bounds.lower(),
+            t_max: self.bounds.upper(),
             weights: &self.weights,
             t_ref: &self.t_ref,
         };
@@ -554,8 +518,8 @@ impl Allocator {
         let problem = fast::FastProblem {
             cols,
             v,
-            t_min: arr(&self.t_min),
-            t_max: arr(&self.t_max),
+            t_min: arr(self.bounds.lower()),
+            t_max: arr(self.bounds.upper()),
             weights: arr(&self.weights),
             t_ref: arr(&self.t_ref),
         };
@@ -585,7 +549,8 @@ impl Allocator {
     ) -> Result<()> {
         let b = structure * self.r;
         let bias = vec![n; self.nt];
-        let a = bias_allocation(&b, &w, &bias, f64::NEG_INFINITY, f64::INFINITY)?;
+        // Unbounded here: `finish` reports the bounds with ACTIVE_TOL like every path.
+        let a = bias_allocation(&b, &w, &bias, None)?;
         out.torques.clear();
         out.torques.extend_from_slice(&a.torques);
         out.solver_iterations = 0;
@@ -602,8 +567,8 @@ impl Allocator {
     ) -> Result<()> {
         if self.nearest.is_none() {
             self.nearest = Some(NearestQp::new(
-                &self.t_min,
-                &self.t_max,
+                self.bounds.lower(),
+                self.bounds.upper(),
                 &self.weights,
                 &self.t_ref,
             )?);
@@ -615,7 +580,8 @@ impl Allocator {
         let iterations = nq.solve(structure, v, &self.t_ref, &mut out.torques)?;
         out.solver_iterations += iterations;
         // Interior-point iterates sit within the solver tolerance of the bounds.
-        for ((t, lo), hi) in out.torques.iter_mut().zip(&self.t_min).zip(&self.t_max) {
+        let (t_min, t_max) = (self.bounds.lower(), self.bounds.upper());
+        for ((t, lo), hi) in out.torques.iter_mut().zip(t_min).zip(t_max) {
             *t = t.clamp(*lo, *hi);
         }
         let f = self.wrench(structure, &out.torques);
@@ -646,7 +612,7 @@ impl Allocator {
         out.active.clear();
         out.bound_violations.clear();
         for (j, &t) in out.torques.iter().enumerate() {
-            let (lo, hi) = (self.t_min[j], self.t_max[j]);
+            let (lo, hi) = (self.bounds.lower()[j], self.bounds.upper()[j]);
             let act = if (t - lo).abs() <= ACTIVE_TOL * (1.0 + lo.abs()) {
                 BoundActivity::AtLower
             } else if hi.is_finite() && (t - hi).abs() <= ACTIVE_TOL * (1.0 + hi.abs()) {

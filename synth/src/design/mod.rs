@@ -412,7 +412,10 @@ pub struct ControllerDesign {
     pub gains: PdGains,
     /// The allocation.
     pub allocation: AllocationKind,
-    /// Torque bounds `[T_min, T_max]` (N m) the allocation must respect.
+    /// Torque bounds `[T_min, T_max]` (N m) the allocation must respect, the same
+    /// on every motor: checked by the rule of [`crate::allocation::TorqueBounds`]
+    /// (and `T_max > T_min`) when the design is read; the closed loop turns them
+    /// into a `TorqueBounds` once the tendon count is known.
     pub torque_bounds: [f64; 2],
     /// The bias torque N of the thesis's method, the baseline a report compares with.
     pub bias_torque: f64,

@@ -343,7 +343,7 @@ pub(super) fn elastic_at(
                 .structure_matrix(q0)
                 .map_err(|e| ctx.err("initial", "q", e.to_string()))?
                 * r;
-            let a = bias_allocation(&b, &[0.0, 0.0], &vec![bias_torque; n], 0.0, f64::INFINITY)
+            let a = bias_allocation(&b, &[0.0, 0.0], &vec![bias_torque; n], None)
                 .map_err(|e| ctx.err("controller", "bias_torque", e.to_string()))?;
             let f: Vec<f64> = a.torques.iter().map(|t| t / r).collect();
             if f.iter().any(|fi| fi.is_nan() || *fi <= 0.0) {

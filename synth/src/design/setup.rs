@@ -8,7 +8,9 @@ use super::{
     MotorSpec, PlantModel, SimulationDesign, SimulationSpec, TrajectorySpec, WorkspaceDesign,
     WorkspaceSpec, MAX_SIM_SAMPLES, MAX_SIM_STEPS,
 };
+use crate::error::{Bound, BoundsError};
 use crate::gains::{pd_gains, PdGains};
+use crate::torque_bounds::TorqueBounds;
 use crate::trajectory::Trajectory;
 
 pub(super) fn build_motor(m: &MotorSpec, ctx: &Ctx<'_>) -> Result<DcMotor, DesignError> {
@@ -135,19 +137,29 @@ pub(super) fn build_controller(
         Some(t) => finite(ctx, "controller", "torque_max", t)?,
         None => f64::INFINITY,
     };
-    if !t_min.is_finite() || t_min < 0.0 {
-        return Err(ctx.err(
-            "controller",
-            "torque_min",
-            format!("expected a finite number >= 0 (N m; tendons only pull), got {t_min}"),
-        ));
-    }
-    if t_max.is_nan() || t_max <= t_min {
-        return Err(ctx.err(
-            "controller",
-            "torque_max",
-            format!("expected a number > torque_min = {t_min}, got {t_max}"),
-        ));
+    // The allocator's rule (TorqueBounds), plus a design's own: a band, T_max > T_min.
+    let wrong = match TorqueBounds::uniform(1, t_min, t_max) {
+        Err(BoundsError::Crossed { .. }) => Some(Bound::Max),
+        Err(e) => Some(e.bound()),
+        Ok(_) if t_max <= t_min => Some(Bound::Max),
+        Ok(_) => None,
+    };
+    match wrong {
+        Some(Bound::Min) => {
+            return Err(ctx.err(
+                "controller",
+                "torque_min",
+                format!("expected a finite number >= 0 (N m; tendons only pull), got {t_min}"),
+            ))
+        }
+        Some(Bound::Max) => {
+            return Err(ctx.err(
+                "controller",
+                "torque_max",
+                format!("expected a number > torque_min = {t_min}, got {t_max}"),
+            ))
+        }
+        None => {}
     }
     Ok(ControllerDesign {
         law,
