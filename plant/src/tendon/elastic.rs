@@ -163,9 +163,9 @@ impl ElasticTendonPositioner {
     }
 
     /// `l_i` and `b_i` of every tendon at the workpiece position `p`, from
-    /// [`TendonGeometry::tendons`] (no allocation, no checks; `bdot_i` unused).
+    /// [`TendonGeometry::tendons`] (no allocation, no checks).
     fn tendons(&self, p: Vector2<f64>) -> impl Iterator<Item = Tendon> + '_ {
-        self.geometry.tendons(p, Vector2::zeros())
+        self.geometry.tendons(p)
     }
 
     /// Tendon extensions `e_i = l_i(q) - l_i0 + r theta_i` (m); `e_i <= 0` is slack.

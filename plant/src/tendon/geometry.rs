@@ -10,7 +10,7 @@ use crate::system::check_out_mat;
 /// meaningless.
 pub const MIN_TENDON_LENGTH: f64 = 1e-9;
 
-/// One tendon at a state `(q, qd)`, as [`TendonGeometry::tendons`] computes it
+/// One tendon at a configuration `q`, as [`TendonGeometry::tendons`] computes it
 /// (docs/models.md 2).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tendon {
@@ -18,8 +18,17 @@ pub struct Tendon {
     pub length: f64,
     /// Unit direction `b_i = (P_i - q) / l_i`, column `i` of `W(q)`.
     pub direction: Vector2<f64>,
-    /// `bdot_i = -(I - b_i b_i^T) qd / l_i` (1/s), column `i` of `Wdot(q, qd)`.
-    pub direction_rate: Vector2<f64>,
+}
+
+impl Tendon {
+    /// `bdot_i = -(I - b_i b_i^T) qd / l_i` (1/s), column `i` of `Wdot(q, qd)`: the
+    /// part of the workpiece velocity across the tendon turns it (docs/models.md 2).
+    /// The one place this formula is written.
+    #[inline]
+    pub fn direction_rate(&self, qd: Vector2<f64>) -> Vector2<f64> {
+        let b = self.direction;
+        -(qd - b * b.dot(&qd)) / self.length
+    }
 }
 
 /// How a tendon length `l_i = |d_i|` is evaluated. Both are the Euclidean norm
@@ -276,8 +285,9 @@ impl TendonGeometry {
         best
     }
 
-    /// Every tendon's length `l_i`, direction `b_i` and direction rate `bdot_i` at
-    /// `(q, qd)`, in tendon order: the one place these are computed (docs/models.md 2).
+    /// Every tendon's length `l_i` and direction `b_i` at `q` (and through
+    /// [`Tendon::direction_rate`] its `bdot_i`), in tendon order: the one place
+    /// these are computed (docs/models.md 2).
     ///
     /// ```text
     /// d_i = P_i - q,   l_i = |d_i|,   b_i = d_i / l_i,   bdot_i = -(I - b_i b_i^T) qd / l_i
@@ -285,8 +295,6 @@ impl TendonGeometry {
     ///
     /// Computed on the fly: no allocation, and no checks, so `q` must have passed
     /// [`TendonGeometry::check_configuration`] (at a passage point `b_i` is NaN).
-    /// A caller that needs only `l_i` and `b_i` passes `qd = 0`; the unused
-    /// `bdot_i` is optimized away once the iterator is inlined.
     ///
     /// # Examples
     /// ```
@@ -295,16 +303,17 @@ impl TendonGeometry {
     /// // Thesis rig at the origin moving along x: tendons 2 and 4 (on the y axis,
     /// // length a = 0.08 m) turn at -qd / a, tendons 1 and 3 not at all.
     /// let g = TendonGeometry::square(0.08).unwrap();
-    /// let t: Vec<_> = g.tendons(Vector2::zeros(), Vector2::new(1.0, 0.0)).collect();
+    /// let t: Vec<_> = g.tendons(Vector2::zeros()).collect();
+    /// let qd = Vector2::new(1.0, 0.0);
     /// assert_eq!(t[2].direction, Vector2::new(1.0, 0.0));
-    /// assert_eq!(t[1].direction_rate, Vector2::new(-1.0 / 0.08, 0.0));
-    /// assert_eq!(t[0].direction_rate, Vector2::zeros());
+    /// assert_eq!(t[1].direction_rate(qd), Vector2::new(-1.0 / 0.08, 0.0));
+    /// assert_eq!(t[0].direction_rate(qd), Vector2::zeros());
     /// ```
     ///
     /// # References
     /// [Y97] ch. 2; docs/models.md 2 (the signs of `W`) and 2.1 (`Wdot`).
-    pub fn tendons(&self, q: Vector2<f64>, qd: Vector2<f64>) -> impl Iterator<Item = Tendon> + '_ {
-        self.tendons_with(LengthFormula::SqrtSum, q, qd)
+    pub fn tendons(&self, q: Vector2<f64>) -> impl Iterator<Item = Tendon> + '_ {
+        self.tendons_with(LengthFormula::SqrtSum, q)
     }
 
     /// [`TendonGeometry::tendons`] with the lengths evaluated by `formula`.
@@ -312,7 +321,6 @@ impl TendonGeometry {
         &self,
         formula: LengthFormula,
         q: Vector2<f64>,
-        qd: Vector2<f64>,
     ) -> impl Iterator<Item = Tendon> + '_ {
         self.passage.iter().map(move |p| {
             let d = p - q;
@@ -320,11 +328,9 @@ impl TendonGeometry {
                 LengthFormula::SqrtSum => d.norm(),
                 LengthFormula::Hypot => d.x.hypot(d.y),
             };
-            let b = d / l;
             Tendon {
                 length: l,
-                direction: b,
-                direction_rate: -(qd - b * b.dot(&qd)) / l,
+                direction: d / l,
             }
         })
     }
@@ -367,10 +373,10 @@ impl TendonGeometry {
         check_out_mat("W buffer", &out.w, 2, n)?;
         check_out_mat("Wdot buffer", &out.wdot, 2, n)?;
         let (qv, qdv) = (Vector2::new(q[0], q[1]), Vector2::new(qd[0], qd[1]));
-        for (i, t) in self.tendons_with(formula, qv, qdv).enumerate() {
+        for (i, t) in self.tendons_with(formula, qv).enumerate() {
             out.lengths[i] = t.length;
             out.w.set_column(i, &t.direction);
-            out.wdot.set_column(i, &t.direction_rate);
+            out.wdot.set_column(i, &t.direction_rate(qdv));
         }
         Ok(())
     }

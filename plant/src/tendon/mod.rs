@@ -2,7 +2,8 @@
 //! by `n_t >= 3` tendons through fixed passage points by DC motors.
 //!
 //! - [`TendonGeometry`]: passage points, the workspace, and (in
-//!   [`TendonGeometry::tendons`], the one place) `l_i`, `b_i`, `bdot_i`, hence `W(q)`, `Wdot`.
+//!   [`TendonGeometry::tendons`] and [`Tendon::direction_rate`], the one place each) `l_i`,
+//!   `b_i`, `bdot_i`, hence `W(q)` and `Wdot`.
 //! - [`StiffTendonPositioner`]: inextensible tendons, a 2-DOF natural system [Y97 2.1].
 //! - [`ElasticTendonPositioner`]: elastic tendons with slack, `2 + n_t` DOF [Y97 2.2].
 

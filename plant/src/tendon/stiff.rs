@@ -56,11 +56,10 @@ impl StiffTendonPositioner {
         self.geometry.n_tendons()
     }
 
-    /// `l_i`, `b_i`, `bdot_i` of every tendon at `(q, qd)` from
-    /// [`TendonGeometry::tendons`] (no allocation, no checks).
-    fn tendons(&self, q: &[f64], qd: &[f64]) -> impl Iterator<Item = Tendon> + '_ {
-        self.geometry
-            .tendons(Vector2::new(q[0], q[1]), Vector2::new(qd[0], qd[1]))
+    /// `l_i` and `b_i` of every tendon at `q` from [`TendonGeometry::tendons`]
+    /// (no allocation, no checks).
+    fn tendons(&self, q: &[f64]) -> impl Iterator<Item = Tendon> + '_ {
+        self.geometry.tendons(Vector2::new(q[0], q[1]))
     }
 
     /// Pulley accelerations `thetadd_i = (b_i^T qdd + bdot_i^T qd) / r`, from
@@ -75,8 +74,8 @@ impl StiffTendonPositioner {
         let qddv = Vector2::new(qdd[0], qdd[1]);
         let r = self.params.pulley_radius;
         Ok(self
-            .tendons(q, qd)
-            .map(|t| (t.direction.dot(&qddv) + t.direction_rate.dot(&qdv)) / r)
+            .tendons(q)
+            .map(|t| (t.direction.dot(&qddv) + t.direction_rate(qdv).dot(&qdv)) / r)
             .collect())
     }
 
@@ -88,10 +87,7 @@ impl StiffTendonPositioner {
         self.check_state(q, qd)?;
         let qdv = Vector2::new(qd[0], qd[1]);
         let r = self.params.pulley_radius;
-        Ok(self
-            .tendons(q, qd)
-            .map(|t| t.direction.dot(&qdv) / r)
-            .collect())
+        Ok(self.tendons(q).map(|t| t.direction.dot(&qdv) / r).collect())
     }
 
     /// Pulley Coulomb friction torques `alpha r sign(ldot_i)` (zero without
@@ -144,7 +140,7 @@ impl StiffTendonPositioner {
         let fric = self.friction_torques(q, qd)?;
         let r = self.params.pulley_radius;
         let mut w = Vector2::zeros();
-        for ((t, tau), tau_fric) in self.tendons(q, qd).zip(torques).zip(&fric) {
+        for ((t, tau), tau_fric) in self.tendons(q).zip(torques).zip(&fric) {
             w += t.direction * (r * (tau + tau_fric));
         }
         Ok(DVector::from_column_slice(w.as_slice()))
@@ -188,7 +184,7 @@ impl NaturalSystem for StiffTendonPositioner {
         let p = &self.params;
         let d = p.mass * p.pulley_radius * p.pulley_radius;
         let mut acc = nalgebra::Matrix2::identity() * d;
-        for t in self.tendons(q, &[0.0, 0.0]) {
+        for t in self.tendons(q) {
             let b = t.direction;
             acc += b * b.transpose() * p.rotor_inertia;
         }
@@ -199,9 +195,10 @@ impl NaturalSystem for StiffTendonPositioner {
     fn coriolis_matrix(&self, q: &[f64], qd: &[f64], c: &mut DMatrix<f64>) -> Result<()> {
         self.check_state(q, qd)?;
         check_out_mat("C", c, 2, 2)?;
+        let qdv = Vector2::new(qd[0], qd[1]);
         let mut acc = nalgebra::Matrix2::zeros();
-        for t in self.tendons(q, qd) {
-            acc += t.direction * t.direction_rate.transpose();
+        for t in self.tendons(q) {
+            acc += t.direction * t.direction_rate(qdv).transpose();
         }
         c.copy_from(&(acc * self.params.rotor_inertia));
         Ok(())
@@ -217,9 +214,10 @@ impl NaturalSystem for StiffTendonPositioner {
     fn mass_matrix_dot(&self, q: &[f64], qd: &[f64], mdot: &mut DMatrix<f64>) -> Result<()> {
         self.check_state(q, qd)?;
         check_out_mat("Mdot", mdot, 2, 2)?;
+        let qdv = Vector2::new(qd[0], qd[1]);
         let mut acc = nalgebra::Matrix2::zeros();
-        for t in self.tendons(q, qd) {
-            let (b, bd) = (t.direction, t.direction_rate);
+        for t in self.tendons(q) {
+            let (b, bd) = (t.direction, t.direction_rate(qdv));
             acc += bd * b.transpose() + b * bd.transpose();
         }
         mdot.copy_from(&(acc * self.params.rotor_inertia));
@@ -240,7 +238,7 @@ impl NaturalSystem for StiffTendonPositioner {
         let p = &self.params;
         let r = p.pulley_radius;
         let mut w = Vector2::new(qdd[0], qdd[1]) * (p.mass * r * r);
-        for (t, thdd_i) in self.tendons(q, qd).zip(&thdd) {
+        for (t, thdd_i) in self.tendons(q).zip(&thdd) {
             w += t.direction * (r * p.rotor_inertia * thdd_i);
         }
         tau.copy_from_slice(w.as_slice());
