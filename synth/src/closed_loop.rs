@@ -8,7 +8,7 @@ use nalgebra::DVector;
 use serde::Serialize;
 
 use crate::allocation::{
-    Allocation, AllocationStatus, Allocator, Method as AllocMethod, Objective,
+    Allocation, AllocationStatus, Allocator, Method as AllocMethod, Objective, TorqueBounds,
 };
 use crate::bias_allocation::bias_allocation;
 use crate::design::{AllocationKind, Design, IntegratorKind, PlantModel};
@@ -25,7 +25,7 @@ pub struct StiffTendonController<'a> {
     trajectory: &'a Reference,
     point: ReferencePoint,
     allocation: AllocationKind,
-    bounds: [f64; 2],
+    bounds: TorqueBounds,
     bias_torque: f64,
     allocator: Option<Allocator>,
     alloc_out: Allocation,
@@ -46,7 +46,8 @@ impl<'a> StiffTendonController<'a> {
     ///
     /// # Errors
     /// The model's errors at `q_d(0)` (the reference must start in the
-    /// workspace); the law's; the allocator's for bad bounds.
+    /// workspace); the law's; [`SynthError::TorqueBounds`] for bounds that break the
+    /// rule of [`TorqueBounds`]; the allocator's.
     pub fn new(
         model: &'a StiffTendonPositioner,
         controller: &crate::design::ControllerDesign,
@@ -57,6 +58,7 @@ impl<'a> StiffTendonController<'a> {
         let law = controller.law.build(model, &controller.gains, trajectory)?;
         let n = model.n_tendons();
         let [t_min, t_max] = controller.torque_bounds;
+        let bounds = TorqueBounds::uniform(n, t_min, t_max)?;
         let allocator = match controller.allocation {
             AllocationKind::Qp { torque_ref, .. } => {
                 let objective = match torque_ref {
@@ -64,10 +66,8 @@ impl<'a> StiffTendonController<'a> {
                     None => Objective::MinNorm,
                 };
                 Some(Allocator::new(
-                    n,
                     model.params.pulley_radius,
-                    &vec![t_min; n],
-                    &vec![t_max; n],
+                    bounds.clone(),
                     objective,
                 )?)
             }
@@ -81,7 +81,7 @@ impl<'a> StiffTendonController<'a> {
             trajectory,
             point,
             allocation: controller.allocation,
-            bounds: controller.torque_bounds,
+            bounds,
             bias_torque: controller.bias_torque,
             allocator,
             alloc_out: Allocation::empty(),
@@ -108,7 +108,7 @@ impl<'a> StiffTendonController<'a> {
         self.law_wrench(t, q, qd)?;
         let b = self.model.geometry.structure_matrix(q)? * self.model.params.pulley_radius;
         let bias = vec![self.bias_torque; self.model.n_tendons()];
-        Ok(bias_allocation(&b, self.w.as_slice(), &bias, self.bounds[0], self.bounds[1])?.torques)
+        Ok(bias_allocation(&b, self.w.as_slice(), &bias, Some(&self.bounds))?.torques)
     }
 
     /// Motor torques at `(t, q, qd)` and whether they produce the law's wrench
@@ -138,8 +138,7 @@ impl<'a> StiffTendonController<'a> {
             AllocationKind::Bias { bias_torque } => {
                 let b = self.model.geometry.structure_matrix(q)? * self.model.params.pulley_radius;
                 let bias = vec![bias_torque; self.model.n_tendons()];
-                let a =
-                    bias_allocation(&b, self.w.as_slice(), &bias, self.bounds[0], self.bounds[1])?;
+                let a = bias_allocation(&b, self.w.as_slice(), &bias, Some(&self.bounds))?;
                 out.copy_from_slice(&a.torques);
                 Ok(a.violations.is_empty())
             }
