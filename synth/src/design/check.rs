@@ -134,7 +134,13 @@ impl Ctx<'_> {
     }
 
     pub(super) fn plant_err(&self, key: &str, e: PlantError) -> DesignError {
-        self.err("plant", key, e.to_string())
+        // The plant names its argument too ("pretension: ..."); the key says it already.
+        let msg = e.to_string();
+        let last = key.rsplit('.').next().unwrap_or(key);
+        let msg = msg
+            .strip_prefix(&format!("{last}: "))
+            .map_or_else(|| msg.clone(), str::to_owned);
+        self.err("plant", key, msg)
     }
 
     /// Refuses each of `keys` that is present in `table`: `why` says for what it is.

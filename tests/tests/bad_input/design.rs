@@ -411,6 +411,11 @@ pub fn cases() -> Vec<Case> {
             .says("diverged at t = 0.0000 s")
             .says("qd = (1.0000e6, 0.0000e0) m/s")
             .never("is not finite"),
+        // A plant error names its key once, not twice.
+        Case::new("elastic-unbalanced-pretension", "plant eval --model {dir}/p.toml --q 0,0,0,0,0,0", 2)
+            .file("p.toml", "[plant]\npreset = \"thesis-rig-elastic\"\npretension = [1.0, 1.0, 1.0, 5.0]\n")
+            .says("p.toml:3: plant.pretension: tensions do not balance")
+            .never("pretension: pretension"),
         // Extreme numbers print short, not as 300 digits.
         report("huge-negative-mass", "mass = 0.01 ", "mass = -1e300 ")
             .says("plant.mass")
