@@ -361,11 +361,6 @@ impl Tally {
     }
 }
 
-/// A write to standard output; a closed pipe (`| head`) ends the output quietly.
-fn stdout_failed(e: &std::io::Error) -> anyhow::Error {
-    anyhow::anyhow!("standard output: {}", super::io_cause(e))
-}
-
 /// Runs the command. Exit 1 when any case is not `ok` (infeasible, unpolished,
 /// not solved, or bounds violated by the bias method).
 pub fn run(args: &AllocateArgs) -> anyhow::Result<Outcome> {
@@ -656,7 +651,7 @@ fn run_batch(
         match w.write_all(s) {
             Ok(()) => Ok(true),
             Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(false),
-            Err(e) => Err(stdout_failed(&e)),
+            Err(e) => Err(super::stdout_failed(&e)),
         }
     };
     // `open`: stdout still takes output (false after a closed pipe).
@@ -748,7 +743,7 @@ fn run_batch(
         if write(&mut w, text.as_bytes())? {
             match w.flush() {
                 Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
-                    return Err(stdout_failed(&e))
+                    return Err(super::stdout_failed(&e))
                 }
                 _ => {}
             }

@@ -18,15 +18,21 @@ pub fn out(text: &str) -> anyhow::Result<()> {
         .and_then(|()| stdout.flush())
     {
         Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
-        Err(e) => Err(anyhow::anyhow!(
-            "standard output: cannot write ({}); the command's result was not printed",
-            io_cause(&e)
-        )),
+        Err(e) => Err(stdout_failed(&e)),
         Ok(()) => Ok(()),
     }
 }
 
 pub use agon_reports::io_cause;
+
+/// A failed write to standard output (not a closed pipe), named as such: the one
+/// message every command gives, e.g. on a full disk.
+pub fn stdout_failed(e: &std::io::Error) -> anyhow::Error {
+    anyhow::anyhow!(
+        "standard output: cannot write ({}); the command's result was not printed",
+        io_cause(e)
+    )
+}
 
 /// Formats a number for a human-readable table: 10 significant digits.
 pub fn num(v: f64) -> String {
