@@ -2,30 +2,16 @@
 
 use std::path::PathBuf;
 
-use agon_synth::design::PlantModel;
-use agon_synth::{ClosedLoopRun, Design, Reference};
-use agon_verify::{LoopCheck, PaperComparison};
+use agon_design::Design;
+use agon_plant::PlantModel;
+use agon_synth::Reference;
+use agon_verify::{ClosedLoopRun, LoopCheck, PaperComparison, Scenario};
 
 use crate::error::ReportError;
 use crate::index::{Index, Section};
 use crate::output::{Destination, ReportDir};
 use crate::plot::{LinePlot, LineStyle, PanelPlot, Series};
 use crate::table::{Cell, Table};
-
-/// One simulated scenario of a design: the run and its checks.
-#[derive(Debug, Clone)]
-pub struct Scenario {
-    /// File-name prefix of its figures (empty for the main scenario).
-    pub slug: String,
-    /// Heading.
-    pub title: String,
-    /// What differs from the design and why it is shown.
-    pub note: String,
-    /// The run.
-    pub run: ClosedLoopRun,
-    /// Its checks.
-    pub check: LoopCheck,
-}
 
 /// Everything a design report shows.
 #[derive(Debug)]
@@ -42,7 +28,7 @@ pub struct DesignReport<'a> {
     pub workspace: Option<(agon_synth::WrenchFeasibleMap, String)>,
 }
 
-fn col(run: &ClosedLoopRun, f: impl Fn(&agon_synth::LoopSample) -> f64) -> Vec<f64> {
+fn col(run: &ClosedLoopRun, f: impl Fn(&agon_verify::LoopSample) -> f64) -> Vec<f64> {
     run.samples.iter().map(f).collect()
 }
 
@@ -211,7 +197,7 @@ fn comparison_table(rows: &[PaperComparison]) -> Result<Table, ReportError> {
 fn design_table(design: &Design) -> Result<Table, ReportError> {
     let mut rows: Vec<Vec<Cell>> = Vec::new();
     let mut push = |k: &str, v: String| rows.push(vec![Cell::from(k), Cell::Text(v)]);
-    match &design.plant {
+    match &design.setup.plant {
         PlantModel::TendonStiff(p) => {
             push("plant", format!("stiff tendons, {} tendons", p.n_tendons()));
             let pts: Vec<String> = p
@@ -244,11 +230,15 @@ fn design_table(design: &Design) -> Result<Table, ReportError> {
         }
         other => push("plant", format!("{other:?}")),
     }
-    let c = &design.controller;
+    let c = &design.setup.controller;
     // The law describes itself: its name and equation, then its gains.
     let law = c
         .law
-        .build(design.plant.system(), &c.gains, &design.trajectory)
+        .build(
+            design.setup.plant.system(),
+            &c.gains,
+            &design.setup.reference,
+        )
         .map_err(|e| {
             ReportError::invalid(
                 format!("design {}: controller.law", design.source),
@@ -262,7 +252,7 @@ fn design_table(design: &Design) -> Result<Table, ReportError> {
     push(
         "allocation",
         match c.allocation {
-            agon_synth::design::AllocationKind::Bias { bias_torque } => format!(
+            agon_synth::AllocationKind::Bias { bias_torque } => format!(
                 "bias: T = B^+ w + (I - B^+ B) N, N = {bias_torque} N m [Y97 (3.6)]; bounds are reported, never clipped"
             ),
             other => format!("{other:?}"),
@@ -276,10 +266,10 @@ fn design_table(design: &Design) -> Result<Table, ReportError> {
         "motor",
         format!(
             "R = {} ohm, k_t = {} N m/A, k_e = {} V s/rad, limit {} V",
-            design.motor.resistance,
-            design.motor.torque_constant,
-            design.motor.back_emf_constant,
-            design.motor.voltage_limit
+            design.setup.motor.resistance,
+            design.setup.motor.torque_constant,
+            design.setup.motor.back_emf_constant,
+            design.setup.motor.voltage_limit
         ),
     );
     if let Reference::Circle {
@@ -287,7 +277,7 @@ fn design_table(design: &Design) -> Result<Table, ReportError> {
         radius,
         omega,
         phase,
-    } = &design.trajectory
+    } = &design.setup.reference
     {
         push(
             "reference",
@@ -299,13 +289,18 @@ fn design_table(design: &Design) -> Result<Table, ReportError> {
     }
     push(
         "initial state",
-        format!("q0 = {:?} m, qd0 = {:?} m/s", design.q0, design.qd0),
+        format!(
+            "q0 = {:?} m, qd0 = {:?} m/s",
+            design.setup.q0, design.setup.qd0
+        ),
     );
     push(
         "integrator",
         format!(
             "{:?}, output every {} s, {} s",
-            design.simulation.integrator, design.simulation.output_step, design.simulation.duration
+            design.setup.simulation.integrator,
+            design.setup.simulation.output_step,
+            design.setup.simulation.duration
         ),
     );
     Table::from_rows("Design", ["item", "value"], rows)
@@ -385,11 +380,10 @@ fn per_motor(
 }
 
 fn allocation_label(design: &Design) -> String {
-    match design.controller.allocation {
-        agon_synth::design::AllocationKind::Bias { .. } => "bias [Y97 (3.6)]".into(),
-        agon_synth::design::AllocationKind::Qp { fast: false, .. } => "Clarabel QP".into(),
-        agon_synth::design::AllocationKind::Qp { fast: true, .. } => "exact QP, 4 tendons".into(),
-        _ => "allocation".into(),
+    match design.setup.controller.allocation {
+        agon_synth::AllocationKind::Bias { .. } => "bias [Y97 (3.6)]".into(),
+        agon_synth::AllocationKind::Qp { fast: false, .. } => "Clarabel QP".into(),
+        agon_synth::AllocationKind::Qp { fast: true, .. } => "exact QP, 4 tendons".into(),
     }
 }
 
@@ -415,7 +409,7 @@ fn scenario_section(
     }
     let t = col(run, |s| s.t);
     let n = run.samples[0].torques.len();
-    let per = |f: &dyn Fn(&agon_synth::LoopSample) -> &Vec<f64>| -> Vec<Vec<f64>> {
+    let per = |f: &dyn Fn(&agon_verify::LoopSample) -> &Vec<f64>| -> Vec<Vec<f64>> {
         (0..n)
             .map(|i| run.samples.iter().map(|s| f(s)[i]).collect())
             .collect()
@@ -428,7 +422,7 @@ fn scenario_section(
         .y_label("y [m]")
         .equal_aspect(true)
         .size(900, 800);
-    if let Reference::Circle { center, radius, .. } = &design.trajectory {
+    if let Reference::Circle { center, radius, .. } = &design.setup.reference {
         let k = 400;
         let (cx, cy): (Vec<f64>, Vec<f64>) = (0..=k)
             .map(|i| {
@@ -438,7 +432,7 @@ fn scenario_section(
             .unzip();
         path = path.series(Series::new("reference circle", cx, cy).with_style(LineStyle::Dashed));
     }
-    if let Some(geometry) = design.plant.tendon_geometry() {
+    if let Some(geometry) = design.setup.plant.tendon_geometry() {
         let poly = geometry.workspace_polygon();
         let (wx, wy): (Vec<f64>, Vec<f64>) =
             poly.iter().chain(poly.first()).map(|p| (p.x, p.y)).unzip();
@@ -486,8 +480,8 @@ fn scenario_section(
                     v.clone(),
                 ));
             if !matches!(
-                design.controller.allocation,
-                agon_synth::design::AllocationKind::Bias { .. }
+                design.setup.controller.allocation,
+                agon_synth::AllocationKind::Bias { .. }
             ) {
                 p = p.series(
                     Series::new(
@@ -698,7 +692,7 @@ mod tests {
             ("pd-plus", "PD+ with K = M(q0) k [Y97 (3.14), (3.17)]"),
         ] {
             let mut d = base.clone();
-            d.controller.law = agon_synth::LawKind::from_key(key).unwrap();
+            d.setup.controller.law = agon_synth::LawKind::from_key(key).unwrap();
             let t = design_table(&d).unwrap();
             let row = |item: &str| {
                 t.rows()

@@ -8,7 +8,7 @@
 //! - [`Index`] writes `index.md` and a self-contained `index.html` from [`Section`]s.
 //!
 //! The drawing and table types take plain slices and vectors; [`write_design_report`]
-//! assembles them for one closed-loop run of `agon-synth`, checked by `agon-verify`.
+//! assembles them for the runs `agon-verify` made and checked; this crate runs nothing.
 #![deny(missing_docs)]
 
 mod design_report;
@@ -17,16 +17,16 @@ mod font;
 mod heatmap;
 mod index;
 mod output;
-mod pipeline;
 mod plot;
 mod table;
+mod workspace_page;
 
-pub use design_report::{write_design_report, DesignReport, Scenario};
+pub use design_report::{write_design_report, DesignReport};
 pub use error::{io_cause, ReportError};
 pub use font::{ensure_fonts, FONT_FAMILY};
 pub use heatmap::{contour_segments, ColorMap, Contour, HeatMap, Segment, NOT_AVAILABLE};
 pub use index::{html_escape, Figure, Index, Section};
 pub use output::{abandon_staging, write_atomic, Destination, ReportDir, RUN_INFO};
-pub use pipeline::{report_design, workspace_map, write_workspace_map, ReportOutcome};
 pub use plot::{LinePlot, LineStyle, PanelPlot, RefLine, Rgb, Series, PALETTE};
 pub use table::{format_significant, Cell, Table, DEFAULT_DIGITS};
+pub use workspace_page::{workspace_caption, write_workspace_map};

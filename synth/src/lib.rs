@@ -8,7 +8,8 @@
 //!   behind one bounds type, [`TorqueBounds`].
 //! - [`workspace_map`]: the wrench-feasible workspace on a grid.
 //! - [`Reference`]: the reference `q_d(t)` a law tracks.
-//! - [`design`]: the TOML design-file format.
+//! - [`controller`]: the stiff-tendon controller (a law, then the allocation) and its
+//!   typed configuration.
 //! - [`structure`]: `ctrb`, `obsv`, controllability rank, PBH stabilizability/detectability.
 //! - [`place`]: pole placement (Hessenberg-Ackermann, KNV0) and its observer dual.
 //! - [`observer`]: the decentralized disturbance observer [Y97 (3.37)-(3.39)].
@@ -23,16 +24,14 @@
 
 pub mod allocation;
 pub mod bias_allocation;
-pub mod closed_loop;
 pub use linalg::convert as dense;
-pub mod design;
+pub mod controller;
 pub mod error;
 pub mod gains;
 pub mod laws;
 pub(crate) mod linalg;
 pub mod lqr;
 pub mod lyapunov;
-pub mod models;
 pub mod observer;
 pub mod place;
 pub mod reference;
@@ -45,8 +44,7 @@ pub use allocation::{
     Allocation, AllocationStatus, Allocator, BoundActivity, Method, Objective, TorqueBounds,
 };
 pub use bias_allocation::{bias_allocation, BiasAllocation, BoundViolation};
-pub use closed_loop::{run_stiff_design, ClosedLoopRun, LoopSample, RunEnd};
-pub use design::{Design, DesignError, PlantModel};
+pub use controller::{AllocationKind, ControllerDesign, StiffTendonController};
 pub use error::{Bound, BoundsError, Result, SynthError};
 pub use gains::{pd_gains, scale_gains, PdGains, ScaledGains};
 pub use laws::{
@@ -55,7 +53,6 @@ pub use laws::{
 };
 pub use lqr::{dlqe, dlqr, kalman, lqe, lqr, LqeSolution, LqrSolution};
 pub use lyapunov::{dlyap, dlyap_t, lyap, lyap_t, sylvester, LyapunovSolution, LyapunovStatus};
-pub use models::{load_model, LoadedModel};
 pub use observer::decentralized::{disturbance_observer_gains, DecentralizedObserverGains};
 pub use place::{acker, place, place_observer, PlaceObserverSolution, PlaceSolution, PlaceStatus};
 pub use reference::{Reference, ReferencePoint};

@@ -1,14 +1,12 @@
 //! The control laws against independent references: a hand computation at one
 //! state, the closed-form error response of computed torque, the Lyapunov function
-//! of PD+ along a run, and the design runner `run_stiff_design`.
-
-use std::path::Path;
+//! of PD+ along a run. The closed loop with its allocation is tested in
+//! `verify/tests/run.rs`.
 
 use agon_plant::sim::{simulate, FnController, Method, NaturalSystemDynamics, SimOptions};
 use agon_plant::{NaturalSystem, StiffTendonPositioner};
 use agon_synth::{
-    run_stiff_design, ComputedTorque, ControlLaw, Design, LawKind, PdGains, PdPlus, Reference,
-    ReferencePoint, ScaledGains,
+    ComputedTorque, ControlLaw, LawKind, PdGains, PdPlus, Reference, ReferencePoint, ScaledGains,
 };
 use nalgebra::{DMatrix, Matrix2, Vector2};
 
@@ -342,90 +340,5 @@ fn pd_plus_lyapunov_function_decreases_as_its_analytic_derivative_says() {
     assert!(
         mismatch < 1e-8,
         "dV/dt vs -k_v |edot|^2: {mismatch:e} of V(0)"
-    );
-}
-
-fn design(law: &str, allocation: &str, target: [f64; 2], q0: [f64; 2]) -> Design {
-    let text = format!(
-        r#"
-[plant]
-kind = "tendon-stiff"
-passage_points = [[-0.08, 0.0], [0.0, -0.08], [0.08, 0.0], [0.0, 0.08]]
-mass = 0.01
-pulley_radius = 0.01
-rotor_inertia = 1e-6
-[controller]
-law = "{law}"
-kp = 2500.0
-kv = 50.0
-allocation = "{allocation}"
-torque_ref = 0.055
-torque_min = 0.005
-torque_max = 1.13
-[trajectory]
-kind = "set-point"
-target = [{}, {}]
-[initial]
-q = [{}, {}]
-qd = [0.0, 0.0]
-[simulation]
-duration = 0.3
-method = "rk4"
-step = 1e-4
-output_step = 1e-3
-"#,
-        target[0], target[1], q0[0], q0[1]
-    );
-    Design::from_toml_str(&text, "laws-test.toml", Path::new(".")).unwrap()
-}
-
-#[test]
-fn run_stiff_design_follows_the_closed_form_with_the_bounds_inactive() {
-    // The whole design path: computed torque, the exact 4-tendon allocation (which
-    // reproduces w to rounding while no bound is active) and the stiff rig. A 10 mm
-    // by 5 mm set-point step, k_p = 2500, k_v = 50 (zeta = 0.5): every torque stays
-    // strictly inside [T_min, T_max] = [0.005, 1.13] N m, so the error follows the
-    // closed form of e'' + k_v e' + k_p e = 0 from e(0) = q0 - target, edot(0) = 0
-    // (observed: 4.1e-14 m at worst; tolerance 1e-9 m).
-    let d = design("computed-torque", "fast", [0.01, 0.005], [0.0, 0.0]);
-    let run = run_stiff_design(&d).unwrap();
-    assert!(run.end.completed, "{:?}", run.end);
-    assert_eq!(run.allocation_violations, 0);
-    assert_eq!(run.samples.len(), 301);
-    let mut worst: f64 = 0.0;
-    for s in &run.samples {
-        assert!(s.torques.iter().all(|&t| t > 0.005 && t < 1.13), "{s:?}");
-        for k in 0..2 {
-            let exact = closed_form(2500.0, 50.0, [-0.01, -0.005][k], 0.0, s.t);
-            worst = worst.max((s.q[k] - [0.01, 0.005][k] - exact).abs());
-        }
-        assert_eq!(s.q_ref, [0.01, 0.005]);
-    }
-    assert!(worst < 1e-9, "worst {worst:e} m");
-}
-
-#[test]
-fn run_stiff_design_runs_pd_plus_and_refuses_an_elastic_rig() {
-    // PD+ on the same step converges to the target (its linearization at q0 is
-    // the computed-torque error dynamics, docs/models.md 4.3): at 0.3 s the linear
-    // envelope e^(-zeta wn t) = e^(-7.5) ~ 5.5e-4 of the 11.2 mm step is 6 um;
-    // PD+ is not exactly linear (observed 7.1 um), so the bound is 20 um.
-    let d = design("pd-plus", "clarabel", [0.01, 0.005], [0.0, 0.0]);
-    let run = run_stiff_design(&d).unwrap();
-    assert!(run.end.completed, "{:?}", run.end);
-    let last = run.samples.last().unwrap();
-    assert!(last.tracking_error < 2e-5, "{last:?}");
-    assert!(run.samples[0].tracking_error > 0.011);
-
-    let elastic = Design::from_toml_str(
-        "[plant]\npreset = \"thesis-rig-elastic\"\n",
-        "e.toml",
-        Path::new("."),
-    )
-    .unwrap();
-    let e = run_stiff_design(&elastic).unwrap_err().to_string();
-    assert!(
-        e.contains("plant.kind") && e.contains("tendon-stiff"),
-        "{e}"
     );
 }

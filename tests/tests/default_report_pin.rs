@@ -10,8 +10,7 @@
 
 use std::path::{Path, PathBuf};
 
-use agon_reports::Destination;
-use agon_synth::Design;
+use agon_tests::cli::{run_in, scratch};
 
 /// FNV-1a, 64 bit (Fowler, Noll, Vo; the offset basis and prime of the published
 /// parameters): a digest for pinning, not for security.
@@ -40,11 +39,16 @@ fn fixtures() -> PathBuf {
 
 #[test]
 fn the_default_report_tables_are_pinned() {
-    let out = std::env::temp_dir().join(format!("agon-pin-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&out);
-    let design = Design::thesis_rig().unwrap();
-    let dest = Destination::new(&out, false).unwrap();
-    agon_reports::report_design(&design, &dest).unwrap();
+    // The real command, as the README gives it: `agon report` on the built-in design.
+    let cwd = scratch("pin", "default-report");
+    let out = cwd.join("agon-report");
+    let run = run_in(&cwd, &["report".into()], None);
+    assert_eq!(
+        run.status.code(),
+        Some(0),
+        "agon report: {}",
+        String::from_utf8_lossy(&run.stderr)
+    );
     let update = std::env::var_os("AGON_UPDATE_PINS").is_some();
     let mut broken = Vec::new();
     for name in FIXTURES {
@@ -76,7 +80,7 @@ fn the_default_report_tables_are_pinned() {
         }
     }
     assert!(broken.is_empty(), "{}", broken.join("\n"));
-    let _ = std::fs::remove_dir_all(&out);
+    let _ = std::fs::remove_dir_all(&cwd);
 }
 
 #[test]

@@ -2,10 +2,13 @@
 
 use std::path::Path;
 
-use agon_synth::design::{ChainOutput, IntegratorKind, LawKind};
-use agon_synth::{Design, PlantModel};
+use agon_design::Design;
+use agon_plant::ChainOutput;
+use agon_plant::PlantModel;
+use agon_synth::LawKind;
+use agon_verify::IntegratorKind;
 
-fn parse(text: &str) -> Result<Design, agon_synth::DesignError> {
+fn parse(text: &str) -> Result<Design, agon_design::DesignError> {
     Design::from_toml_str(text, "test.toml", Path::new("."))
 }
 
@@ -24,23 +27,23 @@ fn shipped_thesis_rig_is_the_built_in_default() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../designs/thesis-rig.toml");
     let file = Design::from_file(&path).unwrap();
     let built_in = Design::thesis_rig().unwrap();
-    assert_eq!(file.plant, built_in.plant);
-    assert_eq!(file.controller, built_in.controller);
+    assert_eq!(file.setup.plant, built_in.setup.plant);
+    assert_eq!(file.setup.controller, built_in.setup.controller);
     // [Y97] 5.1 and EXPERIMENTS.md Y1: wn = 125.6, zeta = 0.707 -> kp = 15775.36, kv = 177.6.
-    assert!((file.controller.gains.kp - 15775.36).abs() < 1e-9);
-    assert!((file.controller.gains.kv - 177.5984).abs() < 1e-9);
-    assert_eq!(file.controller.law.key(), "computed-torque");
+    assert!((file.setup.controller.gains.kp - 15775.36).abs() < 1e-9);
+    assert!((file.setup.controller.gains.kv - 177.5984).abs() < 1e-9);
+    assert_eq!(file.setup.controller.law.key(), "computed-torque");
     assert_eq!(
-        Some(file.controller.law),
+        Some(file.setup.controller.law),
         LawKind::from_key("computed-torque")
     );
-    let PlantModel::TendonStiff(p) = &file.plant else {
+    let PlantModel::TendonStiff(p) = &file.setup.plant else {
         panic!("stiff rig expected")
     };
     assert_eq!(p.params.mass, 0.01);
     assert_eq!(p.n_tendons(), 4);
     assert_eq!(
-        file.simulation.integrator,
+        file.setup.simulation.integrator,
         IntegratorKind::Rk4 { step: 1e-4 }
     );
 }
@@ -49,21 +52,21 @@ fn shipped_thesis_rig_is_the_built_in_default() {
 fn minimal_file_gets_documented_defaults() {
     let d = parse(MINIMAL).unwrap();
     assert_eq!(
-        d.q0,
+        d.setup.q0,
         vec![0.04, 0.0],
         "start defaults to the reference at t = 0"
     );
-    assert_eq!(d.motor, agon_plant::DcMotor::clifton_jdth_2250());
+    assert_eq!(d.setup.motor, agon_plant::DcMotor::clifton_jdth_2250());
 }
 
-fn err(text: &str) -> agon_synth::DesignError {
+fn err(text: &str) -> agon_design::DesignError {
     parse(text).expect_err("must be rejected")
 }
 
 #[test]
 fn unknown_key_names_its_line() {
     let e = err(&MINIMAL.replace("mass = 0.01", "mass = 0.01\nmas = 0.02"));
-    assert_eq!(e.line, Some(6), "{e}");
+    assert_eq!(e.line(), Some(6), "{e}");
     assert!(e.to_string().contains("unknown field `mas`"), "{e}");
     assert!(e.to_string().starts_with("test.toml:6:"), "{e}");
 }
@@ -71,8 +74,8 @@ fn unknown_key_names_its_line() {
 #[test]
 fn wrong_type_names_key_and_line() {
     let e = err(&MINIMAL.replace("mass = 0.01", "mass = \"heavy\""));
-    assert_eq!(e.line, Some(5), "{e}");
-    assert_eq!(e.key, "plant.mass");
+    assert_eq!(e.line(), Some(5), "{e}");
+    assert_eq!(e.key(), "plant.mass");
 }
 
 #[test]
@@ -110,51 +113,51 @@ fn non_physical_values_name_key_line_and_expectation() {
     ];
     for (from, to, key, line, expect) in cases {
         let e = err(&MINIMAL.replace(from, to));
-        assert_eq!(e.key, key, "{e}");
-        assert_eq!(e.line, Some(line), "{e}");
-        assert!(e.message.contains(expect), "{e}");
+        assert_eq!(e.key(), key, "{e}");
+        assert_eq!(e.line(), Some(line), "{e}");
+        assert!(e.message().contains(expect), "{e}");
     }
 }
 
 #[test]
 fn initial_state_outside_the_workspace_is_rejected() {
     let e = err(&format!("{MINIMAL}\n[initial]\nq = [0.07, 0.03]\n"));
-    assert_eq!(e.key, "initial.q");
-    assert!(e.message.contains("outside the workspace"), "{e}");
+    assert_eq!(e.key(), "initial.q");
+    assert!(e.message().contains("outside the workspace"), "{e}");
     let e = err(&format!("{MINIMAL}\n[initial]\nq = [0.0]\n"));
-    assert!(e.message.contains("expected 2 numbers"), "{e}");
+    assert!(e.message().contains("expected 2 numbers"), "{e}");
 }
 
 #[test]
 fn controller_and_simulation_errors_name_their_keys() {
     let e = err(&format!("{MINIMAL}\n[controller]\nwn = 100.0\n"));
-    assert_eq!(e.key, "controller.wn");
+    assert_eq!(e.key(), "controller.wn");
     let e = err(&format!("{MINIMAL}\n[controller]\nlaw = \"magic\"\n"));
-    assert_eq!(e.key, "controller.law");
+    assert_eq!(e.key(), "controller.law");
     let e = err(&format!("{MINIMAL}\n[controller]\ntorque_min = -1.0\n"));
-    assert!(e.message.contains("only pull"), "{e}");
+    assert!(e.message().contains("only pull"), "{e}");
     let e = err(&format!(
         "{MINIMAL}\n[simulation]\nstep = 3e-4\noutput_step = 1e-3\n"
     ));
-    assert_eq!(e.key, "simulation.step");
+    assert_eq!(e.key(), "simulation.step");
     let e = err(&format!("{MINIMAL}\n[trajectory]\nradius = -0.04\n"));
-    assert_eq!(e.key, "trajectory.radius");
+    assert_eq!(e.key(), "trajectory.radius");
 }
 
 #[test]
 fn stiff_only_and_elastic_only_keys_are_checked() {
     let e = err(&MINIMAL.replace("mass = 0.01", "mass = 0.01\ntendon_stiffness = 1000.0"));
-    assert_eq!(e.key, "plant.tendon_stiffness");
+    assert_eq!(e.key(), "plant.tendon_stiffness");
     // An elastic rig needs a balancing pretension at the start.
     let elastic = MINIMAL.replace("tendon-stiff", "tendon-elastic")
         + "tendon_stiffness = 1000.0\npretension = [5.0, 5.0, 6.0, 5.0]\n";
     let e = err(&elastic);
-    assert_eq!(e.key, "plant.pretension");
-    assert!(e.message.contains("do not balance"), "{e}");
+    assert_eq!(e.key(), "plant.pretension");
+    assert!(e.message().contains("do not balance"), "{e}");
     let ok = MINIMAL.replace("tendon-stiff", "tendon-elastic")
         + "tendon_stiffness = 1000.0\npretension = [5.0, 5.0, 5.0, 5.0]\n[initial]\nq = [0.0, 0.0]\n";
     let d = parse(&ok).unwrap();
-    let PlantModel::TendonElastic(p) = &d.plant else {
+    let PlantModel::TendonElastic(p) = &d.setup.plant else {
         panic!("elastic rig expected")
     };
     // At rest at the origin each tendon is a = 0.08 m long; e = f / k = 5 mm (docs/models.md 2.2).
@@ -169,13 +172,13 @@ fn chain_plants_from_presets_urdf_and_explicit_links() {
     let PlantModel::Chain {
         output: ChainOutput::Ta81(_),
         ..
-    } = &d.plant
+    } = &d.setup.plant
     else {
         panic!()
     };
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../plant/tests/data");
     let d = Design::from_toml_str("[plant]\nurdf = \"ta81_arm.urdf\"\n", "arm.toml", &dir).unwrap();
-    assert_eq!(d.plant.system().nq(), 4);
+    assert_eq!(d.setup.plant.system().nq(), 4);
     // A one-link pendulum given explicitly: M = m l^2 + I about the joint.
     let text = r#"
 [plant]
@@ -190,7 +193,7 @@ com = [0.5, 0.0, 0.0]
 inertia = [0.0, 0.1, 0.1, 0.0, 0.0, 0.0]
 "#;
     let d = parse(text).unwrap();
-    let t = d.plant.system().eval(&[0.3], &[0.0]).unwrap();
+    let t = d.setup.plant.system().eval(&[0.3], &[0.0]).unwrap();
     // m lc^2 + Izz = 2 * 0.25 + 0.1 = 0.6 (parallel-axis theorem).
     assert!((t.m[(0, 0)] - 0.6).abs() < 1e-12, "{}", t.m);
     let e = err(&text.replace(
@@ -198,12 +201,12 @@ inertia = [0.0, 0.1, 0.1, 0.0, 0.0, 0.0]
         "inertia = [0.0, 0.1, 0.3, 0.0, 0.0, 0.0]",
     ));
     // Issue 7: the entry and field, not just `plant.links`.
-    assert_eq!(e.key, "plant.links[0].inertia");
-    assert!(e.message.contains("triangle"), "{e}");
+    assert_eq!(e.key(), "plant.links[0].inertia");
+    assert!(e.message().contains("triangle"), "{e}");
     let e = err("[plant]\npreset = \"ta81-arm\"\nmass = 1.0\n");
-    assert_eq!(e.key, "plant.mass");
+    assert_eq!(e.key(), "plant.mass");
     let e = err("[plant]\npreset = \"no-such\"\n");
-    assert_eq!(e.key, "plant.preset");
+    assert_eq!(e.key(), "plant.preset");
 }
 
 // ------------------------------------------------------------------ issue 7
@@ -212,9 +215,9 @@ inertia = [0.0, 0.1, 0.1, 0.0, 0.0, 0.0]
 #[test]
 fn a_passage_point_of_three_numbers_is_refused_at_its_line() {
     let e = err(&MINIMAL.replace("[[-0.08, 0.0],", "[[-0.08, 0.0, 7.0],"));
-    assert_eq!(e.key, "plant.passage_points[0]");
-    assert_eq!(e.line, Some(4));
-    assert!(e.message.contains("expected 2 numbers, got 3"), "{e}");
+    assert_eq!(e.key(), "plant.passage_points[0]");
+    assert_eq!(e.line(), Some(4));
+    assert!(e.message().contains("expected 2 numbers, got 3"), "{e}");
 }
 
 /// Issue 7: errors in the second `[[plant.links]]` were placed at `[plant]`.
@@ -222,8 +225,8 @@ fn a_passage_point_of_three_numbers_is_refused_at_its_line() {
 fn the_second_link_is_named_and_placed() {
     let text = "[plant]\nkind = \"chain\"\n\n[[plant.links]]\njoint = \"revolute\"\naxis = [0.0, 0.0, 1.0]\nmass = 1.0\ncom = [0.5, 0.0, 0.0]\ninertia = [0.001, 0.1, 0.1, 0.0, 0.0, 0.0]\n\n[[plant.links]]\njoint = \"revolute\"\naxis = [0.0, 0.0, 1.0]\nmass = -1.0\n";
     let e = err(text);
-    assert_eq!(e.key, "plant.links[1].mass");
-    assert_eq!(e.line, Some(14));
+    assert_eq!(e.key(), "plant.links[1].mass");
+    assert_eq!(e.line(), Some(14));
 }
 
 /// Issue 7: `step = 1e-9` ran for hours; the work is estimated up front.
@@ -232,10 +235,10 @@ fn a_simulation_past_the_step_limit_is_refused() {
     let e = err(&format!(
         "{MINIMAL}[simulation]\nduration = 0.1\nstep = 1e-9\n"
     ));
-    assert_eq!(e.key, "simulation.step");
-    assert_eq!(e.line, Some(10));
+    assert_eq!(e.key(), "simulation.step");
+    assert_eq!(e.line(), Some(10));
     assert!(
-        e.message.contains("1.0e8 steps; at most 1.0e6 allowed"),
+        e.message().contains("1.0e8 steps; at most 1.0e6 allowed"),
         "{e}"
     );
     // 1e6 steps exactly is allowed: duration 100 s at 1e-4 s.
@@ -251,17 +254,17 @@ fn keys_of_another_variant_are_refused() {
     let e = err(&format!(
         "{MINIMAL}[simulation]\nmethod = \"rk4\"\nrtol = 1e-6\n"
     ));
-    assert_eq!((e.key.as_str(), e.line), ("simulation.rtol", Some(10)));
+    assert_eq!((e.key(), e.line()), ("simulation.rtol", Some(10)));
     let e = err(&format!(
         "{MINIMAL}[trajectory]\nkind = \"set-point\"\ntarget = [0.0, 0.0]\nradius = 0.01\n"
     ));
-    assert_eq!((e.key.as_str(), e.line), ("trajectory.radius", Some(11)));
+    assert_eq!((e.key(), e.line()), ("trajectory.radius", Some(11)));
     let e = err(&format!(
         "{MINIMAL}[workspace]\nwrench = \"disk\"\nradius = 1.0\n"
     ));
-    assert_eq!(e.key, "workspace.center");
+    assert_eq!(e.key(), "workspace.center");
     let e = err(&format!("{MINIMAL}[controller]\ntorque_max = inf\n"));
-    assert_eq!((e.key.as_str(), e.line), ("controller.torque_max", Some(9)));
+    assert_eq!((e.key(), e.line()), ("controller.torque_max", Some(9)));
 }
 
 /// Issue 7: `preset = "thesis-rig-elastic"` alone failed on a pretension the user
@@ -270,13 +273,13 @@ fn keys_of_another_variant_are_refused() {
 #[test]
 fn the_elastic_preset_balances_on_its_own() {
     let d = parse("[plant]\npreset = \"thesis-rig-elastic\"\n").unwrap();
-    let PlantModel::TendonElastic(p) = &d.plant else {
+    let PlantModel::TendonElastic(p) = &d.setup.plant else {
         panic!("elastic rig expected")
     };
-    assert_eq!(d.q0, vec![0.04, 0.0]);
-    let w = p.geometry.structure_matrix(&d.q0).unwrap();
+    assert_eq!(d.setup.q0, vec![0.04, 0.0]);
+    let w = p.geometry.structure_matrix(&d.setup.q0).unwrap();
     // Tensions at rest at q0: k e_i with e_i = l_i(q0) - l_i0 (theta = 0).
-    let l = p.geometry.lengths(&d.q0).unwrap();
+    let l = p.geometry.lengths(&d.setup.q0).unwrap();
     let f: Vec<f64> = l
         .iter()
         .zip(p.free_lengths())
@@ -287,7 +290,7 @@ fn the_elastic_preset_balances_on_its_own() {
     assert!(net.norm() < 1e-9 * f.iter().sum::<f64>(), "net force {net}");
     // A pretension the user writes is still checked, and blamed on its key.
     let e = err("[plant]\npreset = \"thesis-rig-elastic\"\npretension = [5.0, 1.0, 5.0, 5.0]\n");
-    assert_eq!((e.key.as_str(), e.line), ("plant.pretension", Some(3)));
+    assert_eq!((e.key(), e.line()), ("plant.pretension", Some(3)));
 }
 
 /// Issue 7: a diverging run was reported as bad input ("value NaN is not finite");
@@ -296,7 +299,7 @@ fn the_elastic_preset_balances_on_its_own() {
 fn a_diverging_run_is_an_outcome_with_time_and_state() {
     let text = agon_tests::cli::short_rig().replace("qd = [0.0, 0.0]", "qd = [1e6, 0]");
     let d = parse(&text).unwrap();
-    let run = agon_synth::run_stiff_design(&d).unwrap();
+    let run = agon_verify::run_closed_loop(&d.setup).unwrap();
     assert!(!run.end.completed);
     assert!(
         run.end.reason.starts_with("diverged at t = 0.0000 s"),

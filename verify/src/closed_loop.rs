@@ -1,6 +1,6 @@
 //! Checks and figures of merit of a simulated closed loop.
 
-use agon_synth::{ClosedLoopRun, LoopSample};
+use crate::run::{ClosedLoopRun, LoopSample};
 use serde::Serialize;
 
 /// One checked property of a run, with its worst sample as the counterexample.

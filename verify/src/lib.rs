@@ -1,5 +1,9 @@
-//! Property checks of models and closed loops, with counterexamples.
+//! Closed-loop runs and property checks of models and closed loops, with counterexamples.
 //!
+//! - [`Setup`]: what one closed-loop run needs, as typed values.
+//! - [`run_closed_loop`]: simulates a setup and records every output sample.
+//! - [`review`]: the scenarios of a setup (its own run, the start at the circle's
+//!   centre), their checks and the paper-vs-ours rows.
 //! - [`check_run`]: torques, tensions and voltages of a closed-loop run, with counterexamples.
 //! - [`identity_residuals`]: the natural-system identities of docs/models.md 1 at one state.
 #![deny(missing_docs)]
@@ -12,8 +16,14 @@ pub mod closed_loop;
 pub mod error;
 pub mod experiments;
 pub mod identities;
+pub mod review;
+pub mod run;
+pub mod setup;
 
 pub use closed_loop::{check_run, LoopCheck, PropertyCheck, TrackingSummary};
 pub use error::{Result, VerifyError};
 pub use experiments::{y1_comparison, PaperComparison};
 pub use identities::{identity_residuals, IdentityResiduals, IdentityWorkspace};
+pub use review::{review, Review, Scenario};
+pub use run::{run_closed_loop, ClosedLoopRun, LoopSample, RunEnd};
+pub use setup::{IntegratorKind, Setup, SimulationDesign};

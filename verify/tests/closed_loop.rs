@@ -2,9 +2,9 @@
 //! and counterexample is known in advance (the reference values are worked out in
 //! the comments from the sample values written here).
 
-use agon_synth::{ClosedLoopRun, LoopSample, RunEnd};
 use agon_verify::experiments::{Y1_SETTLE_BAND, Y1_SETTLE_LIMIT};
 use agon_verify::{check_run, y1_comparison, LoopCheck, PropertyCheck};
+use agon_verify::{ClosedLoopRun, LoopSample, RunEnd};
 
 struct Row {
     t: f64,

@@ -396,15 +396,15 @@ pub fn run(args: &AllocateArgs) -> anyhow::Result<Outcome> {
         None => None,
     };
     let design = match &args.design {
-        Some(p) => agon_synth::Design::from_file(p)?,
-        None => agon_synth::Design::thesis_rig()?,
+        Some(p) => agon_design::Design::from_file(p)?,
+        None => agon_design::Design::thesis_rig()?,
     };
-    let Some(geometry) = design.plant.tendon_geometry().cloned() else {
+    let Some(geometry) = design.setup.plant.tendon_geometry().cloned() else {
         anyhow::bail!("{}: plant: allocation needs a tendon rig", design.source);
     };
-    let r = match &design.plant {
-        agon_synth::PlantModel::TendonStiff(p) => p.params.pulley_radius,
-        agon_synth::PlantModel::TendonElastic(p) => p.params.pulley_radius,
+    let r = match &design.setup.plant {
+        agon_plant::PlantModel::TendonStiff(p) => p.params.pulley_radius,
+        agon_plant::PlantModel::TendonElastic(p) => p.params.pulley_radius,
         _ => anyhow::bail!("{}: plant: allocation needs a tendon rig", design.source),
     };
     let n = geometry.n_tendons();
@@ -435,7 +435,7 @@ pub fn run(args: &AllocateArgs) -> anyhow::Result<Outcome> {
     };
 
     // Bounds: flag, else batch file, else design.
-    let [d_min, d_max] = design.controller.torque_bounds;
+    let [d_min, d_max] = design.setup.controller.torque_bounds;
     let bound = |flag: &'static str,
                  key: &'static str,
                  from_batch: Option<f64>,
@@ -523,7 +523,7 @@ pub fn run(args: &AllocateArgs) -> anyhow::Result<Outcome> {
     };
     let mut allocator = Allocator::new(r, bounds, objective)
         .map_err(|e| anyhow::anyhow!("{} / {}: {e}", t_min.origin, t_max.origin))?;
-    let m = method(args.method, design.controller.bias_torque);
+    let m = method(args.method, design.setup.controller.bias_torque);
     let solve = |al: &mut Allocator, q: &[f64], f: [f64; 2], a: &mut Allocation| {
         al.allocate_at_into(m, &geometry, q, &[r * r * f[0], r * r * f[1]], a)
     };

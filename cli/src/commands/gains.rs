@@ -50,7 +50,7 @@ pub fn run(cmd: &GainsCommand) -> anyhow::Result<Outcome> {
     let mut value = json!({ "wn": g.wn, "zeta": g.zeta, "kp": g.kp, "kv": g.kv });
     if let Some(q) = &args.mass_matrix_at {
         let q0 = parse_list("--mass-matrix-at", q)?;
-        let model = agon_synth::load_model(&args.model)?;
+        let model = agon_design::load_model(&args.model)?;
         let m = agon_synth::mass_matrix_at(model.system.as_ref(), &q0)
             .map_err(|e| anyhow::anyhow!("--mass-matrix-at: model {}: {e}", model.name))?;
         let k = agon_synth::scale_gains(&g, &m);

@@ -71,12 +71,12 @@ fn parse_pole(s: &str) -> anyhow::Result<(f64, f64)> {
 /// Runs the command.
 pub fn run(args: &ObserverArgs) -> anyhow::Result<Outcome> {
     let design = match &args.design {
-        Some(p) => agon_synth::Design::from_file(p)?,
-        None => agon_synth::Design::thesis_rig()?,
+        Some(p) => agon_design::Design::from_file(p)?,
+        None => agon_design::Design::thesis_rig()?,
     };
-    let params = match &design.plant {
-        agon_synth::PlantModel::TendonStiff(p) => p.params,
-        agon_synth::PlantModel::TendonElastic(p) => p.params,
+    let params = match &design.setup.plant {
+        agon_plant::PlantModel::TendonStiff(p) => p.params,
+        agon_plant::PlantModel::TendonElastic(p) => p.params,
         _ => anyhow::bail!(
             "{}: plant: the decentralized observer needs a tendon rig (kind = \"tendon-stiff\" or \"tendon-elastic\")",
             design.source

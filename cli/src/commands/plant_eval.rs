@@ -47,7 +47,7 @@ fn fmt_vec(name: &str, v: &DVector<f64>) -> String {
 
 /// Runs the command.
 pub fn run(args: &EvalArgs) -> anyhow::Result<Outcome> {
-    let model = agon_synth::load_model(&args.model)?;
+    let model = agon_design::load_model(&args.model)?;
     let q = parse_list("--q", &args.q)?;
     let nq = model.system.nq();
     let qd = match &args.qd {

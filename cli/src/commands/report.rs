@@ -26,10 +26,29 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<Outcome> {
     let dest = agon_reports::Destination::new(&args.out, args.force)
         .map_err(|e| anyhow::anyhow!("--out {e}"))?;
     let design = match &args.design {
-        Some(p) => agon_synth::Design::from_file(p)?,
-        None => agon_synth::Design::thesis_rig()?,
+        Some(p) => agon_design::Design::from_file(p)?,
+        None => agon_design::Design::thesis_rig()?,
     };
-    let outcome = agon_reports::report_design(&design, &dest)?;
+    let review = agon_verify::review(&design.setup)
+        .map_err(|e| anyhow::Error::new(e).context(format!("invalid design {}", design.source)))?;
+    let workspace = design
+        .workspace_map()
+        .map_err(|source| agon_reports::ReportError::Synth {
+            context: "[workspace]".into(),
+            source,
+        })?
+        .map(|map| {
+            let caption = agon_reports::workspace_caption(&design);
+            (map, caption)
+        });
+    let report = agon_reports::DesignReport {
+        design: &design,
+        main: review.main,
+        extra: review.extra,
+        comparisons: review.comparisons,
+        workspace,
+    };
+    let dir = agon_reports::write_design_report(&dest, &report)?;
     let mut text = String::new();
     macro_rules! line {
         ($($t:tt)*) => {{
@@ -38,7 +57,7 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<Outcome> {
         }};
     }
     line!("design {} ({})", design.name, design.source);
-    for sc in std::iter::once(&outcome.main).chain(&outcome.extra) {
+    for sc in std::iter::once(&report.main).chain(&report.extra) {
         let s = &sc.check.summary;
         line!("{}: {}", sc.title, sc.run.end.reason);
         line!(
@@ -72,7 +91,7 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<Outcome> {
         }
     }
     line!("paper vs ours:");
-    for c in &outcome.comparisons {
+    for c in &report.comparisons {
         let mark = if c.agrees { "agrees" } else { "differs" };
         line!(
             "  {} {}: paper \"{}\", ours {} ({mark})",
@@ -82,9 +101,9 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<Outcome> {
             c.ours
         );
     }
-    line!("report written to {}", outcome.dir.display());
+    line!("report written to {}", dir.display());
     super::out(&text)?;
-    Ok(if outcome.all_hold() {
+    Ok(if report.main.check.all_hold() {
         Outcome::Ok
     } else {
         Outcome::PropertyFails

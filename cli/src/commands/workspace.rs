@@ -27,10 +27,20 @@ pub fn run(args: &WorkspaceArgs) -> anyhow::Result<Outcome> {
     let dest = agon_reports::Destination::new(&args.out, args.force)
         .map_err(|e| anyhow::anyhow!("--out {e}"))?;
     let design = match &args.design {
-        Some(p) => agon_synth::Design::from_file(p)?,
-        None => agon_synth::Design::thesis_rig()?,
+        Some(p) => agon_design::Design::from_file(p)?,
+        None => agon_design::Design::thesis_rig()?,
     };
-    let dir = agon_reports::write_workspace_map(&design, &dest)?;
+    let map = design
+        .workspace_map()
+        .map_err(|source| agon_reports::ReportError::Synth {
+            context: "[workspace]".into(),
+            source,
+        })?
+        .ok_or_else(|| agon_reports::ReportError::InvalidInput {
+            what: format!("{}: controller.torque_max", design.source),
+            reason: "the wrench-feasible workspace needs a stiff tendon rig and a finite torque_max (N m)".into(),
+        })?;
+    let dir = agon_reports::write_workspace_map(&design, &map, &dest)?;
     out(&format!(
         "wrench-feasible workspace of {} written to {}\n",
         design.name,

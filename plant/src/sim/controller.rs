@@ -19,6 +19,17 @@ pub trait Controller {
     /// # Errors
     /// Any [`crate::PlantError`]; it ends the simulation as an `Err`.
     fn control(&mut self, t: f64, x: &[f64], u: &mut [f64]) -> Result<()>;
+
+    /// The command recorded at an output time (continuous mode): by default
+    /// [`Controller::control`]. A controller that records what it computed on the
+    /// way (a wrench, a baseline) overrides this, so that a record of the run needs
+    /// no second evaluation of the law.
+    ///
+    /// # Errors
+    /// As [`Controller::control`].
+    fn control_at_output(&mut self, t: f64, x: &[f64], u: &mut [f64]) -> Result<()> {
+        self.control(t, x, u)
+    }
 }
 
 /// A [`Controller`] from a closure `f(t, x, u)`.

@@ -81,7 +81,7 @@ impl<'a> Rhs<'a> {
     pub fn command_at(&mut self, t: f64, x: &[f64], out: &mut [f64]) -> Result<()> {
         if self.sampler.is_none() {
             self.stats.control_calls += 1;
-            self.ctrl.control(t, x, out)
+            self.ctrl.control_at_output(t, x, out)
         } else {
             out.copy_from_slice(&self.u);
             Ok(())

@@ -9,9 +9,12 @@ use agon_plant::{
 };
 use nalgebra::{Matrix3, Rotation3, Vector3};
 
-use super::check::{checked_arr, checked_vec, opt_arr, positive, Ctx};
-use super::{ChainOutput, DesignError, DesignFile, LinkSpec, PlantModel, PlantSpec};
-use crate::bias_allocation::bias_allocation;
+use agon_plant::{ChainOutput, PlantModel};
+use agon_synth::bias_allocation;
+
+use crate::check::{checked_arr, checked_vec, opt_arr, positive, Ctx};
+use crate::error::DesignError;
+use crate::schema::{DesignFile, LinkSpec, PlantSpec};
 
 /// The plant presets that a design's `preset` (and `agon plant eval --model`) accepts.
 pub const PRESETS: &[&str] = &[
@@ -27,7 +30,7 @@ pub const PRESETS: &[&str] = &[
 ///
 /// # Errors
 /// The plant's error if a preset fails to build (it does not for the shipped ones).
-pub(crate) fn chain_preset(
+pub fn chain_preset(
     name: &str,
 ) -> Result<Option<(SerialChain, ChainOutput)>, agon_plant::PlantError> {
     match name {
@@ -44,7 +47,7 @@ pub(crate) fn chain_preset(
     }
 }
 
-pub(super) fn build_plant(
+pub(crate) fn build_plant(
     raw: &DesignFile,
     ctx: &Ctx<'_>,
     base_dir: &Path,
@@ -142,9 +145,12 @@ pub(super) fn build_plant(
                 .enumerate()
                 .map(|(i, pt)| checked_arr::<2>(ctx, "plant", &format!("passage_points[{i}]"), pt))
                 .collect::<Result<Vec<_>, _>>()
-                .map_err(|e| DesignError {
-                    message: format!("a passage point is [x, y] (m): {}", e.message),
-                    ..e
+                .map_err(|e| match e.location() {
+                    Some(at) => DesignError::Value {
+                        at: at.clone(),
+                        message: format!("a passage point is [x, y] (m): {}", e.message()),
+                    },
+                    None => e,
                 })?;
             TendonGeometry::new(&pts).map_err(|e| ctx.plant_err("passage_points", e))?
         }
@@ -343,7 +349,7 @@ fn link_spec(
     // The link's own checks (inertia), on a one-link chain, so that the error
     // names this entry.
     SerialChain::with_gravity(vec![joint.clone()], vec![link.clone()], g)
-        .map_err(|e| ctx.err("plant", &key("inertia"), e.to_string()))?;
+        .map_err(|e| ctx.plant_at("plant", &key("inertia"), e))?;
     Ok((joint, link))
 }
 
@@ -351,7 +357,7 @@ fn link_spec(
 /// `pretension`, or for a preset the bias allocation [Y97 (3.6)] of zero wrench
 /// (the gravity-free rig at rest), `T = (I - B^+ B) N` with `B = r W(q0)` and `N`
 /// the design's `bias_torque` for every motor, as tensions `f = T / r`.
-pub(super) fn elastic_at(
+pub(crate) fn elastic_at(
     spec: &PlantSpec,
     p: ElasticTendonPositioner,
     q0: &[f64],
@@ -366,10 +372,10 @@ pub(super) fn elastic_at(
             let b = p
                 .geometry
                 .structure_matrix(q0)
-                .map_err(|e| ctx.err("initial", "q", e.to_string()))?
+                .map_err(|e| ctx.plant_at("initial", "q", e))?
                 * r;
             let a = bias_allocation(&b, &[0.0, 0.0], &vec![bias_torque; n], None)
-                .map_err(|e| ctx.err("controller", "bias_torque", e.to_string()))?;
+                .map_err(|e| ctx.synth_at("controller", "bias_torque", e))?;
             let f: Vec<f64> = a.torques.iter().map(|t| t / r).collect();
             if f.iter().any(|fi| fi.is_nan() || *fi <= 0.0) {
                 return Err(ctx.err(

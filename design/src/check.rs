@@ -2,26 +2,19 @@
 //! line, TOML syntax errors, and the checks every table shares (lengths, finite,
 //! positive).
 
-use super::spans::{line_of, KeyIndex};
-use super::DesignError;
 use agon_plant::error::Num;
 use agon_plant::PlantError;
+use agon_synth::SynthError;
 
-/// An I/O error's cause once, without the "(os error N)" suffix.
-pub(super) fn io_cause(e: &std::io::Error) -> String {
-    let s = e.to_string();
-    match s.find(" (os error") {
-        Some(i) => s[..i].to_string(),
-        None => s,
-    }
-}
+use crate::error::{DesignError, Location};
+use crate::spans::{line_of, KeyIndex};
 
 /// A TOML syntax or type error as a [`DesignError`]. Type errors are placed at the
 /// innermost key whose value holds the error's position. A syntax error is placed
 /// at the parser's position, except for an array that is never closed, which the
 /// parser notices only at the next key: that is blamed on the line where the
 /// array opened.
-pub(super) fn toml_error(
+pub(crate) fn toml_error(
     text: &str,
     file: &str,
     keys: &KeyIndex,
@@ -29,32 +22,38 @@ pub(super) fn toml_error(
 ) -> DesignError {
     let start = e.span().map(|s| s.start);
     if let Some((key, line)) = start.and_then(|at| keys.key_at(at)) {
-        return DesignError {
-            file: file.to_string(),
-            line: Some(line),
-            key: key.to_string(),
+        return DesignError::Toml {
+            at: Location {
+                file: file.to_string(),
+                line: Some(line),
+                key: key.to_string(),
+            },
             message: e.message().trim().to_string(),
         };
     }
     if let Some((line, key)) = start.and_then(|at| unclosed_array(text, at)) {
-        return DesignError {
-            file: file.to_string(),
-            line: Some(line),
-            key,
+        return DesignError::Toml {
+            at: Location {
+                file: file.to_string(),
+                line: Some(line),
+                key,
+            },
             message: "array opened here is not closed: expected `]`".into(),
         };
     }
-    DesignError {
-        file: file.to_string(),
-        line: start.map(|s| line_of(text, s)),
-        key: key_at(text, start),
+    DesignError::Toml {
+        at: Location {
+            file: file.to_string(),
+            line: start.map(|s| line_of(text, s)),
+            key: key_at(text, start),
+        },
         message: e.message().trim().to_string(),
     }
 }
 
 /// If a `key = [` before byte `at` opens an array that no `]` closes before `at`,
 /// its line and dotted key.
-pub(super) fn unclosed_array(text: &str, at: usize) -> Option<(usize, String)> {
+pub(crate) fn unclosed_array(text: &str, at: usize) -> Option<(usize, String)> {
     let before = &text[..at.min(text.len())];
     let mut depth = 0i32;
     let mut opened: Option<usize> = None;
@@ -100,29 +99,69 @@ pub(super) fn unclosed_array(text: &str, at: usize) -> Option<(usize, String)> {
     Some((line_of(text, o), key_at(text, Some(o))))
 }
 
-pub(super) struct Ctx<'a> {
-    pub(super) file: &'a str,
-    pub(super) keys: KeyIndex,
+pub(crate) struct Ctx<'a> {
+    pub(crate) file: &'a str,
+    pub(crate) keys: KeyIndex,
 }
 
 impl Ctx<'_> {
-    /// An error at `table.key`: at the key's own line when it is written, else at
-    /// the nearest written enclosing key or table.
-    pub(super) fn err(&self, table: &str, key: &str, message: impl Into<String>) -> DesignError {
+    /// Where `table.key` is: at the key's own line when it is written, else at the
+    /// nearest written enclosing key or table.
+    pub(crate) fn at(&self, table: &str, key: &str) -> Location {
         let path = if table.is_empty() {
             key.to_string()
         } else {
             format!("{table}.{key}")
         };
-        DesignError {
+        Location {
             file: self.file.to_string(),
             line: self.line_near(&path),
             key: path,
+        }
+    }
+
+    /// A value at `table.key` this format does not accept.
+    pub(crate) fn err(&self, table: &str, key: &str, message: impl Into<String>) -> DesignError {
+        DesignError::Value {
+            at: self.at(table, key),
             message: message.into(),
         }
     }
 
-    pub(super) fn line_near(&self, path: &str) -> Option<usize> {
+    /// The plant model refused the value at `table.key`.
+    pub(crate) fn plant_at(&self, table: &str, key: &str, source: PlantError) -> DesignError {
+        self.plant_ctx(table, key, "", source)
+    }
+
+    /// The plant model refused the value at `table.key`, used as `context` says.
+    pub(crate) fn plant_ctx(
+        &self,
+        table: &str,
+        key: &str,
+        context: &str,
+        source: PlantError,
+    ) -> DesignError {
+        DesignError::Plant {
+            at: self.at(table, key),
+            context: context.to_string(),
+            source: Box::new(source),
+        }
+    }
+
+    /// A synthesis routine refused the value at `table.key`.
+    pub(crate) fn synth_at(
+        &self,
+        table: &str,
+        key: &str,
+        source: impl Into<SynthError>,
+    ) -> DesignError {
+        DesignError::Synth {
+            at: self.at(table, key),
+            source: Box::new(source.into()),
+        }
+    }
+
+    pub(crate) fn line_near(&self, path: &str) -> Option<usize> {
         let mut p = path;
         loop {
             if let Some(l) = self.keys.line(p) {
@@ -133,18 +172,12 @@ impl Ctx<'_> {
         }
     }
 
-    pub(super) fn plant_err(&self, key: &str, e: PlantError) -> DesignError {
-        // The plant names its argument too ("pretension: ..."); the key says it already.
-        let msg = e.to_string();
-        let last = key.rsplit('.').next().unwrap_or(key);
-        let msg = msg
-            .strip_prefix(&format!("{last}: "))
-            .map_or_else(|| msg.clone(), str::to_owned);
-        self.err("plant", key, msg)
+    pub(crate) fn plant_err(&self, key: &str, e: PlantError) -> DesignError {
+        self.plant_at("plant", key, e)
     }
 
     /// Refuses each of `keys` that is present in `table`: `why` says for what it is.
-    pub(super) fn refuse(
+    pub(crate) fn refuse(
         &self,
         table: &str,
         keys: &[(&str, bool)],
@@ -159,7 +192,7 @@ impl Ctx<'_> {
 
 /// The dotted key at a byte offset, from the table header above it and the key on
 /// its line (for text the TOML parser rejected, so no key index exists).
-pub(super) fn key_at(text: &str, byte: Option<usize>) -> String {
+pub(crate) fn key_at(text: &str, byte: Option<usize>) -> String {
     let Some(byte) = byte else {
         return "(file)".into();
     };
@@ -186,7 +219,7 @@ pub(super) fn key_at(text: &str, byte: Option<usize>) -> String {
     }
 }
 
-pub(super) fn checked_vec(
+pub(crate) fn checked_vec(
     ctx: &Ctx<'_>,
     table: &str,
     key: &str,
@@ -207,7 +240,7 @@ pub(super) fn checked_vec(
 }
 
 /// As [`checked_vec`], as a fixed-size array.
-pub(super) fn checked_arr<const N: usize>(
+pub(crate) fn checked_arr<const N: usize>(
     ctx: &Ctx<'_>,
     table: &str,
     key: &str,
@@ -220,7 +253,7 @@ pub(super) fn checked_arr<const N: usize>(
 }
 
 /// An optional fixed-size array, `default` when absent.
-pub(super) fn opt_arr<const N: usize>(
+pub(crate) fn opt_arr<const N: usize>(
     ctx: &Ctx<'_>,
     table: &str,
     key: &str,
@@ -233,7 +266,7 @@ pub(super) fn opt_arr<const N: usize>(
     }
 }
 
-pub(super) fn finite(ctx: &Ctx<'_>, table: &str, key: &str, v: f64) -> Result<f64, DesignError> {
+pub(crate) fn finite(ctx: &Ctx<'_>, table: &str, key: &str, v: f64) -> Result<f64, DesignError> {
     if !v.is_finite() {
         return Err(ctx.err(
             table,
@@ -244,7 +277,7 @@ pub(super) fn finite(ctx: &Ctx<'_>, table: &str, key: &str, v: f64) -> Result<f6
     Ok(v)
 }
 
-pub(super) fn positive(ctx: &Ctx<'_>, table: &str, key: &str, v: f64) -> Result<f64, DesignError> {
+pub(crate) fn positive(ctx: &Ctx<'_>, table: &str, key: &str, v: f64) -> Result<f64, DesignError> {
     if !v.is_finite() || v <= 0.0 {
         return Err(ctx.err(
             table,

@@ -3,18 +3,19 @@
 use agon_plant::error::Num;
 use agon_plant::DcMotor;
 
-use super::check::{checked_arr, checked_vec, finite, opt_arr, positive, Ctx};
-use super::{
-    AllocationKind, ControllerDesign, ControllerSpec, DesignError, IntegratorKind, LawKind,
-    MotorSpec, PlantModel, SimulationDesign, SimulationSpec, TrajectorySpec, WorkspaceDesign,
-    WorkspaceSpec, MAX_SIM_SAMPLES, MAX_SIM_STEPS,
+use agon_plant::PlantModel;
+use agon_synth::{
+    pd_gains, AllocationKind, Bound, BoundsError, ControllerDesign, LawKind, PdGains, Reference,
+    TorqueBounds,
 };
-use crate::error::{Bound, BoundsError};
-use crate::gains::{pd_gains, PdGains};
-use crate::reference::Reference;
-use crate::torque_bounds::TorqueBounds;
+use agon_verify::{IntegratorKind, SimulationDesign};
 
-pub(super) fn build_motor(m: &MotorSpec, ctx: &Ctx<'_>) -> Result<DcMotor, DesignError> {
+use crate::check::{checked_arr, checked_vec, finite, opt_arr, positive, Ctx};
+use crate::design::{WorkspaceDesign, MAX_SIM_SAMPLES, MAX_SIM_STEPS};
+use crate::error::DesignError;
+use crate::schema::{ControllerSpec, MotorSpec, SimulationSpec, TrajectorySpec, WorkspaceSpec};
+
+pub(crate) fn build_motor(m: &MotorSpec, ctx: &Ctx<'_>) -> Result<DcMotor, DesignError> {
     let base = DcMotor::clifton_jdth_2250();
     let r = positive(
         ctx,
@@ -40,10 +41,10 @@ pub(super) fn build_motor(m: &MotorSpec, ctx: &Ctx<'_>) -> Result<DcMotor, Desig
         "voltage_limit",
         m.voltage_limit.unwrap_or(base.voltage_limit),
     )?;
-    DcMotor::new(r, kt, ke, u).map_err(|e| ctx.err("motor", "resistance", e.to_string()))
+    DcMotor::new(r, kt, ke, u).map_err(|e| ctx.plant_at("motor", "resistance", e))
 }
 
-pub(super) fn build_controller(
+pub(crate) fn build_controller(
     c: &ControllerSpec,
     ctx: &Ctx<'_>,
 ) -> Result<ControllerDesign, DesignError> {
@@ -59,7 +60,7 @@ pub(super) fn build_controller(
         (Some(wn), Some(zeta), None, None) => {
             positive(ctx, "controller", "wn", wn)?;
             positive(ctx, "controller", "zeta", zeta)?;
-            pd_gains(wn, zeta).map_err(|e| ctx.err("controller", "wn", e.to_string()))?
+            pd_gains(wn, zeta).map_err(|e| ctx.synth_at("controller", "wn", e))?
         }
         (None, None, Some(kp), Some(kv)) => {
             positive(ctx, "controller", "kp", kp)?;
@@ -73,7 +74,7 @@ pub(super) fn build_controller(
             }
         }
         (None, None, None, None) => {
-            pd_gains(125.6, 0.707).map_err(|e| ctx.err("controller", "wn", e.to_string()))?
+            pd_gains(125.6, 0.707).map_err(|e| ctx.synth_at("controller", "wn", e))?
         }
         _ => {
             return Err(ctx.err(
@@ -178,7 +179,7 @@ pub(super) fn build_controller(
     })
 }
 
-pub(super) fn build_trajectory(
+pub(crate) fn build_trajectory(
     t: &TrajectorySpec,
     ctx: &Ctx<'_>,
 ) -> Result<Reference, DesignError> {
@@ -194,7 +195,7 @@ pub(super) fn build_trajectory(
             let omega = finite(ctx, "trajectory", "omega", t.omega.unwrap_or(5.0))?;
             let phase = finite(ctx, "trajectory", "phase", t.phase.unwrap_or(0.0))?;
             Reference::circle(center, radius, omega, phase)
-                .map_err(|e| ctx.err("trajectory", "radius", e.to_string()))
+                .map_err(|e| ctx.synth_at("trajectory", "radius", e))
         }
         "set-point" => {
             ctx.refuse(
@@ -226,7 +227,7 @@ pub(super) fn build_trajectory(
 /// `duration / step` steps, each costing about `n_actuators / 4` times a step of
 /// the 4-motor thesis rig; more than [`MAX_SIM_STEPS`] such steps, or more than
 /// [`MAX_SIM_SAMPLES`] output samples, is refused.
-pub(super) fn build_simulation(
+pub(crate) fn build_simulation(
     s: &SimulationSpec,
     n_actuators: usize,
     ctx: &Ctx<'_>,
@@ -322,13 +323,13 @@ pub(super) fn build_simulation(
 /// The wrench set: `box` needs `fx` and `fy`, `disk` needs `center` and `radius`
 /// (no defaults), `trajectory` takes neither. A `[workspace]` without `wrench`
 /// is a box, by default `fx = fy = [-1, 1]` N.
-pub(super) fn build_workspace(
+pub(crate) fn build_workspace(
     w: &WorkspaceSpec,
     plant: &PlantModel,
     trajectory: &Reference,
     ctx: &Ctx<'_>,
 ) -> Result<WorkspaceDesign, DesignError> {
-    use crate::workspace_map::WrenchSet;
+    use agon_synth::WrenchSet;
     let grid = w.grid.unwrap_or(81);
     if !(2..=2001).contains(&grid) {
         return Err(ctx.err(

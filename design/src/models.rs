@@ -4,7 +4,10 @@ use std::path::Path;
 
 use agon_plant::{ElasticTendonPositioner, NaturalSystem, OutputMap, StiffTendonPositioner};
 
-use crate::design::{Design, DesignError, PlantModel};
+use agon_plant::{ChainOutput, PlantModel};
+
+use crate::design::Design;
+use crate::error::{DesignError, Location};
 
 /// A model with its output map, as `agon plant eval` shows it.
 #[derive(Debug)]
@@ -18,7 +21,7 @@ pub struct LoadedModel {
 }
 
 /// The preset names `--model` accepts (those of a design's `preset`).
-pub use crate::design::PRESETS;
+pub use crate::plant::PRESETS;
 
 /// Loads `arg`: a preset from [`PRESETS`], a `*.toml` design file (its plant), or
 /// a `*.urdf` file (output map: the origin of the last link, `(x, y, z)`).
@@ -37,44 +40,41 @@ pub fn load_model(arg: &str) -> Result<LoadedModel, DesignError> {
             system: Box::new(ElasticTendonPositioner::thesis_rig()),
             output: Box::new(ElasticTendonPositioner::thesis_rig()),
         }),
-        "ta81-arm" | "planar-2link" => match crate::design::chain_preset(arg) {
+        "ta81-arm" | "planar-2link" => match crate::plant::chain_preset(arg) {
             Ok(Some((chain, output))) => Ok(from_plant(arg, PlantModel::Chain { chain, output })),
             Ok(None) => Err(unknown_model(arg)),
-            Err(e) => Err(DesignError {
-                file: "--model".into(),
-                line: None,
-                key: "model".into(),
-                message: e.to_string(),
+            Err(source) => Err(DesignError::Plant {
+                at: at("--model", "model"),
+                context: String::new(),
+                source: Box::new(source),
             }),
         },
         _ if arg.ends_with(".urdf") => {
             // Errors name the URDF file and line (PlantError::Urdf), not `--model`.
             let chain = agon_plant::SerialChain::from_urdf_file(Path::new(arg)).map_err(|e| {
-                DesignError::at_urdf_line(e).unwrap_or_else(|other| DesignError {
-                    file: arg.into(),
-                    line: None,
-                    key: "URDF".into(),
-                    message: other.to_string(),
+                DesignError::at_urdf_line(e).unwrap_or_else(|source| DesignError::Plant {
+                    at: at(arg, "URDF"),
+                    context: String::new(),
+                    source: Box::new(source),
                 })
             })?;
             let output = agon_plant::chain::FramePointMap::new(&chain, nalgebra::Vector3::zeros())
-                .map_err(|e| DesignError {
-                    file: arg.into(),
-                    line: None,
-                    key: "URDF".into(),
-                    message: e.to_string(),
+                .map_err(|source| DesignError::Plant {
+                    at: at(arg, "URDF"),
+                    context: String::new(),
+                    source: Box::new(source),
                 })?;
             Ok(from_plant(
                 arg,
                 PlantModel::Chain {
                     chain,
-                    output: crate::design::ChainOutput::Point(output),
+                    output: ChainOutput::Point(output),
                 },
             ))
         }
         _ if arg.ends_with(".toml") => {
             let design = Design::from_file(Path::new(arg))?;
-            Ok(from_plant(arg, design.plant))
+            Ok(from_plant(arg, design.setup.plant))
         }
         _ => Err(unknown_model(arg)),
     }
@@ -82,14 +82,20 @@ pub fn load_model(arg: &str) -> Result<LoadedModel, DesignError> {
 
 /// `--model NAME` that is neither a preset nor a `.urdf`/`.toml` path.
 fn unknown_model(arg: &str) -> DesignError {
-    DesignError {
-        file: "--model".into(),
-        line: None,
-        key: "model".into(),
+    DesignError::Value {
+        at: at("--model", "model"),
         message: format!(
             "unknown model \"{arg}\": expected one of {} or a path ending in .urdf or .toml",
             PRESETS.join(", ")
         ),
+    }
+}
+
+fn at(file: &str, key: &str) -> Location {
+    Location {
+        file: file.into(),
+        line: None,
+        key: key.into(),
     }
 }
 

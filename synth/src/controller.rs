@@ -1,20 +1,53 @@
-//! Closed-loop runs of a tendon-positioner design: control law, allocation,
-//! simulation, and the per-sample record a report and the checks read.
+//! The stiff-tendon controller: a control law for the generalized force, then the torque
+//! allocation `r W(q) T = w` (docs/models.md 4.3), with its typed configuration.
 
-use agon_plant::sim::{simulate, Controller, Method, SimOptions, SimStatus};
-use agon_plant::tendon::{StiffTendonDynamics, LEFT_WORKSPACE};
-use agon_plant::{DcMotor, NaturalSystem, PlantError, StiffTendonPositioner};
+use agon_plant::{NaturalSystem, PlantError, StiffTendonPositioner};
 use nalgebra::DVector;
-use serde::Serialize;
 
 use crate::allocation::{
     Allocation, AllocationStatus, Allocator, Method as AllocMethod, Objective, TorqueBounds,
 };
 use crate::bias_allocation::bias_allocation;
-use crate::design::{AllocationKind, Design, IntegratorKind, PlantModel};
 use crate::error::{Result, SynthError};
-use crate::laws::{ControlLaw, LawWorkspace};
+use crate::gains::PdGains;
+use crate::laws::{ControlLaw, LawKind, LawWorkspace};
 use crate::reference::{Reference, ReferencePoint};
+
+/// Torque allocation of a design.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum AllocationKind {
+    /// [`crate::bias_allocation`] with the bias torque N (N m) for every motor.
+    Bias {
+        /// N (N m).
+        bias_torque: f64,
+    },
+    /// The bounded QP [`crate::Allocator`] (docs/models.md 4.3), solved by Clarabel
+    /// (`fast = false`) or by the exact 4-tendon active-set method (`fast = true`).
+    Qp {
+        /// Use the 4-tendon fast path.
+        fast: bool,
+        /// `T_ref` of `|T - T_ref|^2`, or `None` for `|T|^2`.
+        torque_ref: Option<f64>,
+    },
+}
+
+/// A checked controller.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ControllerDesign {
+    /// The law.
+    pub law: LawKind,
+    /// Its gains.
+    pub gains: PdGains,
+    /// The allocation.
+    pub allocation: AllocationKind,
+    /// Torque bounds `[T_min, T_max]` (N m) the allocation must respect, the same
+    /// on every motor: checked by the rule of [`crate::allocation::TorqueBounds`]
+    /// (and `T_max > T_min`) when the design is read; the closed loop turns them
+    /// into a `TorqueBounds` once the tendon count is known.
+    pub torque_bounds: [f64; 2],
+    /// The bias torque N of the thesis's method, the baseline a report compares with.
+    pub bias_torque: f64,
+}
 
 /// The stiff-tendon controller: a law for the generalized force `w`, then the
 /// allocation `r W(q) T = w`.
@@ -37,6 +70,11 @@ pub struct StiffTendonController<'a> {
     pub bound_violations: usize,
     /// Allocation calls.
     pub calls: usize,
+    /// The error that stopped a simulation, as the law or allocation gave it.
+    failure: Option<SynthError>,
+    /// At each output time (in the order the simulator recorded them): the time and
+    /// the bias baseline of the wrench computed there, `n_tendons` torques each.
+    baselines: Vec<(f64, Vec<f64>)>,
 }
 
 impl<'a> StiffTendonController<'a> {
@@ -50,7 +88,7 @@ impl<'a> StiffTendonController<'a> {
     /// rule of [`TorqueBounds`]; the allocator's.
     pub fn new(
         model: &'a StiffTendonPositioner,
-        controller: &crate::design::ControllerDesign,
+        controller: &ControllerDesign,
         trajectory: &'a Reference,
     ) -> Result<Self> {
         let point = trajectory.at(0.0);
@@ -87,6 +125,8 @@ impl<'a> StiffTendonController<'a> {
             alloc_out: Allocation::empty(),
             bound_violations: 0,
             calls: 0,
+            failure: None,
+            baselines: Vec::new(),
         })
     }
 
@@ -106,6 +146,20 @@ impl<'a> StiffTendonController<'a> {
     /// The model's errors for a bad state.
     pub fn bias_baseline(&mut self, t: f64, q: &[f64], qd: &[f64]) -> Result<Vec<f64>> {
         self.law_wrench(t, q, qd)?;
+        self.bias_of_wrench(q)
+    }
+
+    /// The bias baseline recorded at output time `t` (see
+    /// [`StiffTendonController::control_at_output`]), if that time was recorded.
+    pub fn recorded_baseline(&self, index: usize, t: f64) -> Option<&[f64]> {
+        match self.baselines.get(index) {
+            Some((tb, b)) if *tb == t => Some(b),
+            _ => None,
+        }
+    }
+
+    /// The bias allocation of the wrench last computed, at `q`.
+    fn bias_of_wrench(&self, q: &[f64]) -> Result<Vec<f64>> {
         let b = self.model.geometry.structure_matrix(q)? * self.model.params.pulley_radius;
         let bias = vec![self.bias_torque; self.model.n_tendons()];
         Ok(bias_allocation(&b, self.w.as_slice(), &bias, Some(&self.bounds))?.torques)
@@ -177,6 +231,12 @@ impl<'a> StiffTendonController<'a> {
         }
     }
 
+    /// The law's or allocation's error that made a simulation stop (the simulator
+    /// itself only sees that the controller failed), taken once.
+    pub fn take_failure(&mut self) -> Option<SynthError> {
+        self.failure.take()
+    }
+
     /// The control law this controller runs.
     pub fn law(&self) -> &dyn ControlLaw {
         self.law.as_ref()
@@ -195,7 +255,7 @@ impl<'a> StiffTendonController<'a> {
     }
 }
 
-impl Controller for StiffTendonController<'_> {
+impl agon_plant::sim::Controller for StiffTendonController<'_> {
     fn nu(&self) -> usize {
         self.model.n_tendons()
     }
@@ -218,215 +278,31 @@ impl Controller for StiffTendonController<'_> {
                 Ok(())
             }
             Err(SynthError::Plant(e)) => Err(e),
-            Err(e) => Err(PlantError::Numerical {
-                what: "controller".into(),
-                reason: e.to_string(),
-            }),
+            // The simulator's callback speaks `PlantError`: the law's own error is kept,
+            // typed, for the caller ([`StiffTendonController::take_failure`]); the
+            // simulator is only told to stop.
+            Err(e) => {
+                self.failure = Some(e);
+                Err(PlantError::Numerical {
+                    what: "controller".into(),
+                    reason: "the control law or the allocation failed".into(),
+                })
+            }
         }
     }
-}
 
-/// One output sample of a closed-loop run.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct LoopSample {
-    /// Time (s).
-    pub t: f64,
-    /// Workpiece position (m).
-    pub q: [f64; 2],
-    /// Workpiece velocity (m/s).
-    pub qd: [f64; 2],
-    /// Reference position (m).
-    pub q_ref: [f64; 2],
-    /// Radial error `|q - c| - R` (m) for a circle, else `|q - q_ref|`.
-    pub radial_error: f64,
-    /// Tracking error `|q - q_ref|` (m).
-    pub tracking_error: f64,
-    /// Motor torques (N m), from the design's allocation.
-    pub torques: Vec<f64>,
-    /// The thesis's bias allocation [Y97 (3.6)] of the same wrench at the same
-    /// state (N m): the baseline, not applied to the plant.
-    pub bias_torques: Vec<f64>,
-    /// Tendon tensions (N).
-    pub tensions: Vec<f64>,
-    /// Motor voltages (V).
-    pub voltages: Vec<f64>,
-}
-
-/// How a closed-loop run ended, in words a report can print.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct RunEnd {
-    /// Whether the run reached the end time.
-    pub completed: bool,
-    /// What happened otherwise.
-    pub reason: String,
-}
-
-/// A simulated closed loop.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct ClosedLoopRun {
-    /// Samples on the output grid.
-    pub samples: Vec<LoopSample>,
-    /// How it ended.
-    pub end: RunEnd,
-    /// Allocation calls (at every integrator stage).
-    pub allocation_calls: usize,
-    /// Allocation calls that could not produce the wrench within the bounds
-    /// (reported, never clipped silently).
-    pub allocation_violations: usize,
-    /// Torque bounds `[T_min, T_max]` (N m).
-    pub torque_bounds: [f64; 2],
-    /// Motor voltage limit (V).
-    pub voltage_limit: f64,
-    /// Right-hand-side evaluations.
-    pub rhs_evals: usize,
-    /// Radius of the reference circle (m), when the reference is one.
-    pub circle_radius: Option<f64>,
-}
-
-/// Simulates a stiff-tendon design: its law and allocation on its plant, from its
-/// initial state, with its integrator (docs/models.md 2.1, 4.3).
-///
-/// # Errors
-/// [`SynthError::OutOfRange`] for a design that is not a stiff tendon rig; the
-/// model's and the simulator's errors for malformed input.
-pub fn run_stiff_design(design: &Design) -> Result<ClosedLoopRun> {
-    let PlantModel::TendonStiff(model) = &design.plant else {
-        return Err(SynthError::Plant(PlantError::InvalidOptions {
-            what: "plant.kind".into(),
-            reason: "closed loops are simulated for stiff tendon rigs (kind = \"tendon-stiff\"); elastic rigs and chains are models only (agon plant eval) in this version".into(),
-        }));
-    };
-    let c = &design.controller;
-    let mut ctrl = StiffTendonController::new(model, c, &design.trajectory)?;
-    let dynamics = StiffTendonDynamics { model };
-    let s = &design.simulation;
-    let method = match s.integrator {
-        IntegratorKind::Rk4 { step } => Method::Rk4 { h: step },
-        IntegratorKind::Dopri5 { rtol, atol } => {
-            let mut o = agon_plant::sim::Dopri5Options::new(rtol, atol);
-            // A design run is short but fast (20 Hz loops): allow many steps.
-            o.max_steps = 10_000_000;
-            Method::Dopri5(o)
+    /// As [`agon_plant::sim::Controller::control`], and records the bias baseline of
+    /// the same wrench for the output sample (the law runs once per sample).
+    fn control_at_output(&mut self, t: f64, x: &[f64], u: &mut [f64]) -> agon_plant::Result<()> {
+        self.control(t, x, u)?;
+        if self.w.iter().all(|v| v.is_finite()) {
+            if let Ok(b) = self.bias_of_wrench(&x[..2]) {
+                self.baselines.push((t, b));
+                return Ok(());
+            }
         }
-    };
-    let opts = SimOptions::new(0.0, s.duration, s.output_step, method);
-    let x0: Vec<f64> = design.q0.iter().chain(&design.qd0).copied().collect();
-    let traj = simulate(&dynamics, &mut ctrl, &x0, &opts)?;
-    let end = match &traj.status {
-        SimStatus::Completed => RunEnd {
-            completed: true,
-            reason: "completed".into(),
-        },
-        SimStatus::StoppedByEvent { name, t, .. } => RunEnd {
-            completed: false,
-            reason: format!("stopped at t = {t:.4} s: {name}"),
-        },
-        SimStatus::NonFinite { t } => RunEnd {
-            completed: false,
-            reason: diverged_at(*t, traj.x_final()),
-        },
-        other => RunEnd {
-            completed: false,
-            reason: format!("{other:?}"),
-        },
-    };
-    let (calls, violations) = (ctrl.calls, ctrl.bound_violations);
-    let samples = record(
-        model,
-        &design.motor,
-        &design.trajectory,
-        &traj,
-        &mut ctrl,
-        end.completed,
-    )?;
-    Ok(ClosedLoopRun {
-        samples,
-        end,
-        allocation_calls: calls,
-        allocation_violations: violations,
-        torque_bounds: c.torque_bounds,
-        voltage_limit: design.motor.voltage_limit,
-        rhs_evals: traj.stats.rhs_evals,
-        circle_radius: match design.trajectory {
-            Reference::Circle { radius, .. } => Some(radius),
-            _ => None,
-        },
-    })
-}
-
-/// How a diverged run ended: the time of the last finite state, and that state.
-fn diverged_at(t: f64, x: Option<&[f64]>) -> String {
-    match x {
-        Some([q0, q1, v0, v1, ..]) => format!(
-            "diverged at t = {t:.4} s: the state became non-finite after q = ({q0:.4e}, {q1:.4e}) m, qd = ({v0:.4e}, {v1:.4e}) m/s (gains, friction or initial speed too large for the step, or the workpiece {LEFT_WORKSPACE})"
-        ),
-        _ => format!("diverged at t = {t:.4} s: the state became non-finite"),
+        self.baselines
+            .push((t, vec![f64::NAN; self.model.n_tendons()]));
+        Ok(())
     }
-}
-
-/// The samples of a run. A run that did not complete is recorded up to the first
-/// sample that can no longer be evaluated (its state had begun to diverge).
-fn record(
-    model: &StiffTendonPositioner,
-    motor: &DcMotor,
-    reference: &Reference,
-    traj: &agon_plant::sim::Trajectory,
-    ctrl: &mut StiffTendonController<'_>,
-    completed: bool,
-) -> Result<Vec<LoopSample>> {
-    let mut out = Vec::with_capacity(traj.len());
-    for i in 0..traj.len() {
-        match sample(model, motor, reference, traj, ctrl, i) {
-            Ok(Some(s)) => out.push(s),
-            Ok(None) => break,
-            Err(_) if !completed => break,
-            Err(e) => return Err(e),
-        }
-    }
-    Ok(out)
-}
-
-fn sample(
-    model: &StiffTendonPositioner,
-    motor: &DcMotor,
-    reference: &Reference,
-    traj: &agon_plant::sim::Trajectory,
-    ctrl: &mut StiffTendonController<'_>,
-    i: usize,
-) -> Result<Option<LoopSample>> {
-    let (Some(x), Some(u)) = (traj.x_at(i), traj.u_at(i)) else {
-        return Ok(None);
-    };
-    if x.iter().chain(u).any(|v| !v.is_finite()) || model.check_configuration(&x[..2]).is_err() {
-        return Ok(None);
-    }
-    let t = traj.t[i];
-    let (q, qd) = (&x[..2], &x[2..4]);
-    let qdd = model.acceleration(q, qd, u)?;
-    let tensions = model.tensions(q, qd, qdd.as_slice(), u)?;
-    let speeds = model.pulley_speeds(q, qd)?;
-    let voltages = u
-        .iter()
-        .zip(&speeds)
-        .map(|(&ti, &wi)| motor.voltage(ti, wi))
-        .collect();
-    let r = reference.at(t);
-    let tracking_error = ((q[0] - r.q[0]).powi(2) + (q[1] - r.q[1]).powi(2)).sqrt();
-    let radial_error = match reference {
-        Reference::Circle { .. } => reference.radial_error(q),
-        _ => tracking_error,
-    };
-    let bias_torques = ctrl.bias_baseline(t, q, qd)?;
-    Ok(Some(LoopSample {
-        t,
-        q: [q[0], q[1]],
-        qd: [qd[0], qd[1]],
-        q_ref: [r.q[0], r.q[1]],
-        radial_error,
-        tracking_error,
-        torques: u.to_vec(),
-        bias_torques,
-        tensions,
-        voltages,
-    }))
 }

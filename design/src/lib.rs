@@ -1,0 +1,35 @@
+//! The design-file layer of agon: reads a TOML design file, checks every value, and wires
+//! it into the typed objects the libraries take ([`agon_verify::Setup`], plants, laws,
+//! allocations). Nothing below this crate sees TOML.
+//!
+//! - [`Design`]: a checked design file; [`Design::thesis_rig`] is the built-in default.
+//! - [`DesignFile`] ([`schema`]): the raw tables as serde reads them.
+//! - [`DesignError`]: the file, the key, its line and why, with the library's error as
+//!   its source.
+//! - [`load_model`]: a `--model` argument (a preset, a design or a URDF file).
+//!
+//! Every table rejects unknown keys; type errors and non-physical values name the file,
+//! the key and its line. See the README for a complete example.
+#![deny(missing_docs)]
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
+)]
+
+mod check;
+mod design;
+pub mod error;
+pub mod models;
+mod plant;
+pub mod schema;
+mod setup;
+mod spans;
+
+pub use design::{Design, WorkspaceDesign, MAX_SIM_SAMPLES, MAX_SIM_STEPS, THESIS_RIG_TOML};
+pub use error::{DesignError, Location};
+pub use models::{load_model, LoadedModel, PRESETS};
+pub use plant::chain_preset;
+pub use schema::{
+    ControllerSpec, DesignFile, InitialSpec, LinkSpec, MotorSpec, PlantSpec, SimulationSpec,
+    TrajectorySpec, WorkspaceSpec,
+};

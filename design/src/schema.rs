@@ -1,0 +1,201 @@
+//! The raw contents of a design file, as serde reads them: one struct per TOML table,
+//! every field optional, unknown keys rejected.
+
+use serde::Deserialize;
+
+/// `[[plant.links]]`: one joint of a serial chain and the link it carries.
+#[derive(Debug, Clone, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct LinkSpec {
+    /// Joint name (default `joint<k>`).
+    pub name: Option<String>,
+    /// `revolute` or `prismatic`.
+    pub joint: String,
+    /// Joint axis in the parent link's frame (3 numbers, not zero).
+    pub axis: Vec<f64>,
+    /// Joint placement: translation from the parent link's frame (m), default zero.
+    pub origin: Option<Vec<f64>>,
+    /// Joint placement: rotation roll, pitch, yaw (rad), as in URDF, default zero.
+    pub rpy: Option<Vec<f64>>,
+    /// Link mass (kg, >= 0).
+    pub mass: f64,
+    /// Centre of mass in the link frame (m), default the link origin.
+    pub com: Option<Vec<f64>>,
+    /// Inertia about the COM in the link frame: `[ixx, iyy, izz, ixy, ixz, iyz]`
+    /// (kg m^2), default zero.
+    pub inertia: Option<Vec<f64>>,
+}
+
+/// `[plant]`: a preset, optionally with parameters overridden, or explicit parameters.
+#[derive(Debug, Clone, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct PlantSpec {
+    /// Base preset: `thesis-rig`, `thesis-rig-elastic`, `ta81-arm`, `planar-2link`.
+    pub preset: Option<String>,
+    /// `tendon-stiff`, `tendon-elastic` or `chain` (implied by a preset or `urdf`).
+    pub kind: Option<String>,
+    /// Chains: a URDF file, relative to the design file.
+    pub urdf: Option<String>,
+    /// Chains: gravity (m/s^2, world frame), default `(0, 0, -9.8)`.
+    pub gravity: Option<Vec<f64>>,
+    /// Chains: the output point on the last link (its frame, m), default its origin.
+    pub tip: Option<Vec<f64>>,
+    /// Chains: explicit joints and links, base first.
+    pub links: Option<Vec<LinkSpec>>,
+    /// Passage points `[[x, y], ...]` (m), at least 3, enclosing the workspace.
+    pub passage_points: Option<Vec<Vec<f64>>>,
+    /// Workpiece mass (kg).
+    pub mass: Option<f64>,
+    /// Pulley radius (m).
+    pub pulley_radius: Option<f64>,
+    /// Rotor inertia (kg m^2).
+    pub rotor_inertia: Option<f64>,
+    /// Coulomb friction at each pulley rim (N).
+    pub coulomb_friction: Option<f64>,
+    /// Elastic tendons: stiffness k (N/m).
+    pub tendon_stiffness: Option<f64>,
+    /// Elastic tendons: damping while taut (N s/m).
+    pub tendon_damping: Option<f64>,
+    /// Elastic tendons: tensions (N) at the initial state, at rest; the free
+    /// lengths are chosen so that `e_i = f_i / k` there (docs/models.md 2.2).
+    pub pretension: Option<Vec<f64>>,
+}
+
+/// `[motor]`: DC motor constants (docs/models.md 2.4).
+#[derive(Debug, Clone, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct MotorSpec {
+    /// Armature resistance (ohm).
+    pub resistance: Option<f64>,
+    /// Torque constant (N m/A).
+    pub torque_constant: Option<f64>,
+    /// Back-EMF constant (V s/rad).
+    pub back_emf_constant: Option<f64>,
+    /// Supply voltage limit (V).
+    pub voltage_limit: Option<f64>,
+}
+
+/// `[controller]`.
+#[derive(Debug, Clone, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerSpec {
+    /// `computed-torque` or `pd-plus`.
+    pub law: Option<String>,
+    /// Natural frequency (rad/s) of the error dynamics.
+    pub wn: Option<f64>,
+    /// Damping ratio.
+    pub zeta: Option<f64>,
+    /// Position gain (1/s^2), instead of `wn`/`zeta`.
+    pub kp: Option<f64>,
+    /// Velocity gain (1/s), instead of `wn`/`zeta`.
+    pub kv: Option<f64>,
+    /// Torque allocation: `clarabel` (the bounded minimum-norm QP, docs/models.md 4.3),
+    /// `fast` (the same QP solved exactly for 4 tendons) or `bias` (the thesis's
+    /// closed form [Y97 (3.6)]).
+    pub allocation: Option<String>,
+    /// Bias torque N (N m) of the `bias` allocation; also the baseline the report
+    /// compares a QP allocation with.
+    pub bias_torque: Option<f64>,
+    /// QP allocations: minimize `|T - T_ref|^2` with this `T_ref` (N m) for every
+    /// motor; absent: minimize `|T|^2`.
+    pub torque_ref: Option<f64>,
+    /// Smallest torque a motor may give (N m): tendons must stay taut.
+    pub torque_min: Option<f64>,
+    /// Largest torque a motor may give (N m).
+    pub torque_max: Option<f64>,
+}
+
+/// `[trajectory]`.
+#[derive(Debug, Clone, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct TrajectorySpec {
+    /// `circle` or `set-point`.
+    pub kind: Option<String>,
+    /// Circle centre (m).
+    pub center: Option<Vec<f64>>,
+    /// Circle radius (m).
+    pub radius: Option<f64>,
+    /// Angular rate (rad/s).
+    pub omega: Option<f64>,
+    /// Phase at t = 0 (rad).
+    pub phase: Option<f64>,
+    /// Set-point target.
+    pub target: Option<Vec<f64>>,
+}
+
+/// `[initial]`: the initial state of the plant.
+#[derive(Debug, Clone, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct InitialSpec {
+    /// Initial position (defaults to the reference at t = 0).
+    pub q: Option<Vec<f64>>,
+    /// Initial velocity (defaults to rest).
+    pub qd: Option<Vec<f64>>,
+}
+
+/// `[simulation]`.
+#[derive(Debug, Clone, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationSpec {
+    /// Simulated time (s).
+    pub duration: Option<f64>,
+    /// `rk4` or `dopri5`.
+    pub method: Option<String>,
+    /// RK4 step (s).
+    pub step: Option<f64>,
+    /// Output sample interval (s).
+    pub output_step: Option<f64>,
+    /// DOPRI5 relative tolerance.
+    pub rtol: Option<f64>,
+    /// DOPRI5 absolute tolerance.
+    pub atol: Option<f64>,
+}
+
+/// `[workspace]`: the wrench set of the wrench-feasible workspace map.
+#[derive(Debug, Clone, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct WorkspaceSpec {
+    /// `box`, `disk` or `trajectory` (the forces `m qdd_d(t)` the reference needs).
+    pub wrench: Option<String>,
+    /// Box: `[fx_min, fx_max]` (N).
+    pub fx: Option<Vec<f64>>,
+    /// Box: `[fy_min, fy_max]` (N).
+    pub fy: Option<Vec<f64>>,
+    /// Disk: centre (N).
+    pub center: Option<Vec<f64>>,
+    /// Disk: radius (N).
+    pub radius: Option<f64>,
+    /// Grid points per axis over the workspace's bounding box.
+    pub grid: Option<usize>,
+}
+
+/// The raw contents of a design file.
+#[derive(Debug, Clone, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct DesignFile {
+    /// Short name, used in report titles.
+    pub name: Option<String>,
+    /// One-paragraph description.
+    pub description: Option<String>,
+    /// `[plant]`.
+    #[serde(default)]
+    pub plant: PlantSpec,
+    /// `[motor]`.
+    #[serde(default)]
+    pub motor: MotorSpec,
+    /// `[controller]`.
+    #[serde(default)]
+    pub controller: ControllerSpec,
+    /// `[trajectory]`.
+    #[serde(default)]
+    pub trajectory: TrajectorySpec,
+    /// `[initial]`.
+    #[serde(default)]
+    pub initial: InitialSpec,
+    /// `[simulation]`.
+    #[serde(default)]
+    pub simulation: SimulationSpec,
+    /// `[workspace]`.
+    #[serde(default)]
+    pub workspace: WorkspaceSpec,
+}

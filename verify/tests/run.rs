@@ -1,0 +1,110 @@
+//! `run_closed_loop` against independent references: the closed-form error response
+//! of computed torque through the exact 4-tendon allocation, PD+ converging through the
+//! Clarabel allocation, and the refusal of a plant it cannot run. Setups are built
+//! from typed values (no design file).
+
+use agon_plant::tendon::TendonGeometry;
+use agon_plant::{
+    DcMotor, ElasticTendonPositioner, PlantModel, StiffTendonPositioner, TendonParams,
+};
+use agon_synth::{AllocationKind, ControllerDesign, LawKind, PdGains, Reference};
+use agon_verify::{run_closed_loop, IntegratorKind, Setup, SimulationDesign};
+
+/// `e(t)` of `e'' + kv e' + kp e = 0`, `e(0) = e0`, `e'(0) = v0`, in closed form for
+/// each damping case (under-, critically and over-damped).
+fn closed_form(kp: f64, kv: f64, e0: f64, v0: f64, t: f64) -> f64 {
+    let disc = kv * kv - 4.0 * kp;
+    if disc < 0.0 {
+        let (s, wd) = (-kv / 2.0, (-disc).sqrt() / 2.0);
+        (s * t).exp() * (e0 * (wd * t).cos() + (v0 - s * e0) / wd * (wd * t).sin())
+    } else if disc == 0.0 {
+        let s = -kv / 2.0;
+        (s * t).exp() * (e0 + (v0 - s * e0) * t)
+    } else {
+        let (s1, s2) = ((-kv + disc.sqrt()) / 2.0, (-kv - disc.sqrt()) / 2.0);
+        let a = (v0 - s2 * e0) / (s1 - s2);
+        a * (s1 * t).exp() + (e0 - a) * (s2 * t).exp()
+    }
+}
+
+fn setup(law: &str, fast: bool, target: [f64; 2], q0: [f64; 2]) -> Setup {
+    // The thesis rig's square (side 0.16 m) and parameters [Y97 5.1], kp = 2500,
+    // kv = 50, the torque window [0.005, 1.13] N m about T_ref = 0.055 N m.
+    let a = 0.08;
+    let geometry = TendonGeometry::new(&[[-a, 0.0], [0.0, -a], [a, 0.0], [0.0, a]]).unwrap();
+    let plant = StiffTendonPositioner::new(geometry, TendonParams::thesis()).unwrap();
+    let (kp, kv) = (2500.0_f64, 50.0);
+    let gains = PdGains {
+        kp,
+        kv,
+        wn: kp.sqrt(),
+        zeta: kv / (2.0 * kp.sqrt()),
+    };
+    Setup {
+        plant: PlantModel::TendonStiff(plant),
+        motor: DcMotor::clifton_jdth_2250(),
+        controller: ControllerDesign {
+            law: LawKind::from_key(law).unwrap(),
+            gains,
+            allocation: AllocationKind::Qp {
+                fast,
+                torque_ref: Some(0.055),
+            },
+            torque_bounds: [0.005, 1.13],
+            bias_torque: 0.055,
+        },
+        reference: Reference::SetPoint { q: target.to_vec() },
+        q0: q0.to_vec(),
+        qd0: vec![0.0; 2],
+        simulation: SimulationDesign {
+            duration: 0.3,
+            output_step: 1e-3,
+            integrator: IntegratorKind::Rk4 { step: 1e-4 },
+        },
+    }
+}
+
+#[test]
+fn run_closed_loop_follows_the_closed_form_with_the_bounds_inactive() {
+    // The whole design path: computed torque, the exact 4-tendon allocation (which
+    // reproduces w to rounding while no bound is active) and the stiff rig. A 10 mm
+    // by 5 mm set-point step, k_p = 2500, k_v = 50 (zeta = 0.5): every torque stays
+    // strictly inside [T_min, T_max] = [0.005, 1.13] N m, so the error follows the
+    // closed form of e'' + k_v e' + k_p e = 0 from e(0) = q0 - target, edot(0) = 0
+    // (observed: 4.1e-14 m at worst; tolerance 1e-9 m).
+    let run = run_closed_loop(&setup("computed-torque", true, [0.01, 0.005], [0.0, 0.0])).unwrap();
+    assert!(run.end.completed, "{:?}", run.end);
+    assert_eq!(run.allocation_violations, 0);
+    assert_eq!(run.samples.len(), 301);
+    let mut worst: f64 = 0.0;
+    for s in &run.samples {
+        assert!(s.torques.iter().all(|&t| t > 0.005 && t < 1.13), "{s:?}");
+        for k in 0..2 {
+            let exact = closed_form(2500.0, 50.0, [-0.01, -0.005][k], 0.0, s.t);
+            worst = worst.max((s.q[k] - [0.01, 0.005][k] - exact).abs());
+        }
+        assert_eq!(s.q_ref, [0.01, 0.005]);
+    }
+    assert!(worst < 1e-9, "worst {worst:e} m");
+}
+
+#[test]
+fn run_closed_loop_runs_pd_plus_and_refuses_an_elastic_rig() {
+    // PD+ on the same step converges to the target (its linearization at q0 is
+    // the computed-torque error dynamics, docs/models.md 4.3): at 0.3 s the linear
+    // envelope e^(-zeta wn t) = e^(-7.5) ~ 5.5e-4 of the 11.2 mm step is 6 um;
+    // PD+ is not exactly linear (observed 7.1 um), so the bound is 20 um.
+    let run = run_closed_loop(&setup("pd-plus", false, [0.01, 0.005], [0.0, 0.0])).unwrap();
+    assert!(run.end.completed, "{:?}", run.end);
+    let last = run.samples.last().unwrap();
+    assert!(last.tracking_error < 2e-5, "{last:?}");
+    assert!(run.samples[0].tracking_error > 0.011);
+
+    let mut elastic = setup("pd-plus", false, [0.01, 0.005], [0.0, 0.0]);
+    elastic.plant = PlantModel::TendonElastic(ElasticTendonPositioner::thesis_rig());
+    let e = run_closed_loop(&elastic).unwrap_err().to_string();
+    assert!(
+        e.contains("plant.kind") && e.contains("tendon-stiff"),
+        "{e}"
+    );
+}
