@@ -148,7 +148,7 @@ fn default_report_writes_the_figures_and_summary() {
     let v: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(v["all_properties_hold"], serde_json::Value::Bool(true));
-    // EXPERIMENTS.md Y1: the circle of radius 4 cm is tracked; the settled radius is 4 cm.
+    // docs/experiments.md Y1: the circle of radius 4 cm is tracked; the settled radius is 4 cm.
     let r = v["summary"]["steady_radius"].as_f64().unwrap();
     assert!((r - 0.04).abs() < 1e-4, "radius {r}");
     // Running again replaces the folder whole (no staging directories left behind).
@@ -163,7 +163,7 @@ fn default_report_writes_the_figures_and_summary() {
 
 #[test]
 fn gains_pd_reproduces_the_thesis_gains_in_every_format() {
-    // EXPERIMENTS.md Y1 / [Y97] 3.1.1: wn = 125.6, zeta = 0.707 -> kv = 177.6, kp = 15775.36.
+    // docs/experiments.md Y1 / [Y97] 3.1.1: wn = 125.6, zeta = 0.707 -> kv = 177.6, kp = 15775.36.
     let o = agon(&[
         "gains",
         "pd",
@@ -195,7 +195,7 @@ fn gains_pd_reproduces_the_thesis_gains_in_every_format() {
 
 #[test]
 fn decentralized_observer_reproduces_the_thesis_gains() {
-    // EXPERIMENTS.md Y11 / [Y97] (3.37)-(3.39): poles -20, -30, -50 with r/J = 1e4
+    // docs/experiments.md Y11 / [Y97] (3.37)-(3.39): poles -20, -30, -50 with r/J = 1e4
     // give k = (100, 3100, -3).
     let o = agon(&[
         "observer",

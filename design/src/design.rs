@@ -50,7 +50,7 @@ pub const THESIS_RIG_TOML: &str = include_str!("../../designs/thesis-rig.toml");
 
 impl Design {
     /// The built-in default: the thesis rig, stiff tendons, computed torque with
-    /// the thesis's gains tracking the 4 cm circle at 5 rad/s (EXPERIMENTS.md Y1).
+    /// the thesis's gains tracking the 4 cm circle at 5 rad/s (docs/experiments.md Y1).
     ///
     /// # Errors
     /// Never in practice (the file is tested); a [`DesignError`] if it were broken.

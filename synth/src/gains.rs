@@ -22,7 +22,7 @@ pub struct PdGains {
 /// characteristic polynomial `s^2 + 2 zeta wn s + wn^2`.
 ///
 /// The thesis's wn = 125.6 rad/s (20 Hz), zeta = 0.707 give k_v = 177.6 and
-/// k_p = 15775.36 [Y97 3.1.1, EXPERIMENTS.md Y1].
+/// k_p = 15775.36 [Y97 3.1.1, docs/experiments.md Y1].
 ///
 /// # Errors
 /// [`crate::SynthError::OutOfRange`] unless `wn > 0` and `zeta > 0` are finite and
@@ -36,7 +36,7 @@ pub struct PdGains {
 /// ```
 ///
 /// # References
-/// [Y97] 3.1.1, eq. (3.3) error dynamics; EXPERIMENTS.md Y1.
+/// [Y97] 3.1.1, eq. (3.3) error dynamics; docs/experiments.md Y1.
 pub fn pd_gains(wn: f64, zeta: f64) -> Result<PdGains> {
     check_positive("wn (natural frequency, rad/s)", wn)?;
     check_positive("zeta (damping ratio)", zeta)?;

@@ -37,7 +37,7 @@ fn ogata_example_10_1_place_and_acker() {
     }
 }
 
-/// EXPERIMENTS.md Y11 / [Y97] 3.2: r = 0.01 m, J = 1e-6 kg m^2, poles -20, -30, -50
+/// docs/experiments.md Y11 / [Y97] 3.2: r = 0.01 m, J = 1e-6 kg m^2, poles -20, -30, -50
 /// give k = (100, 3100, -3).
 #[test]
 fn y11_thesis_observer_gains() {

@@ -29,7 +29,7 @@ fn shipped_thesis_rig_is_the_built_in_default() {
     let built_in = Design::thesis_rig().unwrap();
     assert_eq!(file.setup.plant, built_in.setup.plant);
     assert_eq!(file.setup.controller, built_in.setup.controller);
-    // [Y97] 5.1 and EXPERIMENTS.md Y1: wn = 125.6, zeta = 0.707 -> kp = 15775.36, kv = 177.6.
+    // [Y97] 5.1 and docs/experiments.md Y1: wn = 125.6, zeta = 0.707 -> kp = 15775.36, kv = 177.6.
     assert!((file.setup.controller.gains.kp - 15775.36).abs() < 1e-9);
     assert!((file.setup.controller.gains.kv - 177.5984).abs() < 1e-9);
     assert_eq!(file.setup.controller.law.key(), "computed-torque");

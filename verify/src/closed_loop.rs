@@ -118,7 +118,7 @@ fn worst_margin(
 /// `u_V = (R / k_t) T + k_e thetad` (docs/models.md 2.4), evaluated at every output sample.
 ///
 /// # References
-/// docs/models.md 2.1, 2.4, 4.3; EXPERIMENTS.md Y1.
+/// docs/models.md 2.1, 2.4, 4.3; docs/experiments.md Y1.
 pub fn check_run(run: &ClosedLoopRun, settle_band: f64) -> LoopCheck {
     let s = &run.samples;
     let half = s.len() / 2;

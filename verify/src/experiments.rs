@@ -1,4 +1,4 @@
-//! The papers' published results (EXPERIMENTS.md) set against our runs.
+//! The papers' published results (docs/experiments.md) set against our runs.
 
 use serde::Serialize;
 
@@ -24,10 +24,10 @@ pub struct PaperComparison {
 /// after about 60 ms).
 pub const Y1_SETTLE_BAND: f64 = 1e-4;
 
-/// Longest radial settling time we accept as "about 60 ms" (EXPERIMENTS.md Y1).
+/// Longest radial settling time we accept as "about 60 ms" (docs/experiments.md Y1).
 pub const Y1_SETTLE_LIMIT: f64 = 0.1;
 
-/// EXPERIMENTS.md Y1 ([Y97] 5.2, stiff tendons, computed torque, wn = 125.6 rad/s,
+/// docs/experiments.md Y1 ([Y97] 5.2, stiff tendons, computed torque, wn = 125.6 rad/s,
 /// zeta = 0.707, N = 0.055, 4 cm circle at 5 rad/s): the radial error converges to
 /// zero in about 60 ms, all torques stay positive, all voltages stay below 24 V.
 ///

@@ -108,3 +108,33 @@ fn run_closed_loop_runs_pd_plus_and_refuses_an_elastic_rig() {
         "{e}"
     );
 }
+
+#[test]
+fn a_review_adds_the_start_at_the_centre_only_for_a_circle_started_elsewhere() {
+    // The scenarios of docs/experiments.md Y1-Y7: the thesis does not say where the
+    // workpiece starts, so a circle started on the circle is also run from rest at
+    // its centre; a circle started at its centre, or a set point, is run once.
+    let mut s = setup("computed-torque", true, [0.0, 0.0], [0.04, 0.0]);
+    s.reference = Reference::circle([0.0, 0.0], 0.04, 5.0, 0.0).unwrap();
+    s.simulation.duration = 0.02;
+    let r = agon_verify::review(&s).unwrap();
+    assert_eq!(r.extra.len(), 1);
+    let step = &r.extra[0];
+    assert_eq!(step.slug, "step-start");
+    assert_eq!(step.run.samples[0].q, [0.0, 0.0]);
+    assert_eq!(step.run.samples[0].qd, [0.0, 0.0]);
+    assert_eq!(r.main.run.samples[0].q, [0.04, 0.0]);
+    // The Y1 rows read settling from the step and torques from both runs.
+    assert!(
+        r.comparisons.iter().all(|c| c.id == "Y1"),
+        "{:?}",
+        r.comparisons
+    );
+    assert!(!r.comparisons.is_empty());
+
+    s.q0 = vec![0.0, 0.0];
+    assert!(agon_verify::review(&s).unwrap().extra.is_empty());
+    let mut set_point = setup("computed-torque", true, [0.01, 0.0], [0.0, 0.0]);
+    set_point.simulation.duration = 0.02;
+    assert!(agon_verify::review(&set_point).unwrap().extra.is_empty());
+}
