@@ -13,17 +13,9 @@ use crate::plant::{build_plant, elastic_at};
 use crate::schema::DesignFile;
 use crate::setup::{
     build_controller, build_motor, build_simulation, build_trajectory, build_workspace,
+    WorkspaceDesign,
 };
 use crate::spans::KeyIndex;
-
-/// A checked wrench-feasible-workspace request.
-#[derive(Debug, Clone, PartialEq)]
-pub struct WorkspaceDesign {
-    /// The net forces every grid point must be able to produce.
-    pub wrench: agon_synth::WrenchSet,
-    /// Grid points per axis.
-    pub grid: usize,
-}
 
 /// A checked design: every value validated for shape, finiteness and physical sense.
 #[derive(Debug, Clone, PartialEq)]
@@ -94,15 +86,6 @@ impl Design {
         self.setup.n_motors()
     }
 }
-
-/// Most RK4 steps a design's simulation may take, for a 4-motor rig (a plant with
-/// more actuators is allowed proportionally fewer): a step of the thesis rig with
-/// the Clarabel allocation costs about 0.1 ms in a release build, so this is a
-/// couple of minutes per run.
-pub const MAX_SIM_STEPS: f64 = 1e6;
-
-/// Most output samples a design's simulation may record (each is kept in memory).
-pub const MAX_SIM_SAMPLES: f64 = 1e6;
 
 fn build(raw: DesignFile, ctx: &Ctx<'_>, base_dir: &Path) -> Result<Design, DesignError> {
     let plant = build_plant(&raw, ctx, base_dir)?;

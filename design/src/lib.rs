@@ -25,7 +25,7 @@ pub mod schema;
 mod setup;
 mod spans;
 
-pub use design::{Design, WorkspaceDesign, MAX_SIM_SAMPLES, MAX_SIM_STEPS, THESIS_RIG_TOML};
+pub use design::{Design, THESIS_RIG_TOML};
 pub use error::{DesignError, Location};
 pub use models::{load_model, LoadedModel, PRESETS};
 pub use plant::chain_preset;
@@ -33,3 +33,4 @@ pub use schema::{
     ControllerSpec, DesignFile, InitialSpec, LinkSpec, MotorSpec, PlantSpec, SimulationSpec,
     TrajectorySpec, WorkspaceSpec,
 };
+pub use setup::{WorkspaceDesign, MAX_SIM_SAMPLES, MAX_SIM_STEPS};

@@ -11,9 +11,26 @@ use agon_synth::{
 use agon_verify::{IntegratorKind, SimulationDesign};
 
 use crate::check::{checked_arr, checked_vec, finite, opt_arr, positive, Ctx};
-use crate::design::{WorkspaceDesign, MAX_SIM_SAMPLES, MAX_SIM_STEPS};
 use crate::error::DesignError;
 use crate::schema::{ControllerSpec, MotorSpec, SimulationSpec, TrajectorySpec, WorkspaceSpec};
+
+/// A checked wrench-feasible-workspace request.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WorkspaceDesign {
+    /// The net forces every grid point must be able to produce.
+    pub wrench: agon_synth::WrenchSet,
+    /// Grid points per axis.
+    pub grid: usize,
+}
+
+/// Most RK4 steps a design's simulation may take, for a 4-motor rig (a plant with
+/// more actuators is allowed proportionally fewer): a step of the thesis rig with
+/// the Clarabel allocation costs about 0.1 ms in a release build, so this is a
+/// couple of minutes per run.
+pub const MAX_SIM_STEPS: f64 = 1e6;
+
+/// Most output samples a design's simulation may record (each is kept in memory).
+pub const MAX_SIM_SAMPLES: f64 = 1e6;
 
 pub(crate) fn build_motor(m: &MotorSpec, ctx: &Ctx<'_>) -> Result<DcMotor, DesignError> {
     let base = DcMotor::clifton_jdth_2250();

@@ -15,7 +15,7 @@ pub enum SynthError {
     /// The model rejected a state or parameter.
     #[error(transparent)]
     Plant(#[from] PlantError),
-    /// Torque bounds broke the rule of [`crate::allocation::TorqueBounds`].
+    /// Torque bounds broke the rule of [`crate::TorqueBounds`].
     #[error(transparent)]
     TorqueBounds(#[from] BoundsError),
     /// A vector or matrix had the wrong shape.
