@@ -82,13 +82,7 @@ pub(crate) fn build_controller(
         (None, None, Some(kp), Some(kv)) => {
             positive(ctx, "controller", "kp", kp)?;
             positive(ctx, "controller", "kv", kv)?;
-            let wn = kp.sqrt();
-            PdGains {
-                kp,
-                kv,
-                wn,
-                zeta: kv / (2.0 * wn),
-            }
+            PdGains::from_kp_kv(kp, kv)
         }
         (None, None, None, None) => {
             pd_gains(125.6, 0.707).map_err(|e| ctx.synth_at("controller", "wn", e))?

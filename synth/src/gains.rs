@@ -18,6 +18,39 @@ pub struct PdGains {
     pub zeta: f64,
 }
 
+impl PdGains {
+    /// Gains given directly as `k_p > 0`, `k_v > 0` (checked by the caller), with the
+    /// `wn = sqrt(k_p)` and `zeta = k_v / (2 wn)` they place [Y97 (3.3)].
+    pub fn from_kp_kv(kp: f64, kv: f64) -> Self {
+        let wn = kp.sqrt();
+        Self {
+            kp,
+            kv,
+            wn,
+            zeta: kv / (2.0 * wn),
+        }
+    }
+
+    /// The error `e(t)` of `e'' + k_v e' + k_p e = 0` from `e(0) = e0`, `e'(0) = v0`, in
+    /// closed form for each damping case (under-, critically and over-damped): what a
+    /// computed-torque loop with these gains does while no bound acts [Y97 (3.3)].
+    pub fn error_response(&self, e0: f64, v0: f64, t: f64) -> f64 {
+        let (kp, kv) = (self.kp, self.kv);
+        let disc = kv * kv - 4.0 * kp;
+        if disc < 0.0 {
+            let (s, wd) = (-kv / 2.0, (-disc).sqrt() / 2.0);
+            (s * t).exp() * (e0 * (wd * t).cos() + (v0 - s * e0) / wd * (wd * t).sin())
+        } else if disc == 0.0 {
+            let s = -kv / 2.0;
+            (s * t).exp() * (e0 + (v0 - s * e0) * t)
+        } else {
+            let (s1, s2) = ((-kv + disc.sqrt()) / 2.0, (-kv - disc.sqrt()) / 2.0);
+            let a = (v0 - s2 * e0) / (s1 - s2);
+            a * (s1 * t).exp() + (e0 - a) * (s2 * t).exp()
+        }
+    }
+}
+
 /// `k_p = wn^2`, `k_v = 2 zeta wn`: the gains that give each error coordinate the
 /// characteristic polynomial `s^2 + 2 zeta wn s + wn^2`.
 ///

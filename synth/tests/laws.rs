@@ -15,13 +15,7 @@ fn rig() -> StiffTendonPositioner {
 }
 
 fn gains(kp: f64, kv: f64) -> PdGains {
-    let wn = kp.sqrt();
-    PdGains {
-        kp,
-        kv,
-        wn,
-        zeta: kv / (2.0 * wn),
-    }
+    PdGains::from_kp_kv(kp, kv)
 }
 
 fn law(key: &str, sys: &dyn NaturalSystem, g: &PdGains, r: &Reference) -> Box<dyn ControlLaw> {
@@ -195,21 +189,9 @@ fn the_registry_names_each_law_once_and_the_report_labels_are_unchanged() {
     }
 }
 
-/// `e(t)` of `e'' + kv e' + kp e = 0`, `e(0) = e0`, `e'(0) = v0`, in closed form for
-/// each damping case (under-, critically and over-damped).
+/// `e(t)` of `e'' + kv e' + kp e = 0`: the closed form of [`PdGains::error_response`].
 fn closed_form(kp: f64, kv: f64, e0: f64, v0: f64, t: f64) -> f64 {
-    let disc = kv * kv - 4.0 * kp;
-    if disc < 0.0 {
-        let (s, wd) = (-kv / 2.0, (-disc).sqrt() / 2.0);
-        (s * t).exp() * (e0 * (wd * t).cos() + (v0 - s * e0) / wd * (wd * t).sin())
-    } else if disc == 0.0 {
-        let s = -kv / 2.0;
-        (s * t).exp() * (e0 + (v0 - s * e0) * t)
-    } else {
-        let (s1, s2) = ((-kv + disc.sqrt()) / 2.0, (-kv - disc.sqrt()) / 2.0);
-        let a = (v0 - s2 * e0) / (s1 - s2);
-        a * (s1 * t).exp() + (e0 - a) * (s2 * t).exp()
-    }
+    PdGains::from_kp_kv(kp, kv).error_response(e0, v0, t)
 }
 
 /// Simulates `M qdd + C qd = w` on the thesis rig with `law`'s `w` applied directly
@@ -341,4 +323,30 @@ fn pd_plus_lyapunov_function_decreases_as_its_analytic_derivative_says() {
         mismatch < 1e-8,
         "dV/dt vs -k_v |edot|^2: {mismatch:e} of V(0)"
     );
+}
+
+#[test]
+fn the_closed_form_error_response_solves_its_equation_in_every_damping_case() {
+    // The reference itself, checked against its definition: e(0) = e0, e'(0) = v0 and
+    // e'' + kv e' + kp e = 0 by central differences, for zeta = 0.5, 1 and 2. Step
+    // h = 1e-5 s: with the fastest pole |s| = 187 /s (zeta = 2), the truncation errors
+    // h^2 |e'''| / 6 and h^2 |e''''| / 12 are below ~2e-6 m/s and ~2e-4 m/s^2, and the
+    // rounding of the second difference ~eps |e| / h^2 ~ 1e-8: hence the tolerances
+    // 1e-5 m/s and 1e-4 kp |e0| = 2.5e-3 m/s^2; a wrong formula is off by O(kp |e0|).
+    for (kp, kv) in [(2500.0, 50.0), (2500.0, 100.0), (2500.0, 200.0)] {
+        let g = PdGains::from_kp_kv(kp, kv);
+        let (e0, v0, h) = (0.01, -0.3, 1e-5);
+        let e = |t: f64| g.error_response(e0, v0, t);
+        assert!((e(0.0) - e0).abs() < 1e-15);
+        assert!(((e(h) - e(-h)) / (2.0 * h) - v0).abs() < 1e-5);
+        for t in [0.01, 0.05, 0.2] {
+            let d1 = (e(t + h) - e(t - h)) / (2.0 * h);
+            let d2 = (e(t + h) - 2.0 * e(t) + e(t - h)) / (h * h);
+            let residual = d2 + kv * d1 + kp * e(t);
+            assert!(
+                residual.abs() < 1e-4 * kp * e0,
+                "kv {kv}, t {t}: {residual:e}"
+            );
+        }
+    }
 }

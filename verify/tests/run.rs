@@ -10,21 +10,9 @@ use agon_plant::{
 use agon_synth::{AllocationKind, ControllerDesign, LawKind, PdGains, Reference};
 use agon_verify::{run_closed_loop, IntegratorKind, Setup, SimulationDesign};
 
-/// `e(t)` of `e'' + kv e' + kp e = 0`, `e(0) = e0`, `e'(0) = v0`, in closed form for
-/// each damping case (under-, critically and over-damped).
+/// `e(t)` of `e'' + kv e' + kp e = 0`: the closed form of [`PdGains::error_response`].
 fn closed_form(kp: f64, kv: f64, e0: f64, v0: f64, t: f64) -> f64 {
-    let disc = kv * kv - 4.0 * kp;
-    if disc < 0.0 {
-        let (s, wd) = (-kv / 2.0, (-disc).sqrt() / 2.0);
-        (s * t).exp() * (e0 * (wd * t).cos() + (v0 - s * e0) / wd * (wd * t).sin())
-    } else if disc == 0.0 {
-        let s = -kv / 2.0;
-        (s * t).exp() * (e0 + (v0 - s * e0) * t)
-    } else {
-        let (s1, s2) = ((-kv + disc.sqrt()) / 2.0, (-kv - disc.sqrt()) / 2.0);
-        let a = (v0 - s2 * e0) / (s1 - s2);
-        a * (s1 * t).exp() + (e0 - a) * (s2 * t).exp()
-    }
+    PdGains::from_kp_kv(kp, kv).error_response(e0, v0, t)
 }
 
 fn setup(law: &str, fast: bool, target: [f64; 2], q0: [f64; 2]) -> Setup {
@@ -33,13 +21,7 @@ fn setup(law: &str, fast: bool, target: [f64; 2], q0: [f64; 2]) -> Setup {
     let a = 0.08;
     let geometry = TendonGeometry::new(&[[-a, 0.0], [0.0, -a], [a, 0.0], [0.0, a]]).unwrap();
     let plant = StiffTendonPositioner::new(geometry, TendonParams::thesis()).unwrap();
-    let (kp, kv) = (2500.0_f64, 50.0);
-    let gains = PdGains {
-        kp,
-        kv,
-        wn: kp.sqrt(),
-        zeta: kv / (2.0 * kp.sqrt()),
-    };
+    let gains = PdGains::from_kp_kv(2500.0, 50.0);
     Setup {
         plant: PlantModel::TendonStiff(plant),
         motor: DcMotor::clifton_jdth_2250(),

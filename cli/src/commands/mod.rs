@@ -98,3 +98,26 @@ pub fn emit(
     }
     Ok(())
 }
+
+/// The design `--design` names, or the built-in thesis rig without one.
+///
+/// # Errors
+/// The file's [`agon_design::DesignError`] (file, key, line).
+pub(crate) fn read_design(path: Option<&std::path::Path>) -> anyhow::Result<agon_design::Design> {
+    Ok(match path {
+        Some(p) => agon_design::Design::from_file(p)?,
+        None => agon_design::Design::thesis_rig()?,
+    })
+}
+
+/// The design's wrench-feasible workspace map (`None` when its plant or bounds have
+/// none); its errors are placed under `[workspace]`.
+///
+/// # Errors
+/// The map's synthesis error.
+pub(crate) fn workspace_map(
+    design: &agon_design::Design,
+) -> anyhow::Result<Option<agon_synth::WrenchFeasibleMap>> {
+    use anyhow::Context;
+    design.workspace_map().context("[workspace]")
+}

@@ -70,10 +70,7 @@ fn parse_pole(s: &str) -> anyhow::Result<(f64, f64)> {
 
 /// Runs the command.
 pub fn run(args: &ObserverArgs) -> anyhow::Result<Outcome> {
-    let design = match &args.design {
-        Some(p) => agon_design::Design::from_file(p)?,
-        None => agon_design::Design::thesis_rig()?,
-    };
+    let design = super::read_design(args.design.as_deref())?;
     let params = match &design.setup.plant {
         agon_plant::PlantModel::TendonStiff(p) => p.params,
         agon_plant::PlantModel::TendonElastic(p) => p.params,

@@ -2,6 +2,7 @@
 
 use std::path::PathBuf;
 
+use anyhow::Context;
 use clap::Args;
 
 use crate::Outcome;
@@ -25,22 +26,13 @@ pub struct ReportArgs {
 pub fn run(args: &ReportArgs) -> anyhow::Result<Outcome> {
     let dest = agon_reports::Destination::new(&args.out, args.force)
         .map_err(|e| anyhow::anyhow!("--out {e}"))?;
-    let design = match &args.design {
-        Some(p) => agon_design::Design::from_file(p)?,
-        None => agon_design::Design::thesis_rig()?,
-    };
+    let design = super::read_design(args.design.as_deref())?;
     let review = agon_verify::review(&design.setup)
-        .map_err(|e| anyhow::Error::new(e).context(format!("invalid design {}", design.source)))?;
-    let workspace = design
-        .workspace_map()
-        .map_err(|source| agon_reports::ReportError::Synth {
-            context: "[workspace]".into(),
-            source,
-        })?
-        .map(|map| {
-            let caption = agon_reports::workspace_caption(&design);
-            (map, caption)
-        });
+        .with_context(|| format!("invalid design {}", design.source))?;
+    let workspace = super::workspace_map(&design)?.map(|map| {
+        let caption = agon_reports::workspace_caption(&design);
+        (map, caption)
+    });
     let report = agon_reports::DesignReport {
         design: &design,
         main: review.main,

@@ -26,17 +26,8 @@ pub struct WorkspaceArgs {
 pub fn run(args: &WorkspaceArgs) -> anyhow::Result<Outcome> {
     let dest = agon_reports::Destination::new(&args.out, args.force)
         .map_err(|e| anyhow::anyhow!("--out {e}"))?;
-    let design = match &args.design {
-        Some(p) => agon_design::Design::from_file(p)?,
-        None => agon_design::Design::thesis_rig()?,
-    };
-    let map = design
-        .workspace_map()
-        .map_err(|source| agon_reports::ReportError::Synth {
-            context: "[workspace]".into(),
-            source,
-        })?
-        .ok_or_else(|| agon_reports::ReportError::InvalidInput {
+    let design = super::read_design(args.design.as_deref())?;
+    let map = super::workspace_map(&design)?.ok_or_else(|| agon_reports::ReportError::InvalidInput {
             what: format!("{}: controller.torque_max", design.source),
             reason: "the wrench-feasible workspace needs a stiff tendon rig and a finite torque_max (N m)".into(),
         })?;
