@@ -1,0 +1,139 @@
+//! The table of the design: plant, law and gains, allocation, bounds, motor,
+//! reference, initial state and integrator.
+
+use super::{Design, PlantModel, Reference};
+use crate::error::ReportError;
+use crate::table::{Cell, Table};
+
+pub(super) fn design_table(design: &Design) -> Result<Table, ReportError> {
+    let mut rows: Vec<Vec<Cell>> = Vec::new();
+    let mut push = |k: &str, v: String| rows.push(vec![Cell::from(k), Cell::Text(v)]);
+    match &design.plant {
+        PlantModel::TendonStiff(p) => {
+            push("plant", format!("stiff tendons, {} tendons", p.n_tendons()));
+            let pts: Vec<String> = p
+                .geometry
+                .passage_points()
+                .iter()
+                .map(|v| format!("({}, {})", v.x, v.y))
+                .collect();
+            push("passage points [m]", pts.join(", "));
+            push("workpiece mass m [kg]", p.params.mass.to_string());
+            push("pulley radius r [m]", p.params.pulley_radius.to_string());
+            push(
+                "rotor inertia J [kg m^2]",
+                p.params.rotor_inertia.to_string(),
+            );
+            push(
+                "pulley Coulomb friction alpha [N]",
+                p.params.coulomb_friction.to_string(),
+            );
+        }
+        PlantModel::TendonElastic(p) => {
+            push(
+                "plant",
+                format!(
+                    "elastic tendons, {} tendons, k = {} N/m",
+                    p.n_tendons(),
+                    p.stiffness
+                ),
+            );
+        }
+        other => push("plant", format!("{other:?}")),
+    }
+    let c = &design.controller;
+    // The law describes itself: its name and equation, then its gains.
+    let law = c
+        .law
+        .build(design.plant.system(), &c.gains, &design.trajectory)
+        .map_err(|e| {
+            ReportError::invalid(
+                format!("design {}: controller.law", design.source),
+                e.to_string(),
+            )
+        })?;
+    push("law", law.label());
+    for (item, value) in law.gain_rows() {
+        push(&item, value);
+    }
+    push(
+        "allocation",
+        match c.allocation {
+            agon_synth::design::AllocationKind::Bias { bias_torque } => format!(
+                "bias: T = B^+ w + (I - B^+ B) N, N = {bias_torque} N m [Y97 (3.6)]; bounds are reported, never clipped"
+            ),
+            other => format!("{other:?}"),
+        },
+    );
+    push(
+        "torque bounds [N m]",
+        format!("[{}, {}]", c.torque_bounds[0], c.torque_bounds[1]),
+    );
+    push(
+        "motor",
+        format!(
+            "R = {} ohm, k_t = {} N m/A, k_e = {} V s/rad, limit {} V",
+            design.motor.resistance,
+            design.motor.torque_constant,
+            design.motor.back_emf_constant,
+            design.motor.voltage_limit
+        ),
+    );
+    if let Reference::Circle {
+        center,
+        radius,
+        omega,
+        phase,
+    } = &design.trajectory
+    {
+        push(
+            "reference",
+            format!(
+                "circle centre ({}, {}) m, radius {radius} m, {omega} rad/s, phase {phase} rad",
+                center[0], center[1]
+            ),
+        );
+    }
+    push(
+        "initial state",
+        format!("q0 = {:?} m, qd0 = {:?} m/s", design.q0, design.qd0),
+    );
+    push(
+        "integrator",
+        format!(
+            "{:?}, output every {} s, {} s",
+            design.simulation.integrator, design.simulation.output_step, design.simulation.duration
+        ),
+    );
+    Table::from_rows("Design", ["item", "value"], rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The design table asks the law for its rows; for both registered laws they
+    /// are the rows the table printed before the law trait (byte for byte).
+    #[test]
+    fn the_design_table_prints_each_laws_label_and_gains() {
+        let base = Design::thesis_rig().unwrap();
+        let gains =
+            "kp = 15775.360000 1/s^2, kv = 177.598400 1/s (wn = 125.6000 rad/s, zeta = 0.7070)";
+        for (key, label) in [
+            ("computed-torque", "computed torque [Y97 (3.3)]"),
+            ("pd-plus", "PD+ with K = M(q0) k [Y97 (3.14), (3.17)]"),
+        ] {
+            let mut d = base.clone();
+            d.controller.law = agon_synth::LawKind::from_key(key).unwrap();
+            let t = design_table(&d).unwrap();
+            let row = |item: &str| {
+                t.rows()
+                    .iter()
+                    .find(|r| matches!(&r[0], Cell::Text(s) if s == item))
+                    .map(|r| r[1].clone())
+            };
+            assert_eq!(row("law"), Some(Cell::Text(label.into())), "{key}");
+            assert_eq!(row("gains"), Some(Cell::Text(gains.into())), "{key}");
+        }
+    }
+}

@@ -1,0 +1,134 @@
+//! The design report of one closed-loop run: figures, tables and the index page.
+//!
+//! - `tables.rs`: the summary, property, comparison and samples tables;
+//! - `design_table.rs`: the table of the design itself;
+//! - `scenario.rs`: one scenario's figures and its section of the index;
+//! - `workspace.rs`: the wrench-feasible workspace map.
+
+mod design_table;
+mod scenario;
+mod tables;
+mod workspace;
+
+pub(crate) use workspace::workspace_section;
+
+use std::path::PathBuf;
+
+use agon_synth::design::PlantModel;
+use agon_synth::{ClosedLoopRun, Design, Reference};
+use agon_verify::{LoopCheck, PaperComparison};
+
+use crate::error::ReportError;
+use crate::index::{Index, Section};
+use crate::output::{Destination, ReportDir};
+use design_table::design_table;
+use scenario::scenario_section;
+use tables::{comparison_table, property_table, summary_table};
+
+/// One simulated scenario of a design: the run and its checks.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// File-name prefix of its figures (empty for the main scenario).
+    pub slug: String,
+    /// Heading.
+    pub title: String,
+    /// What differs from the design and why it is shown.
+    pub note: String,
+    /// The run.
+    pub run: ClosedLoopRun,
+    /// Its checks.
+    pub check: LoopCheck,
+}
+
+/// Everything a design report shows.
+#[derive(Debug)]
+pub struct DesignReport<'a> {
+    /// The design that was run.
+    pub design: &'a Design,
+    /// The design's own run; its checks decide the exit status.
+    pub main: Scenario,
+    /// Further runs shown for comparison (e.g. the paper's start).
+    pub extra: Vec<Scenario>,
+    /// Paper-vs-ours rows.
+    pub comparisons: Vec<PaperComparison>,
+    /// The wrench-feasible workspace map and a sentence saying what it shows.
+    pub workspace: Option<(agon_synth::WrenchFeasibleMap, String)>,
+}
+
+fn scenario_json(sc: &Scenario) -> serde_json::Value {
+    serde_json::json!({
+        "slug": sc.slug,
+        "title": sc.title,
+        "end": sc.run.end,
+        "all_properties_hold": sc.check.all_hold(),
+        "summary": sc.check.summary,
+        "properties": sc.check.properties,
+        "allocation_calls": sc.run.allocation_calls,
+        "allocation_violations": sc.run.allocation_violations,
+    })
+}
+
+/// Writes the report folder `out`: `index.md`, `index.html`, `summary.json`,
+/// `summary.md`, `samples.csv` and the figures `path.png`, `radial_error.png`,
+/// `torques.png`, `tensions.png`, `voltages.png` of the main scenario, and the
+/// same figures prefixed by each extra scenario's slug. Everything is staged and
+/// swapped in at the end, so a failure leaves no partial folder and an old report intact.
+///
+/// # Errors
+/// [`ReportError`] for I/O or drawing failures, or a scenario without samples.
+pub fn write_design_report(
+    out: &Destination,
+    report: &DesignReport<'_>,
+) -> Result<PathBuf, ReportError> {
+    let dir = ReportDir::create(out)?;
+    let design_t = design_table(report.design)?;
+    let comparisons = comparison_table(&report.comparisons)?;
+    let mut index = Index::new(format!("agon design report: {}", report.design.name)).section(
+        Section::new("Design")
+            .paragraph(report.design.description.clone())
+            .paragraph(format!("Design file: {}.", report.design.source))
+            .table(design_t.clone()),
+    );
+    index = index.section(
+        Section::new("Paper vs ours")
+            .paragraph("Claims of EXPERIMENTS.md for this design, against our runs below.")
+            .table(comparisons.clone()),
+    );
+    let mut md = format!("{}\n\n", design_t.to_markdown());
+    for sc in std::iter::once(&report.main).chain(&report.extra) {
+        index = index.section(scenario_section(&dir, report.design, sc)?);
+        md.push_str(&format!(
+            "{}\n\n{}\n\n",
+            summary_table(sc)?.to_markdown(),
+            property_table(&sc.check)?.to_markdown()
+        ));
+    }
+    md.push_str(&comparisons.to_markdown());
+    dir.write("summary.md", md.as_bytes())?;
+    if let Some((map, what)) = &report.workspace {
+        index = index.section(workspace_section(&dir, map, what)?);
+    }
+    let main = &report.main;
+    let json = serde_json::json!({
+        "design": report.design.name,
+        "source": report.design.source,
+        "end": main.run.end,
+        "all_properties_hold": main.check.all_hold(),
+        "summary": main.check.summary,
+        "properties": main.check.properties,
+        "allocation_calls": main.run.allocation_calls,
+        "allocation_violations": main.run.allocation_violations,
+        "scenarios": std::iter::once(main).chain(&report.extra).map(scenario_json).collect::<Vec<_>>(),
+        "paper_vs_ours": report.comparisons,
+    });
+    let text = serde_json::to_string_pretty(&json).map_err(|e| ReportError::InvalidInput {
+        what: "summary.json".into(),
+        reason: e.to_string(),
+    })?;
+    dir.write("summary.json", text.as_bytes())?;
+    index = index.section(Section::new("Data").paragraph(
+        "samples.csv (and <scenario>-samples.csv) hold every output sample: time, state, reference, errors, torques, tensions, voltages. summary.json holds the figures of merit and checked properties of every scenario.",
+    ));
+    index.write_to(&dir)?;
+    dir.commit()
+}
