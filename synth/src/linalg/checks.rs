@@ -6,8 +6,15 @@ use faer::MatRef;
 use super::kernels::asymmetry;
 use crate::error::{Result, SynthError};
 
-/// Errors unless `m` is square; returns its order.
+/// Errors unless `m` is square with finite entries; returns its order.
 pub(crate) fn check_square(what: &str, m: MatRef<'_, f64>) -> Result<usize> {
+    let n = square_order(what, m)?;
+    check_finite(what, m)?;
+    Ok(n)
+}
+
+/// Errors unless `m` is square (its entries are not looked at); returns its order.
+pub(crate) fn square_order(what: &str, m: MatRef<'_, f64>) -> Result<usize> {
     if m.nrows() != m.ncols() {
         return Err(SynthError::NotSquare {
             what: what.to_string(),
@@ -15,12 +22,17 @@ pub(crate) fn check_square(what: &str, m: MatRef<'_, f64>) -> Result<usize> {
             cols: m.ncols(),
         });
     }
-    check_finite(what, m)?;
     Ok(m.nrows())
 }
 
 /// Errors unless `m` is `rows x cols` with finite entries.
 pub(crate) fn check_shape(what: &str, m: MatRef<'_, f64>, rows: usize, cols: usize) -> Result<()> {
+    check_dims(what, m, rows, cols)?;
+    check_finite(what, m)
+}
+
+/// Errors unless `m` is `rows x cols` (its entries are not looked at).
+pub(crate) fn check_dims(what: &str, m: MatRef<'_, f64>, rows: usize, cols: usize) -> Result<()> {
     if m.nrows() != rows || m.ncols() != cols {
         return Err(SynthError::DimensionMismatch {
             what: what.to_string(),
@@ -28,7 +40,7 @@ pub(crate) fn check_shape(what: &str, m: MatRef<'_, f64>, rows: usize, cols: usi
             got: format!("{}x{}", m.nrows(), m.ncols()),
         });
     }
-    check_finite(what, m)
+    Ok(())
 }
 
 /// Errors on the first NaN or infinite entry of `m`.
