@@ -43,6 +43,11 @@ pub(crate) struct Balanced {
 }
 
 impl Balanced {
+    /// The balanced `(A, G, Q)`.
+    pub(crate) fn parts(&self) -> (MatRef<'_, f64>, MatRef<'_, f64>, MatRef<'_, f64>) {
+        (self.a.as_ref(), self.g.as_ref(), self.q.as_ref())
+    }
+
     /// `X = D^-1 X' D^-1`.
     pub(crate) fn unscale_x(&self, xb: MatRef<'_, f64>) -> Mat<f64> {
         Mat::from_fn(xb.nrows(), xb.ncols(), |i, j| {

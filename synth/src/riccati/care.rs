@@ -2,103 +2,91 @@
 
 use faer::{Mat, MatRef, Side};
 
-use super::diagnostics::classify_care;
-use super::driver::{solve_br, solve_g_form};
+use super::balance::Balanced;
+use super::diagnostics::fail_status;
+use super::driver::riccati_fns;
 use super::newton::refine_care;
 use super::sign::sign_care;
-use super::{CareOptions, RiccatiSolution, RiccatiStatus};
+use super::{CareOptions, RiccatiSolution};
 use crate::error::Result;
-use crate::linalg::checks::is_psd;
 use crate::linalg::kernels::symmetrize;
 use crate::structure::Domain;
 
-/// Solves `A^T X + X A - (X B + S) R^-1 (B^T X + S^T) + Q = 0` for the stabilizing `X`
-/// (`A - B K` Hurwitz, `K = R^-1 (B^T X + S^T)`); `S = 0` unless given in `opts`.
-///
-/// With `S`, the equation is solved in the equivalent form with `A - B R^-1 S^T` and
-/// `Q - S R^-1 S^T`, and the relative residual reported is that of the G form
-/// (`G = B R^-1 B^T`, the transformed `A` and `Q`) after symplectic balancing
-/// (`D^-1 A D`, `D^-1 G D^-1`, `D Q D`, all times a time scale `c`, see
-/// [`crate::riccati`]):
-/// `|A^T X + X A - X G X + Q|_F / max(1, |Q|_F + 2 |A^T X|_F + |X G X|_F)`.
-///
-/// `Ok` means: that residual is at most `opts.accept_residual` and `A - B K` is
-/// Hurwitz. The verdicts are taken on the balanced problem, so they do not depend on
-/// the units of the states or a common scale of `Q` against `R`; a problem whose
-/// solution is known to exist (`Q >= 0`, no evidence against stabilizability, no
-/// Hamiltonian eigenvalue within `1e-8 |H|_F` of the axis) but could not be computed
-/// accurately is [`RiccatiStatus::IllConditioned`], not "no solution".
-///
-/// Method: balancing [B01], matrix sign function of the Hamiltonian with determinantal
-/// scaling, then Newton-Kleinman refinement with exact line search; if that does not
-/// reach an acceptable `X`, Newton again from the stable eigenvectors of the
-/// Hamiltonian [L79] (see [`crate::riccati`]).
-/// Allocates only its working matrices; all inputs are borrowed, so solving the same
-/// problem `N` times is `N` calls.
-///
-/// # Errors
-/// [`SynthError::NotSquare`](crate::SynthError::NotSquare) for `A`; [`SynthError::DimensionMismatch`](crate::SynthError::DimensionMismatch) for `B`, `Q`,
-/// `R` or `S`; [`SynthError::NotSymmetric`](crate::SynthError::NotSymmetric) for `Q` or `R` (relative tolerance 1e-10);
-/// [`SynthError::NotPositiveDefinite`](crate::SynthError::NotPositiveDefinite) for `R`; [`SynthError::NonFinite`](crate::SynthError::NonFinite).
-/// No stabilizing solution is not an error but a [`RiccatiStatus`] with evidence.
-///
-/// # Examples
-/// ```
-/// use agon_synth::riccati::{care, CareOptions, RiccatiStatus};
-/// use faer::{mat, Mat};
-/// // double integrator, Q = I, R = 1: X = [[sqrt 3, 1], [1, sqrt 3]], K = [1, sqrt 3]
-/// let a = mat![[0.0, 1.0], [0.0, 0.0]];
-/// let b = mat![[0.0], [1.0]];
-/// let q = Mat::<f64>::identity(2, 2);
-/// let r = mat![[1.0]];
-/// let sol = care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), &CareOptions::default()).unwrap();
-/// assert_eq!(sol.status, RiccatiStatus::Ok);
-/// assert!((sol.x[(0, 0)] - 3f64.sqrt()).abs() < 1e-12);
-/// assert!((sol.k[(0, 1)] - 3f64.sqrt()).abs() < 1e-12);
-/// ```
-///
-/// # References
-/// [R80]; [B87] section 3 (scaling); [GL86] eq. (9); [K68]; [BB98]; [B01] (see
-/// [`crate::riccati`]); [L79] A. J. Laub, "A Schur method for solving algebraic Riccati
-/// equations", IEEE Trans. Automat. Control 24(6), 913-921, 1979, eq. (7).
-pub fn care(
-    a: MatRef<'_, f64>,
-    b: MatRef<'_, f64>,
-    q: MatRef<'_, f64>,
-    r: MatRef<'_, f64>,
-    opts: &CareOptions<'_>,
-) -> Result<RiccatiSolution> {
-    solve_br(Domain::Continuous, a, b, q, r, opts)
-}
-
-/// Solves `A^T X + X A - X G X + Q = 0` for the stabilizing `X` (`A - G X` Hurwitz), with
-/// `G` symmetric positive semidefinite (possibly singular) given directly.
-///
-/// Relative residual `|A^T X + X A - X G X + Q|_F / max(1, |Q|_F + 2 |A^T X|_F + |X G X|_F)`.
-/// `k` of the result is `0 x n`. `opts.s` must be `None`.
-///
-/// # Errors
-/// [`SynthError::NotSquare`](crate::SynthError::NotSquare) for `A`; [`SynthError::DimensionMismatch`](crate::SynthError::DimensionMismatch) for `G`, `Q`
-/// or a given `S`; [`SynthError::NotSymmetric`](crate::SynthError::NotSymmetric) for `G` or `Q`; [`SynthError::NonFinite`](crate::SynthError::NonFinite).
-///
-/// # Examples
-/// ```
-/// use agon_synth::riccati::{care_g, CareOptions};
-/// use faer::mat;
-/// // 2 a x - g x^2 + q = 0 with a = 1, g = 1, q = 3: x = 3
-/// let sol = care_g(mat![[1.0]].as_ref(), mat![[1.0]].as_ref(), mat![[3.0]].as_ref(), &CareOptions::default()).unwrap();
-/// assert!((sol.x[(0, 0)] - 3.0).abs() < 1e-13);
-/// ```
-///
-/// # References
-/// As [`care`].
-pub fn care_g(
-    a: MatRef<'_, f64>,
-    g: MatRef<'_, f64>,
-    q: MatRef<'_, f64>,
-    opts: &CareOptions<'_>,
-) -> Result<RiccatiSolution> {
-    solve_g_form(Domain::Continuous, a, g, q, opts)
+riccati_fns! {
+    /// Solves `A^T X + X A - (X B + S) R^-1 (B^T X + S^T) + Q = 0` for the stabilizing `X`
+    /// (`A - B K` Hurwitz, `K = R^-1 (B^T X + S^T)`); `S = 0` unless given in `opts`.
+    ///
+    /// With `S`, the equation is solved in the equivalent form with `A - B R^-1 S^T` and
+    /// `Q - S R^-1 S^T`, and the relative residual reported is that of the G form
+    /// (`G = B R^-1 B^T`, the transformed `A` and `Q`) after symplectic balancing
+    /// (`D^-1 A D`, `D^-1 G D^-1`, `D Q D`, all times a time scale `c`, see
+    /// [`crate::riccati`]):
+    /// `|A^T X + X A - X G X + Q|_F / max(1, |Q|_F + 2 |A^T X|_F + |X G X|_F)`.
+    ///
+    /// `Ok` means: that residual is at most `opts.accept_residual` and `A - B K` is
+    /// Hurwitz. The verdicts are taken on the balanced problem, so they do not depend on
+    /// the units of the states or a common scale of `Q` against `R`; a problem whose
+    /// solution is known to exist (`Q >= 0`, no evidence against stabilizability, no
+    /// Hamiltonian eigenvalue within `1e-8 |H|_F` of the axis) but could not be computed
+    /// accurately is [`RiccatiStatus::IllConditioned`](super::RiccatiStatus::IllConditioned), not "no solution".
+    ///
+    /// Method: balancing [B01], matrix sign function of the Hamiltonian with determinantal
+    /// scaling, then Newton-Kleinman refinement with exact line search; if that does not
+    /// reach an acceptable `X`, Newton again from the stable eigenvectors of the
+    /// Hamiltonian [L79] (see [`crate::riccati`]).
+    /// Allocates only its working matrices; all inputs are borrowed, so solving the same
+    /// problem `N` times is `N` calls.
+    ///
+    /// # Errors
+    /// [`SynthError::NotSquare`](crate::SynthError::NotSquare) for `A`; [`SynthError::DimensionMismatch`](crate::SynthError::DimensionMismatch) for `B`, `Q`,
+    /// `R` or `S`; [`SynthError::NotSymmetric`](crate::SynthError::NotSymmetric) for `Q` or `R` (relative tolerance 1e-10);
+    /// [`SynthError::NotPositiveDefinite`](crate::SynthError::NotPositiveDefinite) for `R`; [`SynthError::NonFinite`](crate::SynthError::NonFinite).
+    /// No stabilizing solution is not an error but a [`RiccatiStatus`](super::RiccatiStatus) with evidence.
+    ///
+    /// # Examples
+    /// ```
+    /// use agon_synth::riccati::{care, CareOptions, RiccatiStatus};
+    /// use faer::{mat, Mat};
+    /// // double integrator, Q = I, R = 1: X = [[sqrt 3, 1], [1, sqrt 3]], K = [1, sqrt 3]
+    /// let a = mat![[0.0, 1.0], [0.0, 0.0]];
+    /// let b = mat![[0.0], [1.0]];
+    /// let q = Mat::<f64>::identity(2, 2);
+    /// let r = mat![[1.0]];
+    /// let sol = care(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), &CareOptions::default()).unwrap();
+    /// assert_eq!(sol.status, RiccatiStatus::Ok);
+    /// assert!((sol.x[(0, 0)] - 3f64.sqrt()).abs() < 1e-12);
+    /// assert!((sol.k[(0, 1)] - 3f64.sqrt()).abs() < 1e-12);
+    /// ```
+    ///
+    /// # References
+    /// [R80]; [B87] section 3 (scaling); [GL86] eq. (9); [K68]; [BB98]; [B01] (see
+    /// [`crate::riccati`]); [L79] A. J. Laub, "A Schur method for solving algebraic Riccati
+    /// equations", IEEE Trans. Automat. Control 24(6), 913-921, 1979, eq. (7).
+    care,
+    /// Solves `A^T X + X A - X G X + Q = 0` for the stabilizing `X` (`A - G X` Hurwitz), with
+    /// `G` symmetric positive semidefinite (possibly singular) given directly.
+    ///
+    /// Relative residual `|A^T X + X A - X G X + Q|_F / max(1, |Q|_F + 2 |A^T X|_F + |X G X|_F)`.
+    /// `k` of the result is `0 x n`. `opts.s` must be `None`.
+    ///
+    /// # Errors
+    /// [`SynthError::NotSquare`](crate::SynthError::NotSquare) for `A`; [`SynthError::DimensionMismatch`](crate::SynthError::DimensionMismatch) for `G`, `Q`
+    /// or a given `S`; [`SynthError::NotSymmetric`](crate::SynthError::NotSymmetric) for `G` or `Q`; [`SynthError::NonFinite`](crate::SynthError::NonFinite).
+    ///
+    /// # Examples
+    /// ```
+    /// use agon_synth::riccati::{care_g, CareOptions};
+    /// use faer::mat;
+    /// // 2 a x - g x^2 + q = 0 with a = 1, g = 1, q = 3: x = 3
+    /// let sol = care_g(mat![[1.0]].as_ref(), mat![[1.0]].as_ref(), mat![[3.0]].as_ref(), &CareOptions::default()).unwrap();
+    /// assert!((sol.x[(0, 0)] - 3.0).abs() < 1e-13);
+    /// ```
+    ///
+    /// # References
+    /// As [`care`].
+    care_g,
+    Domain::Continuous,
+    CareOptions
 }
 
 /// A refined candidate: the Newton result, its closed-loop poles, their spectral
@@ -106,26 +94,11 @@ pub fn care_g(
 type Candidate = (super::newton::Refined, Vec<(f64, f64)>, f64, bool);
 
 /// The solver proper, on a balanced problem.
-pub(super) fn solve_balanced(
-    a: MatRef<'_, f64>,
-    g: MatRef<'_, f64>,
-    q: MatRef<'_, f64>,
-    opts: &CareOptions<'_>,
-) -> RiccatiSolution {
+pub(super) fn solve_balanced(bal: &Balanced, opts: &CareOptions<'_>) -> RiccatiSolution {
+    let (a, g, q) = bal.parts();
     let n = a.nrows();
     let stage = sign_care(a, g, q, opts.max_iterations);
-    let mut sol = RiccatiSolution {
-        x: Mat::from_fn(n, n, |_, _| f64::NAN),
-        k: Mat::zeros(0, n),
-        closed_loop_poles: Vec::new(),
-        residual: f64::NAN,
-        symmetry_error: stage.asymmetry,
-        spectral_abscissa: f64::NAN,
-        condition_estimate: stage.condition,
-        status: RiccatiStatus::IterationLimit { residual: f64::NAN },
-        iterations: stage.iterations,
-        refinement_steps: 0,
-    };
+    let mut sol = RiccatiSolution::unsolved(n, stage.asymmetry, stage.condition, stage.iterations);
     let converged = stage.converged;
     // Candidates for Newton's start: the sign function's X0, then (if that does not
     // give an acceptable X) the stable eigenvectors of H, which stay usable when
@@ -169,19 +142,32 @@ pub(super) fn solve_balanced(
         }
     }
     let Some((refined, poles, abscissa, hurwitz)) = best else {
-        sol.status = fail_status(a, g, q, f64::NAN, converged, stage.condition);
+        sol.status = fail_status(
+            Domain::Continuous,
+            a,
+            g,
+            q,
+            f64::NAN,
+            converged,
+            stage.condition,
+        );
         return sol;
     };
     sol.refinement_steps = refined.steps;
     sol.residual = refined.residual;
-    if hurwitz && refined.residual <= opts.accept_residual {
-        sol.x = refined.x;
-        sol.closed_loop_poles = poles;
-        sol.spectral_abscissa = abscissa;
-        sol.status = RiccatiStatus::Ok;
-    } else {
-        sol.status = fail_status(a, g, q, refined.residual, hurwitz, sol.condition_estimate);
-    }
+    let accepted = hurwitz && refined.residual <= opts.accept_residual;
+    let condition = sol.condition_estimate;
+    sol.accept(accepted, refined.x, poles, abscissa, || {
+        fail_status(
+            Domain::Continuous,
+            a,
+            g,
+            q,
+            refined.residual,
+            hurwitz,
+            condition,
+        )
+    });
     sol
 }
 
@@ -213,36 +199,6 @@ fn eigenvector_start(
     let xt = faer::linalg::solvers::Solve::solve(&lu, u2t.as_ref());
     let x = Mat::from_fn(n, n, |i, j| xt[(j, i)].re);
     x.as_ref().is_all_finite().then_some(x)
-}
-
-/// The outcome when no acceptable `X` came out: eigenvalue evidence if there is any;
-/// else, if the candidate was plausible (stabilizing, residual merely too large) or the
-/// theory guarantees a stabilizing solution (`G, Q >= 0`, and no evidence against
-/// stabilizability or on the axis), "ill conditioned" with the condition estimate and
-/// the residual reached; else "no stabilizing solution" (`U1` singular or too ill
-/// conditioned). All on the balanced problem.
-fn fail_status(
-    a: MatRef<'_, f64>,
-    g: MatRef<'_, f64>,
-    q: MatRef<'_, f64>,
-    residual: f64,
-    plausible: bool,
-    condition_estimate: f64,
-) -> RiccatiStatus {
-    match classify_care(a, g, q) {
-        (Some(status), _) => status,
-        (None, _) if plausible || is_psd(g) && is_psd(q) => RiccatiStatus::IllConditioned {
-            condition_estimate,
-            residual,
-        },
-        (None, min_re) => RiccatiStatus::NoStabilizingSolution {
-            reason: format!(
-                "the stable invariant subspace is not a graph (U1 singular) or too ill \
-                 conditioned; min |Re(lambda(H))| = {min_re:e}"
-            ),
-            min_abs_real_part_hamiltonian_eig: min_re,
-        },
-    }
 }
 
 /// The CARE gain `K = R^-1 (B^T X + S^T)` of a stabilizing `X`.

@@ -3,118 +3,91 @@
 use faer::linalg::solvers::{DenseSolveCore, Solve};
 use faer::{Mat, MatRef};
 
-use super::diagnostics::{classify_dare, dare_residual};
-use super::driver::{solve_br, solve_g_form};
+use super::balance::Balanced;
+use super::diagnostics::{dare_residual, fail_status};
+use super::driver::riccati_fns;
 use super::newton::refine_dare;
 use super::sda::sda_dare;
-use super::{DareOptions, RiccatiSolution, RiccatiStatus};
+use super::{DareOptions, RiccatiSolution};
 use crate::error::Result;
-use crate::linalg::checks::is_psd;
 use crate::structure::Domain;
 
-/// Solves `A^T X A - X - (A^T X B + S)(R + B^T X B)^-1 (B^T X A + S^T) + Q = 0` for the
-/// stabilizing `X` (`A - B K` Schur stable, `K = (R + B^T X B)^-1 (B^T X A + S^T)`).
-///
-/// The equation is solved in the equivalent G form `X = A^T X (I + G X)^-1 A + Q` with
-/// `G = B R^-1 B^T` and, with `S`, `A - B R^-1 S^T` and `Q - S R^-1 S^T` in place of `A`
-/// and `Q`, after symplectic balancing (`D^-1 A D`, `D^-1 G D^-1`, `D Q D`, see
-/// [`crate::riccati`]; verdicts are taken on the balanced problem). The relative
-/// residual reported is that of the balanced G form:
-/// `|A^T X (I + G X)^-1 A - X + Q|_F / max(1, |Q|_F + |X|_F + |A^T X (I + G X)^-1 A|_F)`.
-///
-/// Method: structure-preserving doubling, then Newton (Hewer) refinement
-/// (see [`crate::riccati`]).
-///
-/// # Errors
-/// As [`care`](super::care): [`SynthError::NotSquare`], [`SynthError::DimensionMismatch`],
-/// [`SynthError::NotSymmetric`], [`SynthError::NotPositiveDefinite`] (for `R`),
-/// [`SynthError::NonFinite`].
-///
-/// # Examples
-/// ```
-/// use agon_synth::riccati::{dare, DareOptions, RiccatiStatus};
-/// use faer::mat;
-/// // scalar a = 2, b = 1, q = 1, r = 1: x^2 - 4 x - 1 = 0, x = 2 + sqrt 5
-/// let (a, b, q, r) = (mat![[2.0]], mat![[1.0]], mat![[1.0]], mat![[1.0]]);
-/// let sol = dare(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), &DareOptions::default()).unwrap();
-/// assert_eq!(sol.status, RiccatiStatus::Ok);
-/// assert!((sol.x[(0, 0)] - (2.0 + 5f64.sqrt())).abs() < 1e-12);
-/// ```
-///
-/// # References
-/// [CFL05] (doubling); [H71] (Newton refinement); see [`crate::riccati`].
-pub fn dare(
-    a: MatRef<'_, f64>,
-    b: MatRef<'_, f64>,
-    q: MatRef<'_, f64>,
-    r: MatRef<'_, f64>,
-    opts: &DareOptions<'_>,
-) -> Result<RiccatiSolution> {
-    solve_br(Domain::Discrete, a, b, q, r, opts)
-}
-
-/// Solves `X = A^T X (I + G X)^-1 A + Q` for the stabilizing `X` (`(I + G X)^-1 A` Schur
-/// stable), with `G` symmetric positive semidefinite (possibly singular) given directly.
-///
-/// Relative residual as for [`dare`]. `k` of the result is `0 x n`; `opts.s` must be `None`.
-///
-/// # Errors
-/// [`SynthError::NotSquare`] for `A`; [`SynthError::DimensionMismatch`] for `G`, `Q` or
-/// a given `S`; [`SynthError::NotSymmetric`] for `G` or `Q`; [`SynthError::NonFinite`].
-///
-/// # Examples
-/// ```
-/// use agon_synth::riccati::{dare_g, DareOptions};
-/// use faer::mat;
-/// // a = 2, g = 1, q = 1: same as b = r = 1, x = 2 + sqrt 5
-/// let sol = dare_g(mat![[2.0]].as_ref(), mat![[1.0]].as_ref(), mat![[1.0]].as_ref(), &DareOptions::default()).unwrap();
-/// assert!((sol.x[(0, 0)] - (2.0 + 5f64.sqrt())).abs() < 1e-12);
-/// ```
-///
-/// # References
-/// As [`dare`].
-pub fn dare_g(
-    a: MatRef<'_, f64>,
-    g: MatRef<'_, f64>,
-    q: MatRef<'_, f64>,
-    opts: &DareOptions<'_>,
-) -> Result<RiccatiSolution> {
-    solve_g_form(Domain::Discrete, a, g, q, opts)
+riccati_fns! {
+    /// Solves `A^T X A - X - (A^T X B + S)(R + B^T X B)^-1 (B^T X A + S^T) + Q = 0` for the
+    /// stabilizing `X` (`A - B K` Schur stable, `K = (R + B^T X B)^-1 (B^T X A + S^T)`).
+    ///
+    /// The equation is solved in the equivalent G form `X = A^T X (I + G X)^-1 A + Q` with
+    /// `G = B R^-1 B^T` and, with `S`, `A - B R^-1 S^T` and `Q - S R^-1 S^T` in place of `A`
+    /// and `Q`, after symplectic balancing (`D^-1 A D`, `D^-1 G D^-1`, `D Q D`, see
+    /// [`crate::riccati`]; verdicts are taken on the balanced problem). The relative
+    /// residual reported is that of the balanced G form:
+    /// `|A^T X (I + G X)^-1 A - X + Q|_F / max(1, |Q|_F + |X|_F + |A^T X (I + G X)^-1 A|_F)`.
+    ///
+    /// Method: structure-preserving doubling, then Newton (Hewer) refinement
+    /// (see [`crate::riccati`]).
+    ///
+    /// # Errors
+    /// As [`care`](super::care): [`SynthError::NotSquare`], [`SynthError::DimensionMismatch`],
+    /// [`SynthError::NotSymmetric`], [`SynthError::NotPositiveDefinite`] (for `R`),
+    /// [`SynthError::NonFinite`].
+    ///
+    /// # Examples
+    /// ```
+    /// use agon_synth::riccati::{dare, DareOptions, RiccatiStatus};
+    /// use faer::mat;
+    /// // scalar a = 2, b = 1, q = 1, r = 1: x^2 - 4 x - 1 = 0, x = 2 + sqrt 5
+    /// let (a, b, q, r) = (mat![[2.0]], mat![[1.0]], mat![[1.0]], mat![[1.0]]);
+    /// let sol = dare(a.as_ref(), b.as_ref(), q.as_ref(), r.as_ref(), &DareOptions::default()).unwrap();
+    /// assert_eq!(sol.status, RiccatiStatus::Ok);
+    /// assert!((sol.x[(0, 0)] - (2.0 + 5f64.sqrt())).abs() < 1e-12);
+    /// ```
+    ///
+    /// # References
+    /// [CFL05] (doubling); [H71] (Newton refinement); see [`crate::riccati`].
+    dare,
+    /// Solves `X = A^T X (I + G X)^-1 A + Q` for the stabilizing `X` (`(I + G X)^-1 A` Schur
+    /// stable), with `G` symmetric positive semidefinite (possibly singular) given directly.
+    ///
+    /// Relative residual as for [`dare`]. `k` of the result is `0 x n`; `opts.s` must be `None`.
+    ///
+    /// # Errors
+    /// [`SynthError::NotSquare`] for `A`; [`SynthError::DimensionMismatch`] for `G`, `Q` or
+    /// a given `S`; [`SynthError::NotSymmetric`] for `G` or `Q`; [`SynthError::NonFinite`].
+    ///
+    /// # Examples
+    /// ```
+    /// use agon_synth::riccati::{dare_g, DareOptions};
+    /// use faer::mat;
+    /// // a = 2, g = 1, q = 1: same as b = r = 1, x = 2 + sqrt 5
+    /// let sol = dare_g(mat![[2.0]].as_ref(), mat![[1.0]].as_ref(), mat![[1.0]].as_ref(), &DareOptions::default()).unwrap();
+    /// assert!((sol.x[(0, 0)] - (2.0 + 5f64.sqrt())).abs() < 1e-12);
+    /// ```
+    ///
+    /// # References
+    /// As [`dare`].
+    dare_g,
+    Domain::Discrete,
+    DareOptions
 }
 
 /// The solver proper, on a balanced problem.
-pub(super) fn solve_balanced(
-    a: MatRef<'_, f64>,
-    g: MatRef<'_, f64>,
-    q: MatRef<'_, f64>,
-    opts: &DareOptions<'_>,
-) -> RiccatiSolution {
+pub(super) fn solve_balanced(bal: &Balanced, opts: &DareOptions<'_>) -> RiccatiSolution {
+    let (a, g, q) = bal.parts();
     let n = a.nrows();
     let stage = sda_dare(a, g, q, opts.max_iterations);
-    let mut sol = RiccatiSolution {
-        x: Mat::from_fn(n, n, |_, _| f64::NAN),
-        k: Mat::zeros(0, n),
-        closed_loop_poles: Vec::new(),
-        residual: f64::NAN,
-        symmetry_error: stage.asymmetry,
-        spectral_abscissa: f64::NAN,
-        condition_estimate: f64::NAN,
-        status: RiccatiStatus::IterationLimit { residual: f64::NAN },
-        iterations: stage.iterations,
-        refinement_steps: 0,
-    };
+    let mut sol = RiccatiSolution::unsolved(n, stage.asymmetry, f64::NAN, stage.iterations);
     let Some(x0) = stage.x else {
-        sol.status = fail_status(a, g, q, f64::NAN, false);
+        sol.status = fail_status(Domain::Discrete, a, g, q, f64::NAN, false, f64::NAN);
         return sol;
     };
     let Some(refined) = refine_dare(a, g, q, x0, opts.max_refinement_steps) else {
-        sol.status = fail_status(a, g, q, f64::NAN, false);
+        sol.status = fail_status(Domain::Discrete, a, g, q, f64::NAN, false, f64::NAN);
         return sol;
     };
     sol.refinement_steps = refined.steps;
     sol.residual = refined.residual;
     let Some((_, _, ac)) = dare_residual(a, g, q, refined.x.as_ref()) else {
-        sol.status = fail_status(a, g, q, refined.residual, false);
+        sol.status = fail_status(Domain::Discrete, a, g, q, refined.residual, false, f64::NAN);
         return sol;
     };
     let poles: Vec<(f64, f64)> = match ac.eigenvalues() {
@@ -126,14 +99,18 @@ pub(super) fn solve_balanced(
     let w = Mat::<f64>::identity(n, n) + g * &refined.x;
     let winv = w.partial_piv_lu().inverse();
     sol.condition_estimate = norm_1(w.as_ref()) * norm_1(winv.as_ref());
-    if stable && refined.residual <= opts.accept_residual {
-        sol.x = refined.x;
-        sol.closed_loop_poles = poles;
-        sol.spectral_abscissa = radius;
-        sol.status = RiccatiStatus::Ok;
-    } else {
-        sol.status = fail_status(a, g, q, refined.residual, stable);
-    }
+    let accepted = stable && refined.residual <= opts.accept_residual;
+    sol.accept(accepted, refined.x, poles, radius, || {
+        fail_status(
+            Domain::Discrete,
+            a,
+            g,
+            q,
+            refined.residual,
+            stable,
+            f64::NAN,
+        )
+    });
     sol
 }
 
@@ -141,31 +118,6 @@ fn norm_1(m: MatRef<'_, f64>) -> f64 {
     (0..m.ncols())
         .map(|j| (0..m.nrows()).map(|i| m[(i, j)].abs()).sum::<f64>())
         .fold(0.0, f64::max)
-}
-
-/// As for CARE: eigenvalue evidence first, then "ill conditioned" when the candidate was
-/// plausible or `G, Q >= 0` guarantee a solution, else "not a graph".
-fn fail_status(
-    a: MatRef<'_, f64>,
-    g: MatRef<'_, f64>,
-    q: MatRef<'_, f64>,
-    residual: f64,
-    plausible: bool,
-) -> RiccatiStatus {
-    match classify_dare(a, g, q) {
-        (Some(status), _) => status,
-        (None, _) if plausible || is_psd(g) && is_psd(q) => RiccatiStatus::IllConditioned {
-            condition_estimate: f64::NAN,
-            residual,
-        },
-        (None, dist) => RiccatiStatus::NoStabilizingSolution {
-            reason: format!(
-                "the stable deflating subspace is not a graph or too ill conditioned; \
-                 min ||lambda| - 1| = {dist:e}"
-            ),
-            min_abs_real_part_hamiltonian_eig: dist,
-        },
-    }
 }
 
 /// The DARE gain `K = (R + B^T X B)^-1 (B^T X A + S^T)` of a stabilizing `X`.

@@ -4,6 +4,7 @@ use faer::{Mat, MatRef};
 
 use super::RiccatiStatus;
 use crate::linalg::checks::is_psd;
+use crate::structure::Domain;
 
 /// `R(X) = A^T X + X A - X G X + Q` and its relative size
 /// `|R|_F / max(1, |Q|_F + 2 |A^T X|_F + |X G X|_F)`.
@@ -346,5 +347,48 @@ pub(crate) fn confirm_verdict(
                 .into(),
             min_abs_real_part_hamiltonian_eig: min_re,
         }
+    }
+}
+
+/// The outcome when no acceptable `X` came out, decided on the balanced problem:
+/// eigenvalue evidence if there is any ([`classify_care`], [`classify_dare`]); else, if
+/// the candidate was `plausible` (stabilizing, residual merely too large) or the theory
+/// guarantees a stabilizing solution (`G, Q >= 0`, and no evidence against
+/// stabilizability or on the stability boundary), "ill conditioned" with
+/// `condition_estimate` and the `residual` reached; else "no stabilizing solution": the
+/// stable invariant (CARE: `U1` singular) or deflating (DARE) subspace is not a graph or
+/// too ill conditioned.
+pub(crate) fn fail_status(
+    domain: Domain,
+    a: MatRef<'_, f64>,
+    g: MatRef<'_, f64>,
+    q: MatRef<'_, f64>,
+    residual: f64,
+    plausible: bool,
+    condition_estimate: f64,
+) -> RiccatiStatus {
+    let classified = match domain {
+        Domain::Continuous => classify_care(a, g, q),
+        Domain::Discrete => classify_dare(a, g, q),
+    };
+    match classified {
+        (Some(status), _) => status,
+        (None, _) if plausible || is_psd(g) && is_psd(q) => RiccatiStatus::IllConditioned {
+            condition_estimate,
+            residual,
+        },
+        (None, evidence) => RiccatiStatus::NoStabilizingSolution {
+            reason: match domain {
+                Domain::Continuous => format!(
+                    "the stable invariant subspace is not a graph (U1 singular) or too ill \
+                     conditioned; min |Re(lambda(H))| = {evidence:e}"
+                ),
+                Domain::Discrete => format!(
+                    "the stable deflating subspace is not a graph or too ill conditioned; \
+                     min ||lambda| - 1| = {evidence:e}"
+                ),
+            },
+            min_abs_real_part_hamiltonian_eig: evidence,
+        },
     }
 }

@@ -127,11 +127,10 @@ fn solve_g(
 ) -> RiccatiSolution {
     let continuous = domain == Domain::Continuous;
     let bal = super::balance::balance(a, g, q, continuous);
-    let (ab, gb, qb) = (bal.a.as_ref(), bal.g.as_ref(), bal.q.as_ref());
     let mut sol = if continuous {
-        super::care::solve_balanced(ab, gb, qb, opts)
+        super::care::solve_balanced(&bal, opts)
     } else {
-        super::dare::solve_balanced(ab, gb, qb, opts)
+        super::dare::solve_balanced(&bal, opts)
     };
     if sol.status == RiccatiStatus::Ok {
         sol.x = bal.unscale_x(sol.x.as_ref());
@@ -189,3 +188,37 @@ fn g_form_inputs(
     symmetrize(&mut qs);
     Ok((gs, qs))
 }
+
+/// The public entry points of one time domain: the B/R form `$br(A, B, Q, R, opts)`
+/// ([`solve_br`]) and the G form `$g(A, G, Q, opts)` ([`solve_g_form`]), each with the
+/// documentation given, so that [`super::care`] and [`super::dare`] are one definition.
+macro_rules! riccati_fns {
+    (
+        $(#[$br_doc:meta])* $br:ident,
+        $(#[$g_doc:meta])* $g:ident,
+        $domain:expr,
+        $opts:ident
+    ) => {
+        $(#[$br_doc])*
+        pub fn $br(
+            a: MatRef<'_, f64>,
+            b: MatRef<'_, f64>,
+            q: MatRef<'_, f64>,
+            r: MatRef<'_, f64>,
+            opts: &$opts<'_>,
+        ) -> Result<RiccatiSolution> {
+            super::driver::solve_br($domain, a, b, q, r, opts)
+        }
+
+        $(#[$g_doc])*
+        pub fn $g(
+            a: MatRef<'_, f64>,
+            g: MatRef<'_, f64>,
+            q: MatRef<'_, f64>,
+            opts: &$opts<'_>,
+        ) -> Result<RiccatiSolution> {
+            super::driver::solve_g_form($domain, a, g, q, opts)
+        }
+    };
+}
+pub(super) use riccati_fns;

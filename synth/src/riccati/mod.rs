@@ -127,6 +127,53 @@ pub struct RiccatiSolution {
     pub refinement_steps: usize,
 }
 
+impl RiccatiSolution {
+    /// A solution of order `n` with nothing accepted yet, as each solver starts from:
+    /// NaN `X`, residual and abscissa, a `0 x n` gain, no poles, status
+    /// [`RiccatiStatus::IterationLimit`] (NaN residual), and the first stage's asymmetry,
+    /// condition estimate and iteration count.
+    pub(crate) fn unsolved(
+        n: usize,
+        symmetry_error: f64,
+        condition_estimate: f64,
+        iterations: usize,
+    ) -> Self {
+        Self {
+            x: Mat::from_fn(n, n, |_, _| f64::NAN),
+            k: Mat::zeros(0, n),
+            closed_loop_poles: Vec::new(),
+            residual: f64::NAN,
+            symmetry_error,
+            spectral_abscissa: f64::NAN,
+            condition_estimate,
+            status: RiccatiStatus::IterationLimit { residual: f64::NAN },
+            iterations,
+            refinement_steps: 0,
+        }
+    }
+
+    /// The verdict on the refined candidate `x`: if `accepted`, it becomes the solution
+    /// with its closed-loop `poles` and their spectral `abscissa` (DARE: radius) and the
+    /// status is [`RiccatiStatus::Ok`]; else the status is what `fail` says.
+    pub(crate) fn accept(
+        &mut self,
+        accepted: bool,
+        x: Mat<f64>,
+        poles: Vec<(f64, f64)>,
+        abscissa: f64,
+        fail: impl FnOnce() -> RiccatiStatus,
+    ) {
+        if accepted {
+            self.x = x;
+            self.closed_loop_poles = poles;
+            self.spectral_abscissa = abscissa;
+            self.status = RiccatiStatus::Ok;
+        } else {
+            self.status = fail();
+        }
+    }
+}
+
 /// The outcome of a Riccati solve.
 #[derive(Debug, Clone, PartialEq)]
 #[non_exhaustive]
