@@ -4,11 +4,13 @@
 
 use faer::{Mat, MatRef};
 
+use super::quasi::{stein_quasi, sylvester_quasi};
 use super::{min_gap, LyapunovSolution, LyapunovStatus};
 use crate::error::Result;
 use crate::linalg::checks::{check_shape, check_square, SYMMETRY_TOL};
 use crate::linalg::kernels::{asymmetry, symmetrize};
 use crate::linalg::schur::{real_schur, RealSchur};
+use crate::structure::Domain;
 
 /// `P T^T P` with `P` the reversal permutation: upper quasi-triangular when `T` is.
 pub(crate) fn flip_transpose(t: MatRef<'_, f64>) -> Mat<f64> {
@@ -26,6 +28,29 @@ pub(crate) fn flip_rows(m: MatRef<'_, f64>) -> Mat<f64> {
 pub(crate) fn flip_cols(m: MatRef<'_, f64>) -> Mat<f64> {
     let c = m.ncols();
     Mat::from_fn(m.nrows(), c, |i, j| m[(i, c - 1 - j)])
+}
+
+/// `X` of the Lyapunov equation of `domain` from the Schur form of `A`: continuous
+/// `A X + X A^T + Q = 0` (with `transposed`, `A^T X + X A + Q = 0`), discrete
+/// `A X A^T - X + Q = 0` (with `transposed`, `A^T X A - X + Q = 0`). The flag says the
+/// equation was singular to working precision.
+///
+/// With `Y = P W` (transposed) or `Y = W P`, `P` the flip, the quasi-triangular
+/// equations are, continuous: `T^T Y + Y T = -F`, i.e. `(P T^T P) W + W T = -P F`, or
+/// `T Y + Y T^T = -F`, i.e. `T W + W (P T^T P) = -F P` ([`sylvester_quasi`]); discrete:
+/// `T^T Y T - Y = -F`, i.e. `(P T^T P) W T - W = -P F`, or `T Y T^T - Y = -F`, i.e.
+/// `T W (P T^T P) - W = -F P` ([`stein_quasi`]).
+pub(crate) fn solve_with_schur(
+    domain: Domain,
+    schur: &RealSchur,
+    q: MatRef<'_, f64>,
+    transposed: bool,
+) -> (Mat<f64>, bool) {
+    let kernel: QuasiKernel = match domain {
+        Domain::Continuous => sylvester_quasi,
+        Domain::Discrete => stein_quasi,
+    };
+    bartels_stewart(schur, q, transposed, kernel)
 }
 
 /// A quasi-triangular kernel: solves `T_a W op T_b = F` in place (Sylvester or Stein

@@ -1,12 +1,11 @@
 //! The discrete-time Lyapunov (Stein) equation by Bartels-Stewart.
 
-use faer::{Mat, MatRef};
+use faer::MatRef;
 
-use super::bartels_stewart::{bartels_stewart, solve_symmetric};
+use super::bartels_stewart::solve_symmetric;
 use super::quasi::stein_quasi;
 use super::LyapunovSolution;
 use crate::error::Result;
-use crate::linalg::schur::RealSchur;
 
 /// Solves `A X A^T - X + Q = 0` (python-control's `dlyap(A, Q)`; SciPy's
 /// `solve_discrete_lyapunov(A, Q)`).
@@ -66,16 +65,4 @@ fn residual(a: MatRef<'_, f64>, q: MatRef<'_, f64>, x: MatRef<'_, f64>, transpos
     };
     let r = &axa - x + q;
     r.norm_l2() / (q.norm_l2() + x.norm_l2() + axa.norm_l2()).max(1.0)
-}
-
-/// `X` of `A X A^T - X + Q = 0` (with `transposed`, `A^T X A - X + Q = 0`) from the
-/// Schur form of `A`; the flag says the equation was singular to working precision.
-pub(crate) fn solve_with_schur(
-    schur: &RealSchur,
-    q: MatRef<'_, f64>,
-    transposed: bool,
-) -> (Mat<f64>, bool) {
-    // transposed: T^T Y T - Y = -F with Y = P W:  (P T^T P) W T - W = -P F.
-    // otherwise:  T Y T^T - Y = -F with Y = W P:  T W (P T^T P) - W = -F P.
-    bartels_stewart(schur, q, transposed, stein_quasi)
 }

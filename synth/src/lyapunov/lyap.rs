@@ -1,12 +1,11 @@
 //! The continuous-time Lyapunov equation by Bartels-Stewart.
 
-use faer::{Mat, MatRef};
+use faer::MatRef;
 
-use super::bartels_stewart::{bartels_stewart, solve_symmetric};
+use super::bartels_stewart::solve_symmetric;
 use super::quasi::sylvester_quasi;
 use super::LyapunovSolution;
 use crate::error::Result;
-use crate::linalg::schur::RealSchur;
 
 /// Solves `A X + X A^T + Q = 0` (python-control's `lyap(A, Q)` convention; SciPy's
 /// `solve_continuous_lyapunov(A, -Q)`).
@@ -59,18 +58,6 @@ pub fn lyap(a: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Result<LyapunovSolution> 
 /// [BS72] section 2.
 pub fn lyap_t(a: MatRef<'_, f64>, q: MatRef<'_, f64>) -> Result<LyapunovSolution> {
     solve_symmetric(a, q, true, false, sylvester_quasi, residual)
-}
-
-/// `X` of `A X + X A^T + Q = 0` (or with `transposed`, `A^T X + X A + Q = 0`) from the
-/// Schur form of `A`; the flag says the equation was singular to working precision.
-pub(crate) fn solve_with_schur(
-    schur: &RealSchur,
-    q: MatRef<'_, f64>,
-    transposed: bool,
-) -> (Mat<f64>, bool) {
-    // transposed: T^T Y + Y T = -F with Y = P W:  (P T^T P) W + W T = -P F.
-    // otherwise:  T Y + Y T^T = -F with Y = W P:  T W + W (P T^T P) = -F P.
-    bartels_stewart(schur, q, transposed, sylvester_quasi)
 }
 
 /// `|A X + X A^T + Q|_F / max(1, |Q|_F + |A X|_F + |X A^T|_F)` (or the `A^T`-first form).

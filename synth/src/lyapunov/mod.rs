@@ -24,6 +24,7 @@ pub(crate) mod quasi;
 pub mod sylvester;
 
 pub use crate::linalg::schur::{real_schur, RealSchur};
+pub(crate) use bartels_stewart::solve_with_schur;
 pub use dlyap::{dlyap, dlyap_t};
 pub use lyap::{lyap, lyap_t};
 pub use sylvester::sylvester;

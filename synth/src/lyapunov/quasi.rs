@@ -61,6 +61,35 @@ fn solve_small(m: &mut [[f64; 4]; 4], b: &mut [f64; 4], k: usize, smin: f64) -> 
     perturbed
 }
 
+/// Solves the small system of the `mi x nj` block of `f` at `(i0, j0)`: the unknowns
+/// are the block's entries in column-major order (`r + c mi`), the right-hand side the
+/// block of `f`, and `coef(r, s, c, d)` the coefficient of unknown `(s, d)` in equation
+/// `(r, c)`. Returns the solution in that order and whether a pivot was perturbed
+/// ([`solve_small`]).
+fn solve_block(
+    f: MatRef<'_, f64>,
+    (i0, mi): (usize, usize),
+    (j0, nj): (usize, usize),
+    smin: f64,
+    coef: impl Fn(usize, usize, usize, usize) -> f64,
+) -> ([f64; 4], bool) {
+    let mut mm = [[0.0; 4]; 4];
+    let mut rhs = [0.0; 4];
+    for c in 0..nj {
+        for r in 0..mi {
+            let row = r + c * mi;
+            rhs[row] = f[(i0 + r, j0 + c)];
+            for d in 0..nj {
+                for s in 0..mi {
+                    mm[row][s + d * mi] += coef(r, s, c, d);
+                }
+            }
+        }
+    }
+    let perturbed = solve_small(&mut mm, &mut rhs, mi * nj, smin);
+    (rhs, perturbed)
+}
+
 fn smin_of(ta: MatRef<'_, f64>, tb: MatRef<'_, f64>) -> f64 {
     let scale = ta.norm_max().max(tb.norm_max());
     (f64::EPSILON * scale).max(f64::MIN_POSITIVE * 1e10)
@@ -92,21 +121,19 @@ pub(crate) fn sylvester_quasi(
             );
         }
         for &(i0, mi) in ba.iter().rev() {
-            let mut mm = [[0.0; 4]; 4];
-            let mut rhs = [0.0; 4];
-            for c in 0..nj {
-                for r in 0..mi {
-                    let row = r + c * mi;
-                    rhs[row] = f[(i0 + r, j0 + c)];
-                    for s in 0..mi {
-                        mm[row][s + c * mi] += ta[(i0 + r, i0 + s)];
-                    }
-                    for d in 0..nj {
-                        mm[row][r + d * mi] += tb[(j0 + d, j0 + c)];
-                    }
+            // (TA Y)_{rc} + (Y TB)_{rc}: TA couples rows within a column, TB columns
+            // within a row.
+            let (rhs, perturbed) = solve_block(f.rb(), (i0, mi), (j0, nj), smin, |r, s, c, d| {
+                let mut v = 0.0;
+                if d == c {
+                    v += ta[(i0 + r, i0 + s)];
                 }
-            }
-            singular |= solve_small(&mut mm, &mut rhs, mi * nj, smin);
+                if s == r {
+                    v += tb[(j0 + d, j0 + c)];
+                }
+                v
+            });
+            singular |= perturbed;
             for c in 0..nj {
                 for s in 0..mi {
                     let y = rhs[s + c * mi];
@@ -161,21 +188,16 @@ pub(crate) fn stein_quasi(
             );
         }
         for &(i0, mi) in ba.iter().rev() {
-            let mut mm = [[0.0; 4]; 4];
-            let mut rhs = [0.0; 4];
-            for c in 0..nj {
-                for r in 0..mi {
-                    let row = r + c * mi;
-                    rhs[row] = f[(i0 + r, j0 + c)];
-                    for s in 0..mi {
-                        for d in 0..nj {
-                            mm[row][s + d * mi] += ta[(i0 + r, i0 + s)] * tb[(j0 + d, j0 + c)];
-                        }
-                    }
-                    mm[row][row] -= 1.0;
+            // (TA W TB)_{rc} - W_{rc}.
+            let (rhs, perturbed) = solve_block(f.rb(), (i0, mi), (j0, nj), smin, |r, s, c, d| {
+                let v = ta[(i0 + r, i0 + s)] * tb[(j0 + d, j0 + c)];
+                if s == r && d == c {
+                    v - 1.0
+                } else {
+                    v
                 }
-            }
-            singular |= solve_small(&mut mm, &mut rhs, mi * nj, smin);
+            });
+            singular |= perturbed;
             for c in 0..nj {
                 for s in 0..mi {
                     f[(i0 + s, j0 + c)] = rhs[s + c * mi];

@@ -7,7 +7,8 @@ use faer::{Mat, MatRef};
 use super::diagnostics::{care_residual, dare_residual};
 use crate::linalg::kernels::symmetrize;
 use crate::linalg::schur::real_schur;
-use crate::lyapunov::{dlyap, lyap};
+use crate::lyapunov::solve_with_schur;
+use crate::structure::Domain;
 
 /// A refined `X`, the accepted steps and its relative residual.
 pub(crate) struct Refined {
@@ -93,7 +94,7 @@ pub(crate) fn refine_care(
         let Some(schur) = real_schur(ac.as_ref()) else {
             break;
         };
-        let (mut d, singular) = lyap::solve_with_schur(&schur, r.as_ref(), true);
+        let (mut d, singular) = solve_with_schur(Domain::Continuous, &schur, r.as_ref(), true);
         if singular || !d.is_all_finite() {
             break;
         }
@@ -141,7 +142,7 @@ pub(crate) fn refine_dare(
         let Some(schur) = real_schur(ac.as_ref()) else {
             break;
         };
-        let (mut d, singular) = dlyap::solve_with_schur(&schur, r.as_ref(), true);
+        let (mut d, singular) = solve_with_schur(Domain::Discrete, &schur, r.as_ref(), true);
         if singular || !d.is_all_finite() {
             break;
         }
