@@ -28,7 +28,7 @@ pub type Segment = [(f64, f64); 2];
 ///
 /// # Errors
 ///
-/// As the grid checks of [`HeatMap::write_png`]: [`ReportError::InvalidInput`] or
+/// As the grid checks of [`HeatMap::write_png`](super::HeatMap::write_png): [`ReportError::InvalidInput`] or
 /// [`ReportError::DimensionMismatch`].
 ///
 /// # Examples

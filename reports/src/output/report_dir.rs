@@ -162,7 +162,7 @@ impl ReportDir {
     /// wrote its own), checks the destination again, renames the old folder (if any)
     /// to a backup, the staging folder to the final path, and deletes the backup. If
     /// the second rename fails the backup is renamed back. No signal handler can
-    /// interrupt the swap half-way ([`abandon_staging`] waits for it). Returns the
+    /// interrupt the swap half-way ([`abandon_staging`](super::abandon_staging) waits for it). Returns the
     /// final path.
     ///
     /// Deleting the backup is best effort: if it fails, the new report is in place and

@@ -68,7 +68,7 @@ pub enum LineStyle {
     Points,
 }
 
-/// One data series of a [`LinePlot`].
+/// One data series of a [`LinePlot`](super::LinePlot).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Series {
     /// Legend entry; an empty name keeps the series out of the legend.

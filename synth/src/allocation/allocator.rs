@@ -26,7 +26,7 @@ use crate::torque_bounds::TorqueBounds;
 /// solution is then polished to the exact optimum by a semismooth Newton
 /// iteration on the two-variable dual, started from Clarabel's multipliers, and
 /// certified by its KKT residual (status `Ok`); a point that cannot be
-/// certified is [`AllocationStatus::Unpolished`] with that residual.
+/// certified is [`AllocationStatus::Unpolished`](super::AllocationStatus::Unpolished) with that residual.
 ///
 /// # Errors
 /// See [`Allocator::new`] and [`Allocator::allocate`].

@@ -27,9 +27,9 @@ riccati_fns! {
     /// (see [`crate::riccati`]).
     ///
     /// # Errors
-    /// As [`care`](super::care): [`SynthError::NotSquare`], [`SynthError::DimensionMismatch`],
-    /// [`SynthError::NotSymmetric`], [`SynthError::NotPositiveDefinite`] (for `R`),
-    /// [`SynthError::NonFinite`].
+    /// As [`care`](super::care): [`SynthError::NotSquare`](crate::SynthError::NotSquare), [`SynthError::DimensionMismatch`](crate::SynthError::DimensionMismatch),
+    /// [`SynthError::NotSymmetric`](crate::SynthError::NotSymmetric), [`SynthError::NotPositiveDefinite`](crate::SynthError::NotPositiveDefinite) (for `R`),
+    /// [`SynthError::NonFinite`](crate::SynthError::NonFinite).
     ///
     /// # Examples
     /// ```
@@ -51,8 +51,8 @@ riccati_fns! {
     /// Relative residual as for [`dare`]. `k` of the result is `0 x n`; `opts.s` must be `None`.
     ///
     /// # Errors
-    /// [`SynthError::NotSquare`] for `A`; [`SynthError::DimensionMismatch`] for `G`, `Q` or
-    /// a given `S`; [`SynthError::NotSymmetric`] for `G` or `Q`; [`SynthError::NonFinite`].
+    /// [`SynthError::NotSquare`](crate::SynthError::NotSquare) for `A`; [`SynthError::DimensionMismatch`](crate::SynthError::DimensionMismatch) for `G`, `Q` or
+    /// a given `S`; [`SynthError::NotSymmetric`](crate::SynthError::NotSymmetric) for `G` or `Q`; [`SynthError::NonFinite`](crate::SynthError::NonFinite).
     ///
     /// # Examples
     /// ```
