@@ -90,6 +90,25 @@ fn solve_block(
     (rhs, perturbed)
 }
 
+/// `F[0..i0, j] -= y TA[0..i0, k]`: takes a solved unknown's contribution `y` (through
+/// column `k` of `TA`) out of the rows of column `j` above its block; nothing for `y = 0`.
+fn eliminate_above(
+    mut f: MatMut<'_, f64>,
+    ta: MatRef<'_, f64>,
+    i0: usize,
+    k: usize,
+    j: usize,
+    y: f64,
+) {
+    if y != 0.0 {
+        let col = ta.col(k);
+        let mut fc = f.rb_mut().col_mut(j);
+        for r in 0..i0 {
+            fc[r] -= col[r] * y;
+        }
+    }
+}
+
 fn smin_of(ta: MatRef<'_, f64>, tb: MatRef<'_, f64>) -> f64 {
     let scale = ta.norm_max().max(tb.norm_max());
     (f64::EPSILON * scale).max(f64::MIN_POSITIVE * 1e10)
@@ -138,13 +157,7 @@ pub(crate) fn sylvester_quasi(
                 for s in 0..mi {
                     let y = rhs[s + c * mi];
                     f[(i0 + s, j0 + c)] = y;
-                    if y != 0.0 {
-                        let col = ta.col(i0 + s);
-                        let mut fc = f.rb_mut().col_mut(j0 + c);
-                        for r in 0..i0 {
-                            fc[r] -= col[r] * y;
-                        }
-                    }
+                    eliminate_above(f.rb_mut(), ta, i0, i0 + s, j0 + c, y);
                 }
             }
         }
@@ -209,13 +222,7 @@ pub(crate) fn stein_quasi(
                     for d in 0..nj {
                         p += rhs[s + d * mi] * tb[(j0 + d, j0 + c)];
                     }
-                    if p != 0.0 {
-                        let col = ta.col(i0 + s);
-                        let mut fc = f.rb_mut().col_mut(j0 + c);
-                        for r in 0..i0 {
-                            fc[r] -= col[r] * p;
-                        }
-                    }
+                    eliminate_above(f.rb_mut(), ta, i0, i0 + s, j0 + c, p);
                 }
             }
         }
