@@ -51,7 +51,7 @@ pub(crate) fn initial_structure_column(j: usize, nt: usize) -> [f64; 2] {
 pub(crate) enum OutcomeKind {
     Solved,
     Infeasible,
-    Failed(String),
+    Failed(SolverStatus),
 }
 
 pub(crate) struct Outcome {
@@ -170,7 +170,7 @@ impl ClarabelQp {
             SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
                 OutcomeKind::Infeasible
             }
-            other => OutcomeKind::Failed(format!("{other:?}")),
+            other => OutcomeKind::Failed(other),
         };
         let lambda = match sol.z.as_slice() {
             [z0, z1, ..] => [-z0, -z1],

@@ -53,8 +53,10 @@ pub enum AllocationStatus {
     /// (iteration limit, numerical trouble), and its last iterate could not be
     /// polished to a certified optimum; the torques are that iterate.
     NotSolved {
-        /// Clarabel's `SolverStatus`, as text.
-        solver_status: String,
+        /// Clarabel's status, as Clarabel gave it (serialized as its name, e.g.
+        /// `"MaxIterations"`).
+        #[serde(serialize_with = "solver_status_name")]
+        solver_status: clarabel::solver::SolverStatus,
     },
 }
 
@@ -100,5 +102,35 @@ impl Allocation {
             self.status,
             AllocationStatus::Ok | AllocationStatus::Unpolished { .. }
         ) && self.bound_violations.is_empty()
+    }
+}
+
+/// Clarabel's status by its name (`MaxIterations`, `NumericalError`, ...), as its own
+/// `Display` prints it.
+fn solver_status_name<S: serde::Serializer>(
+    status: &clarabel::solver::SolverStatus,
+    s: S,
+) -> Result<S::Ok, S::Error> {
+    s.collect_str(status)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::AllocationStatus;
+    use clarabel::solver::SolverStatus;
+
+    #[test]
+    fn a_clarabel_status_is_kept_typed_and_written_by_its_name() {
+        let s = AllocationStatus::NotSolved {
+            solver_status: SolverStatus::MaxIterations,
+        };
+        assert!(matches!(
+            s,
+            AllocationStatus::NotSolved {
+                solver_status: SolverStatus::MaxIterations
+            }
+        ));
+        let json = serde_json::to_string(&s).unwrap();
+        assert!(json.contains(r#""solver_status":"MaxIterations""#), "{json}");
     }
 }

@@ -47,7 +47,7 @@ pub(super) struct CaseOut<'a> {
     #[serde(skip_serializing_if = "Option::is_none")]
     kkt_residual: Option<f64>,
     #[serde(skip_serializing_if = "Option::is_none")]
-    solver_status: Option<&'a str>,
+    solver_status: Option<String>,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub(super) nearest_force: Option<[f64; 2]>,
     #[serde(rename = "nearest_T", skip_serializing_if = "Option::is_none")]
@@ -98,7 +98,9 @@ pub(super) fn case_out(a: &Allocation, r: f64, case: Option<usize>) -> CaseOut<'
             c.violation_force_norm = Some(violation_norm / (r * r));
         }
         AllocationStatus::Unpolished { kkt_residual } => c.kkt_residual = Some(*kkt_residual),
-        AllocationStatus::NotSolved { solver_status } => c.solver_status = Some(solver_status),
+        AllocationStatus::NotSolved { solver_status } => {
+            c.solver_status = Some(solver_status.to_string());
+        }
         _ => {}
     }
     c
