@@ -53,6 +53,10 @@ enum Command {
     Allocate(commands::allocate::AllocateArgs),
     /// The wrench-feasible workspace of a design: CSV grid and PNG map.
     Workspace(commands::workspace::WorkspaceArgs),
+    /// Check properties (mass matrix, skew symmetry, identities, Lyapunov decrease,
+    /// torque, tension and voltage bounds, feasibility) over sampled regions; exit 1 with a
+    /// counterexample when one fails.
+    Verify(commands::verify::VerifyArgs),
     /// Gain tables.
     Gains {
         #[command(subcommand)]
@@ -109,7 +113,7 @@ fn join_negative_values(args: Vec<std::ffi::OsString>) -> Vec<std::ffi::OsString
 fn clap_one_line(e: &clap::Error) -> String {
     use clap::error::ErrorKind;
     if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand {
-        return "a command is required (plant, report, observer, care, dare, lqr, dlqr, lqe, dlqe, place, allocate, workspace, gains); see agon --help".into();
+        return "a command is required (plant, report, observer, care, dare, lqr, dlqr, lqe, dlqe, place, allocate, workspace, verify, gains); see agon --help".into();
     }
     let text = e.to_string();
     let mut lines = text
@@ -199,6 +203,7 @@ fn main() -> ExitCode {
         Command::Observer(args) => commands::observer::run(&args),
         Command::Allocate(args) => commands::allocate::run(&args),
         Command::Workspace(args) => commands::workspace::run(&args),
+        Command::Verify(args) => commands::verify::run(&args),
         Command::Care(args) => commands::linear::run(commands::linear::Solver::Care, &args),
         Command::Dare(args) => commands::linear::run(commands::linear::Solver::Dare, &args),
         Command::Lqr(args) => commands::linear::run(commands::linear::Solver::Lqr, &args),

@@ -27,7 +27,7 @@ mod spans;
 
 pub use design::{Design, THESIS_RIG_TOML};
 pub use error::{DesignError, Location};
-pub use models::{load_model, LoadedModel, PRESETS};
+pub use models::{load_model, load_plant, LoadedModel, PRESETS};
 pub use plant::chain_preset;
 pub use schema::{
     ControllerSpec, DesignFile, InitialSpec, LinkSpec, MotorSpec, PlantSpec, SimulationSpec,

@@ -29,19 +29,21 @@ pub use crate::plant::PRESETS;
 /// # Errors
 /// A [`DesignError`] naming the argument and what was expected.
 pub fn load_model(arg: &str) -> Result<LoadedModel, DesignError> {
+    load_plant(arg).map(|plant| from_plant(arg, plant))
+}
+
+/// The plant of `arg`, as [`load_model`] reads it.
+///
+/// # Errors
+/// As [`load_model`].
+pub fn load_plant(arg: &str) -> Result<PlantModel, DesignError> {
     match arg {
-        "thesis-rig" => Ok(LoadedModel {
-            name: arg.into(),
-            system: Box::new(StiffTendonPositioner::thesis_rig()),
-            output: Box::new(StiffTendonPositioner::thesis_rig()),
-        }),
-        "thesis-rig-elastic" => Ok(LoadedModel {
-            name: arg.into(),
-            system: Box::new(ElasticTendonPositioner::thesis_rig()),
-            output: Box::new(ElasticTendonPositioner::thesis_rig()),
-        }),
+        "thesis-rig" => Ok(PlantModel::TendonStiff(StiffTendonPositioner::thesis_rig())),
+        "thesis-rig-elastic" => Ok(PlantModel::TendonElastic(
+            ElasticTendonPositioner::thesis_rig(),
+        )),
         "ta81-arm" | "planar-2link" => match crate::plant::chain_preset(arg) {
-            Ok(Some((chain, output))) => Ok(from_plant(arg, PlantModel::Chain { chain, output })),
+            Ok(Some((chain, output))) => Ok(PlantModel::Chain { chain, output }),
             Ok(None) => Err(unknown_model(arg)),
             Err(source) => Err(DesignError::Plant {
                 at: at("--model", "model"),
@@ -64,17 +66,14 @@ pub fn load_model(arg: &str) -> Result<LoadedModel, DesignError> {
                     context: String::new(),
                     source: Box::new(source),
                 })?;
-            Ok(from_plant(
-                arg,
-                PlantModel::Chain {
-                    chain,
-                    output: ChainOutput::Point(output),
-                },
-            ))
+            Ok(PlantModel::Chain {
+                chain,
+                output: ChainOutput::Point(output),
+            })
         }
         _ if arg.ends_with(".toml") => {
             let design = Design::from_file(Path::new(arg))?;
-            Ok(from_plant(arg, design.setup.plant))
+            Ok(design.setup.plant)
         }
         _ => Err(unknown_model(arg)),
     }

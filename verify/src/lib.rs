@@ -5,6 +5,9 @@
 //! - [`review`]: the scenarios of a setup (its own run, the start at the circle's
 //!   centre), their checks and the paper-vs-ours rows.
 //! - [`check_run`]: torques, tensions and voltages of a closed-loop run, with counterexamples.
+//! - [`property`]: properties over sampled domains ([`property::Property`], one file
+//!   each), the engine [`property::check`] and its [`PropertyReport`]; [`sampling`]:
+//!   the domains and point sequences.
 //! - [`identity_residuals`]: the natural-system identities of docs/models.md 1 at one state.
 #![deny(missing_docs)]
 #![cfg_attr(
@@ -16,14 +19,20 @@ pub mod closed_loop;
 pub mod error;
 pub mod experiments;
 pub mod identities;
+pub mod property;
 pub mod review;
 pub mod run;
+pub mod sampling;
 pub mod setup;
+pub mod suite;
 
 pub use closed_loop::{check_run, LoopCheck, PropertyCheck, TrackingSummary};
 pub use error::{Result, VerifyError};
 pub use experiments::{y1_comparison, PaperComparison};
 pub use identities::{identity_residuals, IdentityResiduals, IdentityWorkspace};
+pub use property::{check, Property, PropertyReport, SampleOptions, Status};
 pub use review::{review, Review, Scenario};
 pub use run::{run_closed_loop, ClosedLoopRun, LoopSample, RunEnd};
+pub use sampling::{Block, Domain, Sampler};
 pub use setup::{IntegratorKind, Setup, SimulationDesign};
+pub use suite::{verify_model, verify_setup, SuiteOptions, PROPERTIES};

@@ -7,6 +7,7 @@ pub mod linear;
 pub mod observer;
 pub mod plant_eval;
 pub mod report;
+pub mod verify;
 pub mod workspace;
 
 /// Writes `text` to stdout; a closed pipe (`agon ... | head`) ends output quietly.

@@ -1,0 +1,173 @@
+//! `agon verify`: the properties of a design (or of a model) over sampled regions, with
+//! counterexamples; exit 1 when one fails.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+use clap::Args;
+
+use crate::Outcome;
+
+/// Arguments of `agon verify`.
+#[derive(Debug, Args)]
+pub struct VerifyArgs {
+    /// Design file (default: the built-in thesis rig). Ignored with --model.
+    design: Option<PathBuf>,
+    /// Check a model instead of a design: a preset, a .urdf or a .toml file.
+    #[arg(long)]
+    model: Option<String>,
+    /// Only this property: mass-matrix, skew, identities, lyapunov, torque-bounds,
+    /// tension-positivity, voltage, feasibility.
+    #[arg(long)]
+    property: Option<String>,
+    /// Points sampled per property (a grid rounds down to k^d).
+    #[arg(long, default_value_t = 10_000)]
+    samples: u64,
+    /// Seed of the uniform and Sobol samplers.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Sampler: sobol (scrambled Sobol), uniform (seeded random) or grid.
+    #[arg(long, default_value = "sobol")]
+    sampler: String,
+    /// Region: xmin,xmax,ymin,ymax (m) for a tendon rig; lo,hi per joint for a chain.
+    #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+    region: Option<Vec<f64>>,
+    /// Largest sampled speed per coordinate (m/s or rad/s).
+    #[arg(long, default_value_t = 0.5)]
+    qd_max: f64,
+    /// This run's share of every sample: i/n (points with index = i mod n).
+    #[arg(long)]
+    shard: Option<String>,
+    /// Print JSON: {"properties": [...]}.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Runs the command.
+pub fn run(args: &VerifyArgs) -> anyhow::Result<Outcome> {
+    let sampler = agon_verify::Sampler::from_key(&args.sampler).ok_or_else(|| {
+        anyhow::anyhow!(
+            "--sampler: unknown sampler \"{}\": expected sobol, uniform or grid",
+            args.sampler
+        )
+    })?;
+    if let Some(p) = &args.property {
+        agon_verify::suite::check_property_name(p)?;
+    }
+    if !(args.qd_max.is_finite() && args.qd_max >= 0.0) {
+        anyhow::bail!(
+            "--qd-max: expected a finite speed >= 0, got {}",
+            args.qd_max
+        );
+    }
+    if args.samples == 0 {
+        anyhow::bail!("--samples: expected at least 1, got 0");
+    }
+    let shard = match &args.shard {
+        None => (0, 1),
+        Some(s) => parse_shard(s)?,
+    };
+    let opts = agon_verify::SuiteOptions {
+        sample: agon_verify::SampleOptions {
+            samples: args.samples,
+            seed: args.seed,
+            sampler,
+            shard,
+            ..agon_verify::SampleOptions::default()
+        },
+        only: args.property.clone(),
+        region: args.region.clone(),
+        qd_max: args.qd_max,
+    };
+    let reports = match &args.model {
+        Some(m) => {
+            let plant = agon_design::load_plant(m)?;
+            agon_verify::verify_model(&plant, &opts).context("--model")?
+        }
+        None => {
+            let design = super::read_design(args.design.as_deref())?;
+            agon_verify::verify_setup(&design.setup, Some(&design.workspace.wrench), &opts)
+                .with_context(|| format!("invalid design {}", design.source))?
+        }
+    };
+    let fails = reports
+        .iter()
+        .any(|r| r.fails() && r.details.get("baseline") != Some(&serde_json::Value::Bool(true)));
+    let text = if args.json {
+        format!(
+            "{}\n",
+            serde_json::to_string_pretty(&serde_json::json!({ "properties": reports }))?
+        )
+    } else {
+        reports.iter().map(line).collect()
+    };
+    super::out(&text)?;
+    Ok(if fails {
+        Outcome::PropertyFails
+    } else {
+        Outcome::Ok
+    })
+}
+
+/// `i/n` with `0 <= i < n`.
+fn parse_shard(s: &str) -> anyhow::Result<(u64, u64)> {
+    let parsed = s
+        .split_once('/')
+        .and_then(|(i, n)| Some((i.trim().parse().ok()?, n.trim().parse().ok()?)));
+    match parsed {
+        Some((i, n)) if n > 0 && i < n => Ok((i, n)),
+        _ => anyhow::bail!("--shard: expected i/n with 0 <= i < n (e.g. 0/4), got \"{s}\""),
+    }
+}
+
+/// One line per property: verdict, name, where it was checked, and the worst point.
+fn line(r: &agon_verify::PropertyReport) -> String {
+    let mark = match r.status {
+        agon_verify::Status::Holds => "holds",
+        agon_verify::Status::Proved => "proved",
+        agon_verify::Status::Fails => "FAILS",
+        agon_verify::Status::Undecided => "undecided",
+    };
+    let mut tags = Vec::new();
+    for k in ["allocation", "mode"] {
+        if let Some(serde_json::Value::String(v)) = r.details.get(k) {
+            tags.push(v.clone());
+        }
+    }
+    if r.details.get("baseline") == Some(&serde_json::Value::Bool(true)) {
+        tags.push("baseline, not gating".into());
+    }
+    let tags = if tags.is_empty() {
+        String::new()
+    } else {
+        format!(" [{}]", tags.join(", "))
+    };
+    let mut s = format!(
+        "{mark}: {}{tags}: {} samples, worst value {}",
+        r.property,
+        r.samples,
+        super::num(r.worst_value)
+    );
+    for (k, v) in &r.bounds {
+        s.push_str(&format!(", {k} {v}"));
+    }
+    if r.status == agon_verify::Status::Fails {
+        if let Some(c) = &r.counterexample {
+            let at = c
+                .point
+                .iter()
+                .map(|(k, v)| format!("{k} = {v}"))
+                .collect::<Vec<_>>()
+                .join(", ");
+            s.push_str(&format!(" at {at}"));
+            if let Some(i) = c.index {
+                s.push_str(&format!(" (#{})", i + 1));
+            }
+        }
+    }
+    if let Some(why) = &r.reason {
+        s.push_str(&format!(" ({why})"));
+    }
+    s.push('\n');
+    s
+}

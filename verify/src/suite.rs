@@ -1,0 +1,347 @@
+//! Which properties a setup or a model gets, over which regions, and their reports: the
+//! engine behind `agon verify`.
+
+use agon_plant::{NaturalSystem, PlantModel, StiffTendonPositioner};
+use agon_synth::allocation::{Method, Objective};
+use agon_synth::{AllocationKind, TorqueBounds, WrenchSet};
+use serde_json::Value;
+
+use crate::closed_loop::check_run;
+use crate::error::{Result, VerifyError};
+use crate::experiments::Y1_SETTLE_BAND;
+use crate::property::{
+    check, Feasibility, Identities, Lyapunov, MassMatrix, PropertyReport, SampleOptions, Skew,
+    StaticAllocation, StaticBound, Status,
+};
+use crate::run::{run_closed_loop, ClosedLoopRun};
+use crate::sampling::Block;
+use crate::setup::Setup;
+
+/// Every property's name, as `--property` and the JSON give it.
+pub const PROPERTIES: &[&str] = &[
+    "mass-matrix",
+    "skew",
+    "identities",
+    "lyapunov",
+    "torque-bounds",
+    "tension-positivity",
+    "voltage",
+    "feasibility",
+];
+
+/// What to check and how.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SuiteOptions {
+    /// How each sampled property is sampled.
+    pub sample: SampleOptions,
+    /// Only this property (else every one that applies).
+    pub only: Option<String>,
+    /// The configuration region: for a tendon rig `[xmin, xmax, ymin, ymax]` (m),
+    /// intersected with its workspace; for a chain `2 n` numbers, the joint box
+    /// `[lo_1, hi_1, ..., lo_n, hi_n]`. `None`: the rig's workspace, the chain's joint
+    /// limits (or `[-pi, pi]` where it has none).
+    pub region: Option<Vec<f64>>,
+    /// Velocities are sampled in `[-qd_max, qd_max]` per coordinate (m/s or rad/s).
+    pub qd_max: f64,
+}
+
+impl Default for SuiteOptions {
+    fn default() -> Self {
+        Self {
+            sample: SampleOptions::default(),
+            only: None,
+            region: None,
+            qd_max: 0.5,
+        }
+    }
+}
+
+impl SuiteOptions {
+    fn wants(&self, name: &str) -> bool {
+        match self.only.as_deref() {
+            None => true,
+            Some(o) => o == name,
+        }
+    }
+}
+
+/// Checks `name` is a property.
+///
+/// # Errors
+/// [`VerifyError::InvalidOption`] naming the expected values.
+pub fn check_property_name(name: &str) -> Result<()> {
+    if PROPERTIES.contains(&name) {
+        Ok(())
+    } else {
+        Err(VerifyError::InvalidOption {
+            what: "--property".into(),
+            reason: format!(
+                "unknown property \"{name}\": expected one of {}",
+                PROPERTIES.join(", ")
+            ),
+        })
+    }
+}
+
+/// The configuration block of `sys` (a tendon rig's workspace, a chain's joint box).
+///
+/// # Errors
+/// [`VerifyError::InvalidOption`] for a region of the wrong length or an empty box.
+pub fn configuration_block(plant: &PlantModel, region: Option<&[f64]>) -> Result<Block> {
+    let sys = plant.system();
+    let n = sys.nq();
+    let bad = |reason: String| VerifyError::InvalidOption {
+        what: "--region".into(),
+        reason,
+    };
+    let check_box = |b: &Block| -> Result<()> {
+        if b.lo.iter().chain(&b.hi).any(|v| !v.is_finite())
+            || b.lo.iter().zip(&b.hi).any(|(l, h)| l > h)
+        {
+            return Err(bad(format!(
+                "expected finite pairs lo <= hi, got lo {:?}, hi {:?}",
+                b.lo, b.hi
+            )));
+        }
+        Ok(())
+    };
+    if let Some(g) = plant.tendon_geometry() {
+        let mut b = Block::tendon_workspace("q", g, 1e-6);
+        if let Some(r) = region {
+            if r.len() != 4 {
+                return Err(bad(format!(
+                    "a tendon rig's region is xmin,xmax,ymin,ymax (4 numbers), got {}",
+                    r.len()
+                )));
+            }
+            b.lo = vec![r[0].max(b.lo[0]), r[2].max(b.lo[1])];
+            b.hi = vec![r[1].min(b.hi[0]), r[3].min(b.hi[1])];
+        }
+        check_box(&b)?;
+        return Ok(b);
+    }
+    let b = match region {
+        Some(r) if r.len() == 2 * n => Block::new(
+            "q",
+            r.iter().step_by(2).copied().collect(),
+            r.iter().skip(1).step_by(2).copied().collect(),
+        ),
+        Some(r) => {
+            return Err(bad(format!(
+                "a chain's region is lo,hi per joint ({} numbers), got {}",
+                2 * n,
+                r.len()
+            )))
+        }
+        None => {
+            let pi = std::f64::consts::PI;
+            let (mut lo, mut hi) = (vec![-pi; n], vec![pi; n]);
+            if let PlantModel::Chain { chain, .. } = plant {
+                for (k, j) in chain.joints().iter().enumerate() {
+                    if let Some(l) = &j.limits {
+                        lo[k] = l.lower;
+                        hi[k] = l.upper;
+                    }
+                }
+            }
+            Block::new("q", lo, hi)
+        }
+    };
+    check_box(&b)?;
+    Ok(b)
+}
+
+/// The model properties of `plant` (`mass-matrix`, `skew`, `identities`).
+///
+/// # Errors
+/// A bad region or option.
+pub fn verify_model(plant: &PlantModel, o: &SuiteOptions) -> Result<Vec<PropertyReport>> {
+    let sys: &dyn NaturalSystem = plant.system();
+    let q = configuration_block(plant, o.region.as_deref())?;
+    let n = sys.nq();
+    let qd = Block::new("qd", vec![-o.qd_max; n], vec![o.qd_max; n]);
+    let mut out = Vec::new();
+    if o.wants("mass-matrix") {
+        out.push(check(&MassMatrix::new(sys, q.clone()), &o.sample)?);
+    }
+    if o.wants("skew") {
+        out.push(check(&Skew::new(sys, q.clone(), qd.clone()), &o.sample)?);
+    }
+    if o.wants("identities") {
+        out.push(check(&Identities::new(sys, q, qd), &o.sample)?);
+    }
+    Ok(out)
+}
+
+/// Every property that applies to `setup`: its model's, and for a stiff tendon rig the
+/// law's Lyapunov decrease, the static allocation bounds for the force set `forces`
+/// (the design's allocation, and the thesis's bias method as a baseline), the
+/// reference's feasibility, and the bounds along the setup's own run.
+///
+/// # Errors
+/// A bad region or option; the run's errors.
+pub fn verify_setup(
+    setup: &Setup,
+    forces: Option<&WrenchSet>,
+    o: &SuiteOptions,
+) -> Result<Vec<PropertyReport>> {
+    let mut out = verify_model(&setup.plant, o)?;
+    let PlantModel::TendonStiff(plant) = &setup.plant else {
+        return Ok(out);
+    };
+    let c = &setup.controller;
+    let [t_min, t_max] = c.torque_bounds;
+    let bounds = TorqueBounds::uniform(plant.n_tendons(), t_min, t_max)
+        .map_err(agon_synth::SynthError::from)?;
+    let q = configuration_block(&setup.plant, o.region.as_deref())?;
+    if o.wants("lyapunov") {
+        let qd = Block::new("qd", vec![-o.qd_max; 2], vec![o.qd_max; 2]);
+        let p = Lyapunov::new(
+            plant,
+            c,
+            &setup.reference,
+            setup.simulation.duration,
+            q.clone(),
+            qd,
+        );
+        out.push(check(&p, &o.sample)?);
+    }
+    if let Some(set) = forces {
+        for (name, bound) in [
+            ("torque-bounds", StaticBound::Torque),
+            ("tension-positivity", StaticBound::Tension),
+        ] {
+            if !o.wants(name) {
+                continue;
+            }
+            for (method, objective, baseline) in methods(plant, c) {
+                let p = StaticAllocation::new(
+                    plant,
+                    bounds.clone(),
+                    method,
+                    objective,
+                    set.clone(),
+                    bound,
+                    q.clone(),
+                );
+                let mut r = check(&p, &o.sample)?;
+                r.details.insert("mode".into(), "static".into());
+                r.details.insert("allocation".into(), p.method_key().into());
+                r.details.insert("baseline".into(), baseline.into());
+                out.push(r);
+            }
+        }
+    }
+    if o.wants("feasibility") {
+        let p = Feasibility::new(
+            plant,
+            bounds.clone(),
+            &setup.reference,
+            setup.simulation.duration,
+        );
+        out.push(check(&p, &o.sample)?);
+    }
+    if ["torque-bounds", "tension-positivity", "voltage"]
+        .iter()
+        .any(|n| o.wants(n))
+    {
+        let run = run_closed_loop(setup)?;
+        for r in along_run(&run, c.allocation) {
+            if o.wants(&r.property) {
+                out.push(r);
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// The design's own allocation, and the bias baseline when the design's is a QP.
+fn methods(
+    plant: &StiffTendonPositioner,
+    c: &agon_synth::ControllerDesign,
+) -> Vec<(Method, Objective, bool)> {
+    let n = plant.n_tendons();
+    let bias = (Method::Bias { n: c.bias_torque }, Objective::MinNorm, true);
+    match c.allocation {
+        AllocationKind::Bias { bias_torque } => {
+            vec![(Method::Bias { n: bias_torque }, Objective::MinNorm, false)]
+        }
+        AllocationKind::Qp { fast, torque_ref } => {
+            let objective = match torque_ref {
+                Some(t) => Objective::Reference(vec![t; n]),
+                None => Objective::MinNorm,
+            };
+            let m = if fast { Method::Fast } else { Method::Clarabel };
+            vec![(m, objective, false), bias]
+        }
+    }
+}
+
+/// The bounds along a simulated run (torques, tensions, voltages), from its output
+/// samples (the checks of [`check_run`]).
+fn along_run(run: &ClosedLoopRun, allocation: AllocationKind) -> Vec<PropertyReport> {
+    let check = check_run(run, Y1_SETTLE_BAND);
+    let find = |n: &str| check.properties.iter().find(|p| p.name == n);
+    let method = match allocation {
+        AllocationKind::Bias { .. } => "bias",
+        AllocationKind::Qp { fast: true, .. } => "fast",
+        AllocationKind::Qp { fast: false, .. } => "clarabel",
+    };
+    let mut out = Vec::new();
+    let groups: [(&str, &[&str]); 3] = [
+        (
+            "torque-bounds",
+            &["torques_at_least_min", "torques_at_most_max"],
+        ),
+        ("tension-positivity", &["tensions_positive"]),
+        ("voltage", &["voltages_within_limit"]),
+    ];
+    for (name, parts) in groups {
+        let checks: Vec<_> = parts.iter().filter_map(|p| find(p)).collect();
+        if checks.is_empty() {
+            continue;
+        }
+        let worst = checks
+            .iter()
+            .find(|p| !p.holds)
+            .copied()
+            .unwrap_or(checks[0]);
+        let statement = checks
+            .iter()
+            .map(|p| p.statement.clone())
+            .collect::<Vec<_>>()
+            .join("; ");
+        let mut point = serde_json::Map::new();
+        point.insert("t".into(), worst.at_t.into());
+        point.insert("q".into(), worst.at_q.to_vec().into());
+        let mut details = serde_json::Map::new();
+        details.insert("mode".into(), "along the design's run".into());
+        details.insert("allocation".into(), method.into());
+        details.insert("baseline".into(), false.into());
+        details.insert("run_end".into(), Value::String(run.end.reason.clone()));
+        let holds = checks.iter().all(|p| p.holds);
+        out.push(PropertyReport {
+            property: name.into(),
+            statement: format!("along the design's run: {statement}"),
+            status: if holds { Status::Holds } else { Status::Fails },
+            samples: run.samples.len() as u64,
+            skipped: 0,
+            worst_value: worst.worst,
+            margin: f64::NAN,
+            counterexample: Some(crate::property::Counterexample {
+                point,
+                margin: f64::NAN,
+                value: worst.worst,
+                index: Some(worst.index),
+                rechecked: false,
+            }),
+            bounds: serde_json::Map::new(),
+            seed: 0,
+            sampler: crate::sampling::Sampler::Grid,
+            throughput_states_per_s: f64::NAN,
+            reason: None,
+            details,
+        });
+    }
+    out
+}
