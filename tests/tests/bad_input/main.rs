@@ -11,6 +11,7 @@ mod args;
 mod design;
 mod linear;
 mod output;
+mod verify;
 
 #[test]
 fn allocate_cases() {
@@ -37,6 +38,11 @@ fn output_cases() {
     check_all("bad-output", &output::cases());
 }
 
+#[test]
+fn verify_cases() {
+    check_all("bad-verify", &verify::cases());
+}
+
 /// Issue 7 asks for at least 150 cases over every command.
 #[test]
 fn the_suite_covers_every_command_with_150_cases() {
@@ -46,6 +52,7 @@ fn the_suite_covers_every_command_with_150_cases() {
         ("design", design::cases()),
         ("linear", linear::cases()),
         ("output", output::cases()),
+        ("verify", verify::cases()),
     ];
     for (name, cases) in &tables {
         println!("{name}: {} cases", cases.len());
@@ -67,6 +74,7 @@ fn the_suite_covers_every_command_with_150_cases() {
         "place",
         "allocate",
         "workspace",
+        "verify",
     ] {
         assert!(
             all.iter().any(|c| c.args.first().is_some_and(|a| a == cmd)),
