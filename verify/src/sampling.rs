@@ -3,7 +3,7 @@
 //! scrambled Sobol sequence).
 
 use agon_plant::TendonGeometry;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// One block of a sampled point: `lo[k] <= x[k] <= hi[k]`, optionally restricted to the
 /// workspace of a tendon rig (a block of two coordinates `q = (x, y)`).
@@ -133,7 +133,7 @@ impl Domain {
 }
 
 /// How points are drawn.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Sampler {
     /// A full grid, `k` points per coordinate with `k^d` the largest not above the

@@ -339,6 +339,10 @@ fn along_run(run: &ClosedLoopRun, allocation: AllocationKind) -> Vec<PropertyRep
             seed: 0,
             sampler: crate::sampling::Sampler::Grid,
             throughput_states_per_s: f64::NAN,
+            worst_index: None,
+            sample_margin: None,
+            drawn: run.samples.len() as u64,
+            shard: (0, 1),
             reason: None,
             details,
         });

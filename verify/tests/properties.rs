@@ -258,3 +258,31 @@ fn tensions_at_the_centre_of_a_square_match_the_closed_form_disk() {
     assert_eq!(verdict(edge - 1e-3), Status::Holds);
     assert_eq!(verdict(edge + 1e-3), Status::Fails);
 }
+
+#[test]
+fn merged_shards_give_the_unsharded_verdict() {
+    // Three shards of a failing and a holding property, merged, equal the unsharded
+    // run field for field (timings aside): the same worst point, shrunk the same way.
+    let bad = arm(Break::IndefiniteM);
+    let good = arm(Break::None);
+    let run = |shard: (u64, u64)| {
+        let o = SampleOptions { shard, ..opts(900) };
+        vec![
+            check(&MassMatrix::new(&bad, joints()), &o).unwrap(),
+            check(&Skew::new(&good, joints(), speeds()), &o).unwrap(),
+        ]
+    };
+    let whole = run((0, 1));
+    let shards: Vec<_> = (0..3).map(|i| run((i, 3))).collect();
+    let merged = agon_verify::merge(&shards).unwrap();
+    assert_eq!(merged.len(), 2);
+    for (m, w) in merged.iter().zip(&whole) {
+        let mut m = m.clone();
+        m.throughput_states_per_s = w.throughput_states_per_s;
+        assert_eq!(&m, w);
+    }
+    assert_eq!(merged[0].status, Status::Fails);
+    // A shard given twice is refused.
+    let twice = vec![shards[0].clone(), shards[0].clone(), shards[2].clone()];
+    assert!(agon_verify::merge(&twice).is_err());
+}

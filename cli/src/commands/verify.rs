@@ -11,8 +11,10 @@ use crate::Outcome;
 /// Arguments of `agon verify`.
 #[derive(Debug, Args)]
 pub struct VerifyArgs {
-    /// Design file (default: the built-in thesis rig). Ignored with --model.
-    design: Option<PathBuf>,
+    /// A design file (default: the built-in thesis rig; not with --model), or
+    /// `merge FILE...`: combine the `--json` outputs of the shards of one sweep.
+    #[arg(value_name = "DESIGN | merge FILE...")]
+    targets: Vec<PathBuf>,
     /// Check a model instead of a design: a preset, a .urdf or a .toml file.
     #[arg(long)]
     model: Option<String>,
@@ -45,6 +47,25 @@ pub struct VerifyArgs {
 
 /// Runs the command.
 pub fn run(args: &VerifyArgs) -> anyhow::Result<Outcome> {
+    if args
+        .targets
+        .first()
+        .is_some_and(|t| t.as_os_str() == "merge")
+    {
+        return merge(&args.targets[1..], args.json);
+    }
+    if args.targets.len() > 1 {
+        anyhow::bail!(
+            "verify: expected one design file, got {} ({}); to combine shard results use agon verify merge FILE...",
+            args.targets.len(),
+            args.targets
+                .iter()
+                .map(|t| t.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    let design_path = args.targets.first();
     let sampler = agon_verify::Sampler::from_key(&args.sampler).ok_or_else(|| {
         anyhow::anyhow!(
             "--sampler: unknown sampler \"{}\": expected sobol, uniform or grid",
@@ -81,19 +102,30 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<Outcome> {
     };
     let reports = match &args.model {
         Some(m) => {
+            if let Some(d) = design_path {
+                anyhow::bail!(
+                    "--model {m}: checks a model, not the design {} (give one or the other)",
+                    d.display()
+                );
+            }
             let plant = agon_design::load_plant(m)?;
             agon_verify::verify_model(&plant, &opts).context("--model")?
         }
         None => {
-            let design = super::read_design(args.design.as_deref())?;
+            let design = super::read_design(design_path.map(PathBuf::as_path))?;
             agon_verify::verify_setup(&design.setup, Some(&design.workspace.wrench), &opts)
                 .with_context(|| format!("invalid design {}", design.source))?
         }
     };
+    print(&reports, args.json)
+}
+
+/// Prints the reports (JSON or one line each); exit 1 when a gating property fails.
+fn print(reports: &[agon_verify::PropertyReport], json: bool) -> anyhow::Result<Outcome> {
     let fails = reports
         .iter()
         .any(|r| r.fails() && r.details.get("baseline") != Some(&serde_json::Value::Bool(true)));
-    let text = if args.json {
+    let text = if json {
         format!(
             "{}\n",
             serde_json::to_string_pretty(&serde_json::json!({ "properties": reports }))?
@@ -107,6 +139,25 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<Outcome> {
     } else {
         Outcome::Ok
     })
+}
+
+/// `agon verify merge FILE...`: the shards' `--json` outputs as one verdict.
+fn merge(files: &[PathBuf], json: bool) -> anyhow::Result<Outcome> {
+    if files.is_empty() {
+        anyhow::bail!("verify merge: expected the --json outputs of the shards, got no file");
+    }
+    #[derive(serde::Deserialize)]
+    struct Output {
+        properties: Vec<agon_verify::PropertyReport>,
+    }
+    let mut shards = Vec::with_capacity(files.len());
+    for f in files {
+        let input = super::input::JsonFile::read(f)?;
+        let o: Output = input.parse()?;
+        shards.push(o.properties);
+    }
+    let merged = agon_verify::merge(&shards).context("verify merge")?;
+    print(&merged, json)
 }
 
 /// `i/n` with `0 <= i < n`.

@@ -5,23 +5,47 @@ use agon_tests::cli::Case;
 /// The rows of the `verify` table.
 pub fn cases() -> Vec<Case> {
     vec![
-        Case::new("verify-unknown-property", "verify --property stiffness --samples 10", 2)
-            .says("--property")
-            .says("unknown property \"stiffness\"")
-            .says("mass-matrix"),
-        Case::new("verify-unknown-sampler", "verify --sampler halton --samples 10", 2)
-            .says("--sampler")
-            .says("sobol, uniform or grid"),
-        Case::new("verify-shard-out-of-range", "verify --shard 3/2 --samples 10", 2)
-            .says("--shard")
-            .says("0 <= i < n"),
-        Case::new("verify-shard-not-a-fraction", "verify --shard half --samples 10", 2)
-            .says("--shard"),
-        Case::new("verify-shard-zero-count", "verify --shard 0/0 --samples 10", 2)
-            .says("--shard"),
+        Case::new(
+            "verify-unknown-property",
+            "verify --property stiffness --samples 10",
+            2,
+        )
+        .says("--property")
+        .says("unknown property \"stiffness\"")
+        .says("mass-matrix"),
+        Case::new(
+            "verify-unknown-sampler",
+            "verify --sampler halton --samples 10",
+            2,
+        )
+        .says("--sampler")
+        .says("sobol, uniform or grid"),
+        Case::new(
+            "verify-shard-out-of-range",
+            "verify --shard 3/2 --samples 10",
+            2,
+        )
+        .says("--shard")
+        .says("0 <= i < n"),
+        Case::new(
+            "verify-shard-not-a-fraction",
+            "verify --shard half --samples 10",
+            2,
+        )
+        .says("--shard"),
+        Case::new(
+            "verify-shard-zero-count",
+            "verify --shard 0/0 --samples 10",
+            2,
+        )
+        .says("--shard"),
         Case::new("verify-zero-samples", "verify --samples 0", 2).says("--samples"),
-        Case::new("verify-negative-speed", "verify --qd-max -1 --samples 10", 2)
-            .says("--qd-max"),
+        Case::new(
+            "verify-negative-speed",
+            "verify --qd-max -1 --samples 10",
+            2,
+        )
+        .says("--qd-max"),
         Case::new("verify-nan-speed", "verify --qd-max NaN --samples 10", 2).says("--qd-max"),
         Case::new(
             "verify-rig-region-three-numbers",
@@ -44,15 +68,30 @@ pub fn cases() -> Vec<Case> {
         )
         .says("--region")
         .says("4 numbers"),
-        Case::new("verify-unknown-model", "verify --model scara --samples 10", 2)
-            .says("unknown model \"scara\""),
-        Case::new("verify-missing-design", "verify {dir}/nope.toml --samples 10", 2)
-            .says("nope.toml")
-            .says("cannot read"),
-        Case::new("verify-design-bad-key", "verify {dir}/d.toml --samples 10", 2)
-            .file("d.toml", "[plant]\npreset = \"thesis-rig\"\n[controller]\nwn = -3.0\n")
-            .says("d.toml:4")
-            .says("controller.wn"),
+        Case::new(
+            "verify-unknown-model",
+            "verify --model scara --samples 10",
+            2,
+        )
+        .says("unknown model \"scara\""),
+        Case::new(
+            "verify-missing-design",
+            "verify {dir}/nope.toml --samples 10",
+            2,
+        )
+        .says("nope.toml")
+        .says("cannot read"),
+        Case::new(
+            "verify-design-bad-key",
+            "verify {dir}/d.toml --samples 10",
+            2,
+        )
+        .file(
+            "d.toml",
+            "[plant]\npreset = \"thesis-rig\"\n[controller]\nwn = -3.0\n",
+        )
+        .says("d.toml:4")
+        .says("controller.wn"),
         Case::new(
             "verify-model-holds",
             "verify --model planar-2link --samples 200",
@@ -66,7 +105,10 @@ pub fn cases() -> Vec<Case> {
             "verify {dir}/y1.toml --property torque-bounds --samples 200",
             1,
         )
-        .file("y1.toml", include_str!("../../../designs/y1-thesis-bias.toml"))
+        .file(
+            "y1.toml",
+            include_str!("../../../designs/y1-thesis-bias.toml"),
+        )
         .says("FAILS: torque-bounds [bias, along the design's run]")
         .says("t = 0"),
     ]

@@ -10,7 +10,7 @@
 use std::time::Instant;
 
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Deserializer, Serialize};
 
 use crate::error::{Result, VerifyError};
 use crate::sampling::{Domain, Sampler};
@@ -112,7 +112,7 @@ impl Default for SampleOptions {
 }
 
 /// The verdict over a sample.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Status {
     /// Every evaluated point has a non-negative margin.
@@ -138,23 +138,26 @@ impl Status {
 }
 
 /// A point of a domain, by block (`q`, `qd`, `t`, ...), with its margin.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Counterexample {
     /// The point, block by block.
     pub point: serde_json::Map<String, serde_json::Value>,
     /// Its margin (negative: the property fails there).
+    #[serde(deserialize_with = "nan_if_null")]
     pub margin: f64,
     /// The bounded quantity there.
+    #[serde(deserialize_with = "nan_if_null")]
     pub value: f64,
     /// The component (motor, identity) the value belongs to.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub index: Option<usize>,
     /// Whether it was re-evaluated from its printed coordinates and still violates.
     pub rechecked: bool,
 }
 
-/// What checking one property found.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// What checking one property found. Serialized as one entry of `agon verify --json`
+/// (NaN, e.g. a margin along a run, is written as `null` and read back as NaN).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PropertyReport {
     /// Its name, e.g. `mass-matrix`.
     pub property: String,
@@ -167,27 +170,48 @@ pub struct PropertyReport {
     /// Points outside the domain or where the model refused (not counted as samples).
     pub skipped: u64,
     /// The bounded quantity at the worst point (for a bound: the most violating value).
+    #[serde(deserialize_with = "nan_if_null")]
     pub worst_value: f64,
     /// The smallest margin found (after shrinking, for a failure).
+    #[serde(deserialize_with = "nan_if_null")]
     pub margin: f64,
     /// The worst point: the counterexample when the property fails.
     pub counterexample: Option<Counterexample>,
     /// The range of the property's reported quantities over the sample (e.g.
-    /// `{"lambda_min": .., "lambda_max": ..}`).
-    #[serde(skip_serializing_if = "serde_json::Map::is_empty")]
+    /// `{"lambda_min": .., "lambda_max": ..}`; the smaller end's name ends in `_min`,
+    /// the larger's in `_max`).
+    #[serde(default, skip_serializing_if = "serde_json::Map::is_empty")]
     pub bounds: serde_json::Map<String, serde_json::Value>,
     /// Seed of the sample.
     pub seed: u64,
     /// The sampler.
     pub sampler: Sampler,
     /// Evaluated points per second of wall time (all threads).
+    #[serde(deserialize_with = "nan_if_null")]
     pub throughput_states_per_s: f64,
+    /// Index, in the sample sequence, of the worst sampled point (before shrinking):
+    /// with [`PropertyReport::sample_margin`] it decides which shard's worst point a
+    /// merge keeps, so that merged shards give the unsharded verdict.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub worst_index: Option<u64>,
+    /// The worst sampled point's margin, before shrinking.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sample_margin: Option<f64>,
+    /// Points drawn in all (every shard's share together).
+    pub drawn: u64,
+    /// The shard `(index, count)` this report covers (`(0, 1)`: all).
+    pub shard: (u64, u64),
     /// Why nothing was decided, for `undecided`.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reason: Option<String>,
     /// Further facts (allocation method, static or along a run, ...).
-    #[serde(skip_serializing_if = "serde_json::Map::is_empty")]
+    #[serde(default, skip_serializing_if = "serde_json::Map::is_empty")]
     pub details: serde_json::Map<String, serde_json::Value>,
+}
+
+/// A number written as `null` (serde_json's NaN) read back as NaN.
+fn nan_if_null<'de, D: Deserializer<'de>>(d: D) -> std::result::Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
 }
 
 impl PropertyReport {
@@ -332,6 +356,10 @@ pub fn check<P: Property>(p: &P, opts: &SampleOptions) -> Result<PropertyReport>
         seed: opts.seed,
         sampler: opts.sampler,
         throughput_states_per_s: throughput,
+        worst_index: None,
+        sample_margin: None,
+        drawn: n,
+        shard: opts.shard,
         reason: None,
         details: serde_json::Map::new(),
     };
@@ -346,6 +374,8 @@ pub fn check<P: Property>(p: &P, opts: &SampleOptions) -> Result<PropertyReport>
         ));
         return Ok(report);
     };
+    report.worst_index = Some(worst.index);
+    report.sample_margin = Some(worst.eval.margin);
     let mut x = vec![0.0; d];
     point(worst.index, &mut vec![0.0; d], &mut x);
     let mut eval = worst.eval;
