@@ -8,6 +8,7 @@
 //! - [`property`]: properties over sampled domains ([`property::Property`], one file
 //!   each), the engine [`property::check`] and its [`PropertyReport`]; [`sampling`]:
 //!   the domains and point sequences.
+//! - [`testing`]: `check_natural_system` and proptest strategies for users' own models.
 //! - [`identity_residuals`]: the natural-system identities of docs/models.md 1 at one state.
 #![deny(missing_docs)]
 #![cfg_attr(
@@ -26,6 +27,7 @@ pub mod run;
 pub mod sampling;
 pub mod setup;
 pub mod suite;
+pub mod testing;
 
 pub use closed_loop::{check_run, LoopCheck, PropertyCheck, TrackingSummary};
 pub use error::{Result, VerifyError};

@@ -286,3 +286,17 @@ fn merged_shards_give_the_unsharded_verdict() {
     let twice = vec![shards[0].clone(), shards[0].clone(), shards[2].clone()];
     assert!(agon_verify::merge(&twice).is_err());
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig { cases: 64, ..Default::default() })]
+    /// The user-facing strategy and residual helper on the 2-link arm: every sampled
+    /// state's identities hold to 1e-9.
+    #[test]
+    fn the_testing_strategies_drive_a_users_property_test(
+        (q, qd) in agon_verify::testing::states(vec![-3.0, -3.0], vec![3.0, 3.0], 2.0)
+    ) {
+        let a = planar_2link().unwrap();
+        let r = agon_verify::testing::worst_identity_residual(&a, &q, &qd).unwrap();
+        proptest::prop_assert!(r < 1e-9, "{r:e} at q {q:?} qd {qd:?}");
+    }
+}
