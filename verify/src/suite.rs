@@ -10,8 +10,8 @@ use crate::closed_loop::check_run;
 use crate::error::{Result, VerifyError};
 use crate::experiments::Y1_SETTLE_BAND;
 use crate::property::{
-    check, Feasibility, Identities, Lyapunov, MassMatrix, PropertyReport, SampleOptions, Skew,
-    StaticAllocation, StaticBound, Status,
+    check, check_with_progress, Feasibility, Identities, Lyapunov, MassMatrix, PropertyReport,
+    SampleOptions, Skew, StaticAllocation, StaticBound, Status,
 };
 use crate::run::{run_closed_loop, ClosedLoopRun};
 use crate::sampling::Block;
@@ -29,8 +29,11 @@ pub const PROPERTIES: &[&str] = &[
     "feasibility",
 ];
 
+/// A progress callback: called with the number of points drawn since its last call.
+pub type Progress = std::sync::Arc<dyn Fn(u64) + Send + Sync>;
+
 /// What to check and how.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Clone)]
 pub struct SuiteOptions {
     /// How each sampled property is sampled.
     pub sample: SampleOptions,
@@ -43,6 +46,20 @@ pub struct SuiteOptions {
     pub region: Option<Vec<f64>>,
     /// Velocities are sampled in `[-qd_max, qd_max]` per coordinate (m/s or rad/s).
     pub qd_max: f64,
+    /// Told how far each sampled property has got (a terminal's progress bar).
+    pub progress: Option<Progress>,
+}
+
+impl std::fmt::Debug for SuiteOptions {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SuiteOptions")
+            .field("sample", &self.sample)
+            .field("only", &self.only)
+            .field("region", &self.region)
+            .field("qd_max", &self.qd_max)
+            .field("progress", &self.progress.is_some())
+            .finish()
+    }
 }
 
 impl Default for SuiteOptions {
@@ -52,11 +69,19 @@ impl Default for SuiteOptions {
             only: None,
             region: None,
             qd_max: 0.5,
+            progress: None,
         }
     }
 }
 
 impl SuiteOptions {
+    fn check<P: crate::property::Property>(&self, p: &P) -> Result<PropertyReport> {
+        match &self.progress {
+            Some(f) => check_with_progress(p, &self.sample, f.as_ref()),
+            None => check(p, &self.sample),
+        }
+    }
+
     fn wants(&self, name: &str) -> bool {
         match self.only.as_deref() {
             None => true,
@@ -162,13 +187,13 @@ pub fn verify_model(plant: &PlantModel, o: &SuiteOptions) -> Result<Vec<Property
     let qd = Block::new("qd", vec![-o.qd_max; n], vec![o.qd_max; n]);
     let mut out = Vec::new();
     if o.wants("mass-matrix") {
-        out.push(check(&MassMatrix::new(sys, q.clone()), &o.sample)?);
+        out.push(o.check(&MassMatrix::new(sys, q.clone()))?);
     }
     if o.wants("skew") {
-        out.push(check(&Skew::new(sys, q.clone(), qd.clone()), &o.sample)?);
+        out.push(o.check(&Skew::new(sys, q.clone(), qd.clone()))?);
     }
     if o.wants("identities") {
-        out.push(check(&Identities::new(sys, q, qd), &o.sample)?);
+        out.push(o.check(&Identities::new(sys, q, qd))?);
     }
     Ok(out)
 }
@@ -204,7 +229,7 @@ pub fn verify_setup(
             q.clone(),
             qd,
         );
-        out.push(check(&p, &o.sample)?);
+        out.push(o.check(&p)?);
     }
     if let Some(set) = forces {
         for (name, bound) in [
@@ -224,7 +249,7 @@ pub fn verify_setup(
                     bound,
                     q.clone(),
                 );
-                let mut r = check(&p, &o.sample)?;
+                let mut r = o.check(&p)?;
                 r.details.insert("mode".into(), "static".into());
                 r.details.insert("allocation".into(), p.method_key().into());
                 r.details.insert("baseline".into(), baseline.into());
@@ -239,7 +264,7 @@ pub fn verify_setup(
             &setup.reference,
             setup.simulation.duration,
         );
-        out.push(check(&p, &o.sample)?);
+        out.push(o.check(&p)?);
     }
     if ["torque-bounds", "tension-positivity", "voltage"]
         .iter()

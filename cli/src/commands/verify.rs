@@ -40,6 +40,9 @@ pub struct VerifyArgs {
     /// This run's share of every sample: i/n (points with index = i mod n).
     #[arg(long)]
     shard: Option<String>,
+    /// Threads for the sampling (default: one per core).
+    #[arg(long)]
+    threads: Option<usize>,
     /// Print JSON: {"properties": [...]}.
     #[arg(long)]
     json: bool,
@@ -88,6 +91,17 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<Outcome> {
         None => (0, 1),
         Some(s) => parse_shard(s)?,
     };
+    if let Some(t) = args.threads {
+        if t == 0 {
+            anyhow::bail!("--threads: expected at least 1, got 0");
+        }
+        // The global pool is built once per process; agon runs one command.
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(t)
+            .build_global()
+            .map_err(|e| anyhow::anyhow!("--threads {t}: {e}"))?;
+    }
+    let bar = progress_bar();
     let opts = agon_verify::SuiteOptions {
         sample: agon_verify::SampleOptions {
             samples: args.samples,
@@ -99,6 +113,9 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<Outcome> {
         only: args.property.clone(),
         region: args.region.clone(),
         qd_max: args.qd_max,
+        progress: bar
+            .clone()
+            .map(|b| std::sync::Arc::new(move |k: u64| b.inc(k)) as agon_verify::suite::Progress),
     };
     let reports = match &args.model {
         Some(m) => {
@@ -117,7 +134,27 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<Outcome> {
                 .with_context(|| format!("invalid design {}", design.source))?
         }
     };
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
     print(&reports, args.json)
+}
+
+/// A spinner counting the sampled points, on a terminal's stderr only (never in a
+/// pipe or a CI log).
+fn progress_bar() -> Option<indicatif::ProgressBar> {
+    use std::io::IsTerminal;
+    if !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let b = indicatif::ProgressBar::new_spinner();
+    if let Ok(style) =
+        indicatif::ProgressStyle::with_template("{spinner} {human_pos} states checked ({per_sec})")
+    {
+        b.set_style(style);
+    }
+    b.enable_steady_tick(std::time::Duration::from_millis(120));
+    Some(b)
 }
 
 /// Prints the reports (JSON or one line each); exit 1 when a gating property fails.

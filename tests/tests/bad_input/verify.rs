@@ -92,6 +92,24 @@ pub fn cases() -> Vec<Case> {
         )
         .says("d.toml:4")
         .says("controller.wn"),
+        Case::new("verify-zero-threads", "verify --threads 0 --samples 10", 2).says("--threads"),
+        Case::new("verify-merge-no-files", "verify merge", 2).says("verify merge"),
+        Case::new("verify-merge-missing-file", "verify merge {dir}/s0.json", 2).says("s0.json"),
+        Case::new("verify-merge-not-json", "verify merge {dir}/s0.json", 2)
+            .file("s0.json", "{\"properties\": [1, 2]}\n")
+            .says("s0.json"),
+        Case::new(
+            "verify-two-designs",
+            "verify {dir}/a.toml {dir}/b.toml --samples 10",
+            2,
+        )
+        .says("expected one design file"),
+        Case::new(
+            "verify-model-and-design",
+            "verify {dir}/a.toml --model planar-2link --samples 10",
+            2,
+        )
+        .says("--model planar-2link"),
         Case::new(
             "verify-model-holds",
             "verify --model planar-2link --samples 200",

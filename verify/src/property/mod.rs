@@ -290,6 +290,22 @@ fn merge_range(a: Option<[f64; 2]>, b: Option<[f64; 2]>) -> Option<[f64; 2]> {
 /// [`VerifyError::InvalidOption`] for an empty domain, a zero sample count or a bad
 /// shard.
 pub fn check<P: Property>(p: &P, opts: &SampleOptions) -> Result<PropertyReport> {
+    check_with_progress(p, opts, &|_| {})
+}
+
+/// Points between two calls of a progress callback.
+pub const PROGRESS_CHUNK: u64 = 4096;
+
+/// As [`check`], calling `progress(k)` (from any thread) after every [`PROGRESS_CHUNK`]
+/// points drawn, with `k` the points drawn since the last call.
+///
+/// # Errors
+/// As [`check`].
+pub fn check_with_progress<P: Property>(
+    p: &P,
+    opts: &SampleOptions,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<PropertyReport> {
     let domain = p.domain();
     let d = domain.dim();
     let (shard, shards) = opts.shard;
@@ -317,6 +333,9 @@ pub fn check<P: Property>(p: &P, opts: &SampleOptions) -> Result<PropertyReport>
         .fold(
             || (p.workspace(), vec![0.0; d], vec![0.0; d], Fold::default()),
             |(mut ws, mut u, mut x, f), i| {
+                if i % PROGRESS_CHUNK == PROGRESS_CHUNK - 1 {
+                    progress(PROGRESS_CHUNK);
+                }
                 point(i, &mut u, &mut x);
                 let f = if !domain.contains(&x) {
                     Fold {
