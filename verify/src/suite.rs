@@ -48,6 +48,9 @@ pub struct SuiteOptions {
     pub qd_max: f64,
     /// Told how far each sampled property has got (a terminal's progress bar).
     pub progress: Option<Progress>,
+    /// Also compute each sampled property's margin map on this `nx x ny` grid (the
+    /// minimum over 64 draws of the other coordinates per grid point).
+    pub map: Option<(usize, usize)>,
 }
 
 impl std::fmt::Debug for SuiteOptions {
@@ -58,6 +61,7 @@ impl std::fmt::Debug for SuiteOptions {
             .field("region", &self.region)
             .field("qd_max", &self.qd_max)
             .field("progress", &self.progress.is_some())
+            .field("map", &self.map)
             .finish()
     }
 }
@@ -70,16 +74,21 @@ impl Default for SuiteOptions {
             region: None,
             qd_max: 0.5,
             progress: None,
+            map: None,
         }
     }
 }
 
 impl SuiteOptions {
     fn check<P: crate::property::Property>(&self, p: &P) -> Result<PropertyReport> {
-        match &self.progress {
+        let mut r = match &self.progress {
             Some(f) => check_with_progress(p, &self.sample, f.as_ref()),
             None => check(p, &self.sample),
+        }?;
+        if let Some((nx, ny)) = self.map {
+            r.map = crate::property::margin_map(p, nx, ny, 64, self.sample.seed);
         }
+        Ok(r)
     }
 
     fn wants(&self, name: &str) -> bool {
@@ -370,6 +379,7 @@ fn along_run(run: &ClosedLoopRun, allocation: AllocationKind) -> Vec<PropertyRep
             shard: (0, 1),
             reason: None,
             details,
+            map: None,
         });
     }
     out

@@ -40,6 +40,13 @@ pub struct VerifyArgs {
     /// This run's share of every sample: i/n (points with index = i mod n).
     #[arg(long)]
     shard: Option<String>,
+    /// Also draw each sampled property's margin over the configuration plane (with
+    /// its zero contour) as DIR/<property>[-<allocation>-<mode>].png.
+    #[arg(long, value_name = "DIR")]
+    heatmaps: Option<PathBuf>,
+    /// Replace a non-empty --heatmaps folder that agon did not write.
+    #[arg(long)]
+    force: bool,
     /// Threads for the sampling (default: one per core).
     #[arg(long)]
     threads: Option<usize>,
@@ -113,6 +120,7 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<Outcome> {
         only: args.property.clone(),
         region: args.region.clone(),
         qd_max: args.qd_max,
+        map: args.heatmaps.as_ref().map(|_| (61, 61)),
         progress: bar
             .clone()
             .map(|b| std::sync::Arc::new(move |k: u64| b.inc(k)) as agon_verify::suite::Progress),
@@ -136,6 +144,9 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<Outcome> {
     };
     if let Some(b) = bar {
         b.finish_and_clear();
+    }
+    if let Some(dir) = &args.heatmaps {
+        super::verify_maps::write(dir, args.force, &reports)?;
     }
     print(&reports, args.json)
 }

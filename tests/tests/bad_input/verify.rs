@@ -111,6 +111,20 @@ pub fn cases() -> Vec<Case> {
         )
         .says("--model planar-2link"),
         Case::new(
+            "verify-heatmaps-written",
+            "verify --model planar-2link --samples 50 --heatmaps {dir}/maps",
+            0,
+        )
+        .leaves("maps/mass-matrix.png")
+        .leaves("maps/skew.png"),
+        Case::new(
+            "verify-heatmaps-foreign-folder",
+            "verify --model planar-2link --samples 50 --heatmaps {dir}/maps",
+            2,
+        )
+        .file("maps/notes.txt", "mine")
+        .says("--force"),
+        Case::new(
             "verify-model-holds",
             "verify --model planar-2link --samples 200",
             0,

@@ -17,12 +17,14 @@ use crate::sampling::{Domain, Sampler};
 
 pub mod identities;
 pub mod lyapunov;
+pub mod map;
 pub mod mass_matrix;
 pub mod skew;
 pub mod static_allocation;
 
 pub use identities::Identities;
 pub use lyapunov::Lyapunov;
+pub use map::{margin_map, MarginMap};
 pub use mass_matrix::MassMatrix;
 pub use skew::Skew;
 pub use static_allocation::{Feasibility, StaticAllocation, StaticBound};
@@ -207,6 +209,10 @@ pub struct PropertyReport {
     /// Further facts (allocation method, static or along a run, ...).
     #[serde(default, skip_serializing_if = "serde_json::Map::is_empty")]
     pub details: serde_json::Map<String, serde_json::Value>,
+    /// The margin over the configuration plane, when asked for
+    /// ([`crate::SuiteOptions::map`]); drawn as a heat map, not part of the JSON.
+    #[serde(skip)]
+    pub map: Option<MarginMap>,
 }
 
 /// A number written as `null` (serde_json's NaN) read back as NaN.
@@ -381,6 +387,7 @@ pub fn check_with_progress<P: Property>(
         shard: opts.shard,
         reason: None,
         details: serde_json::Map::new(),
+        map: None,
     };
     if let (Some(names), Some([lo, hi])) = (p.range_names(), fold.range) {
         report.bounds.insert(names[0].into(), lo.into());
