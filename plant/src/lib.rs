@@ -27,7 +27,7 @@ pub use error::{PlantError, Result};
 pub use motor::DcMotor;
 pub use plant_model::{ChainOutput, PlantModel};
 pub use sim::{simulate, SimOptions, SimStatus};
-pub use system::{NaturalSystem, OutputMap, Terms};
+pub use system::{Data, NaturalSystem, OutputMap, Terms};
 pub use tendon::{
     ElasticTendonPositioner, StiffTendonPositioner, Tendon, TendonGeometry, TendonKinematics,
     TendonParams,

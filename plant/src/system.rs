@@ -13,8 +13,9 @@
 //! Methods write into caller-owned outputs so that sweeps allocate nothing per
 //! sample; [`Terms`] bundles the four outputs for one state.
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{Cholesky, DMatrix, DVector};
 
+use crate::chain::ChainData;
 use crate::error::{check_vec, PlantError, Result};
 
 /// `M(q) qdd + C(q, qd) qd + g(q) = tau`: a natural mechanical system (docs/models.md 1).
@@ -94,11 +95,12 @@ pub trait NaturalSystem: std::fmt::Debug + Send + Sync {
         check_vec("qd", qd, self.nq())
     }
 
-    /// Forward dynamics `qdd = M^-1 (tau - C qd - g)` by a Cholesky solve.
+    /// Forward dynamics `qdd = M^-1 (tau - C qd - g)` by a Cholesky solve, with a
+    /// fresh [`Data`] (allocates; a loop over states calls
+    /// [`NaturalSystem::forward_dynamics_with`] instead).
     ///
     /// # Errors
-    /// As [`NaturalSystem::check_state`]; [`PlantError::Numerical`] if `M` is not
-    /// positive definite at `q`.
+    /// As [`NaturalSystem::forward_dynamics_with`].
     fn forward_dynamics(
         &self,
         q: &[f64],
@@ -106,21 +108,92 @@ pub trait NaturalSystem: std::fmt::Debug + Send + Sync {
         tau: &[f64],
         qdd: &mut DVector<f64>,
     ) -> Result<()> {
+        let mut data = self.data();
+        self.forward_dynamics_with(&mut data, q, qd, tau, qdd)
+    }
+
+    /// A workspace sized for this model, to be built once (per thread) and passed
+    /// to every `*_with` call (Pinocchio's model/data split).
+    fn data(&self) -> Data {
+        Data::new(self.nq())
+    }
+
+    /// [`NaturalSystem::mass_matrix`] with the scratch memory in `data`. The
+    /// default calls `mass_matrix`, which allocates nothing for the models that
+    /// keep this default; a model whose `M` needs scratch overrides it.
+    ///
+    /// # Errors
+    /// As [`NaturalSystem::mass_matrix`].
+    fn mass_matrix_with(&self, data: &mut Data, q: &[f64], m: &mut DMatrix<f64>) -> Result<()> {
+        let _ = data;
+        self.mass_matrix(q, m)
+    }
+
+    /// [`NaturalSystem::coriolis_matrix`] with the scratch memory in `data`
+    /// (default: `coriolis_matrix`, as for [`NaturalSystem::mass_matrix_with`]).
+    ///
+    /// # Errors
+    /// As [`NaturalSystem::coriolis_matrix`].
+    fn coriolis_matrix_with(
+        &self,
+        data: &mut Data,
+        q: &[f64],
+        qd: &[f64],
+        c: &mut DMatrix<f64>,
+    ) -> Result<()> {
+        let _ = data;
+        self.coriolis_matrix(q, qd, c)
+    }
+
+    /// [`NaturalSystem::gravity`] with the scratch memory in `data` (default:
+    /// `gravity`, as for [`NaturalSystem::mass_matrix_with`]).
+    ///
+    /// # Errors
+    /// As [`NaturalSystem::gravity`].
+    fn gravity_with(&self, data: &mut Data, q: &[f64], g: &mut DVector<f64>) -> Result<()> {
+        let _ = data;
+        self.gravity(q, g)
+    }
+
+    /// [`NaturalSystem::mass_matrix_dot`] with the scratch memory in `data`
+    /// (default: `mass_matrix_dot`, as for [`NaturalSystem::mass_matrix_with`]).
+    ///
+    /// # Errors
+    /// As [`NaturalSystem::mass_matrix_dot`].
+    fn mass_matrix_dot_with(
+        &self,
+        data: &mut Data,
+        q: &[f64],
+        qd: &[f64],
+        mdot: &mut DMatrix<f64>,
+    ) -> Result<()> {
+        let _ = data;
+        self.mass_matrix_dot(q, qd, mdot)
+    }
+
+    /// Forward dynamics `qdd = M^-1 (tau - C qd - g)` by a Cholesky solve, with
+    /// `M`, `C`, `g`, the right-hand side and the factor kept in `data`: no
+    /// allocation per call once `data` was built by [`NaturalSystem::data`].
+    ///
+    /// # Errors
+    /// As [`NaturalSystem::check_state`], a wrong `tau` length or a `data` built
+    /// for another size ([`PlantError::DimensionMismatch`]); [`PlantError::Numerical`]
+    /// if `M` is not positive definite at `q`.
+    fn forward_dynamics_with(
+        &self,
+        data: &mut Data,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        qdd: &mut DVector<f64>,
+    ) -> Result<()> {
         let n = self.nq();
         check_vec("tau", tau, n)?;
-        let mut terms = Terms::new(n);
-        self.mass_matrix(q, &mut terms.m)?;
-        self.coriolis_matrix(q, qd, &mut terms.c)?;
-        self.gravity(q, &mut terms.g)?;
-        let qdv = DVector::from_column_slice(qd);
-        let rhs = DVector::from_column_slice(tau) - &terms.c * qdv - &terms.g;
-        let chol = terms.m.cholesky().ok_or_else(|| PlantError::Numerical {
-            what: "forward dynamics".into(),
-            reason: "mass matrix is not positive definite".into(),
-        })?;
-        check_out_vec("qdd", qdd, n)?;
-        qdd.copy_from(&chol.solve(&rhs));
-        Ok(())
+        data.check(n)?;
+        let mut fd = std::mem::take(&mut data.fd);
+        let res = forward_dynamics_in(self, data, &mut fd, q, qd, tau, qdd);
+        data.fd = fd;
+        res
     }
 
     /// `M`, `C`, `g` and `Mdot` at one state, into preallocated [`Terms`].
@@ -195,6 +268,135 @@ impl Terms {
             mdot: DMatrix::zeros(nq, nq),
         }
     }
+}
+
+/// The workspace of a [`NaturalSystem`] for its `*_with` methods (the model/data
+/// split of Pinocchio): buffers sized for one model, built once by
+/// [`NaturalSystem::data`] and overwritten at every state, so that per-sample
+/// calls allocate nothing. The model stays immutable.
+///
+/// It holds the buffers of the forward dynamics (`M`, `C`, `g`, `C qd`, the
+/// right-hand side and the Cholesky factor) and, for a serial chain, its
+/// [`ChainData`] (the mass-matrix partials `dM/dq_k`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Data {
+    nq: usize,
+    pub(crate) fd: ForwardBuffers,
+    pub(crate) chain: Option<ChainData>,
+}
+
+impl Data {
+    /// Buffers for a model with `nq` coordinates (and no chain scratch).
+    pub fn new(nq: usize) -> Self {
+        Self {
+            nq,
+            fd: ForwardBuffers::new(nq),
+            chain: None,
+        }
+    }
+
+    /// Buffers for a serial chain, with its [`ChainData`].
+    pub fn with_chain(chain: ChainData) -> Self {
+        let mut data = Self::new(chain.nq());
+        data.chain = Some(chain);
+        data
+    }
+
+    /// Number of coordinates it was built for.
+    pub fn nq(&self) -> usize {
+        self.nq
+    }
+
+    /// The chain scratch, if this workspace holds one.
+    pub fn chain(&self) -> Option<&ChainData> {
+        self.chain.as_ref()
+    }
+
+    /// The chain scratch for `nq` joints, made on first use (the only allocation:
+    /// a `Data` from [`NaturalSystem::data`] of a chain already has it).
+    pub(crate) fn chain_mut(&mut self, nq: usize) -> &mut ChainData {
+        let chain = self.chain.get_or_insert_with(|| ChainData::new(nq));
+        if chain.nq() != nq {
+            *chain = ChainData::new(nq);
+        }
+        chain
+    }
+
+    fn check(&self, n: usize) -> Result<()> {
+        if self.nq != n {
+            return Err(PlantError::DimensionMismatch {
+                what: "Data (workspace of another model)".into(),
+                expected: n,
+                got: self.nq,
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Buffers of [`NaturalSystem::forward_dynamics_with`].
+#[derive(Debug, Clone, PartialEq, Default)]
+pub(crate) struct ForwardBuffers {
+    m: DMatrix<f64>,
+    c: DMatrix<f64>,
+    g: DVector<f64>,
+    qd: DVector<f64>,
+    cqd: DVector<f64>,
+    rhs: DVector<f64>,
+    /// `M` and then its Cholesky factor (empty after a failed factorization).
+    factor: DMatrix<f64>,
+}
+
+impl ForwardBuffers {
+    fn new(n: usize) -> Self {
+        Self {
+            m: DMatrix::zeros(n, n),
+            c: DMatrix::zeros(n, n),
+            g: DVector::zeros(n),
+            qd: DVector::zeros(n),
+            cqd: DVector::zeros(n),
+            rhs: DVector::zeros(n),
+            factor: DMatrix::zeros(n, n),
+        }
+    }
+}
+
+/// `qdd = M^-1 ((tau - C qd) - g)` (summed in that order) into `qdd`, with the
+/// buffers `fd` taken out of `data` so that the model's `*_with` methods can
+/// use the rest of it.
+fn forward_dynamics_in<S: NaturalSystem + ?Sized>(
+    sys: &S,
+    data: &mut Data,
+    fd: &mut ForwardBuffers,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    qdd: &mut DVector<f64>,
+) -> Result<()> {
+    let n = tau.len();
+    sys.mass_matrix_with(data, q, &mut fd.m)?;
+    sys.coriolis_matrix_with(data, q, qd, &mut fd.c)?;
+    sys.gravity_with(data, q, &mut fd.g)?;
+    fd.qd.copy_from_slice(qd);
+    fd.c.mul_to(&fd.qd, &mut fd.cqd);
+    for i in 0..n {
+        fd.rhs[i] = tau[i] - fd.cqd[i] - fd.g[i];
+    }
+    let mut factor = std::mem::take(&mut fd.factor);
+    if factor.shape() != (n, n) {
+        // Only after a failed factorization dropped the buffer.
+        factor = DMatrix::zeros(n, n);
+    }
+    factor.copy_from(&fd.m);
+    let chol = Cholesky::new(factor).ok_or_else(|| PlantError::Numerical {
+        what: "forward dynamics".into(),
+        reason: "mass matrix is not positive definite".into(),
+    })?;
+    check_out_vec("qdd", qdd, n)?;
+    chol.solve_mut(&mut fd.rhs);
+    fd.factor = chol.unpack_dirty();
+    qdd.copy_from(&fd.rhs);
+    Ok(())
 }
 
 /// Checks that an output matrix buffer is `rows x cols`.

@@ -11,18 +11,22 @@ use super::kinematics::{with_scratch, with_scratch_n};
 use super::model::{JointKind, SerialChain};
 use super::{energy, rnea};
 use crate::error::{check_vec, PlantError, Result};
-use crate::system::{check_out_mat, check_out_vec, NaturalSystem, Terms};
+use crate::system::{check_out_mat, check_out_vec, Data, NaturalSystem, Terms};
 
 /// Scratch memory for the in-place dynamics of one [`SerialChain`]
 /// (`SerialChain::mcg_with`, `SerialChain::terms_with`).
 ///
-/// Holds the mass-matrix partials `dM/dq_k` (`nq^3` numbers). Create one per thread
-/// with [`SerialChain::workspace`] and reuse it for every state.
+/// Holds the mass-matrix partials `dM/dq_k` (`nq^3` numbers) and the `M` that an
+/// AD pass computes as a by-product. Create one per thread with
+/// [`SerialChain::workspace`] (or, inside a [`crate::system::Data`], with
+/// [`NaturalSystem::data`]) and reuse it for every state.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ChainData {
     nq: usize,
     /// `dM_ij/dq_k` at `dm[(k * nq + i) * nq + j]`.
     dm: Vec<f64>,
+    /// `M` recomputed by the AD pass of `C` or `Mdot` alone.
+    m: DMatrix<f64>,
 }
 
 impl ChainData {
@@ -31,7 +35,13 @@ impl ChainData {
         Self {
             nq,
             dm: vec![0.0; nq * nq * nq],
+            m: DMatrix::zeros(nq, nq),
         }
+    }
+
+    /// Number of joints it was built for.
+    pub fn nq(&self) -> usize {
+        self.nq
     }
 
     /// `dM_ij/dq_k` from the last call that computed `C` or `Mdot`.
@@ -188,7 +198,7 @@ impl SerialChain {
 
     fn check_data(&self, data: &ChainData) -> Result<()> {
         let n = self.nq_internal();
-        if data.nq != n || data.dm.len() != n * n * n {
+        if data.nq != n || data.dm.len() != n * n * n || data.m.shape() != (n, n) {
             return Err(PlantError::DimensionMismatch {
                 what: "ChainData (workspace of another chain)".into(),
                 expected: n,
@@ -268,9 +278,8 @@ impl SerialChain {
         mdot: Option<&mut DMatrix<f64>>,
     ) {
         let n = self.nq_internal();
-        // M is recomputed as a by-product of the AD pass; keep it on a small buffer.
-        let mut m = DMatrix::zeros(n, n);
-        self.dual_pass(q, &mut m, &mut data.dm, None);
+        // M is recomputed as a by-product of the AD pass, into the scratch.
+        self.dual_pass(q, &mut data.m, &mut data.dm, None);
         christoffel(n, &data.dm, qd, c, mdot);
     }
 }
@@ -303,12 +312,7 @@ impl NaturalSystem for SerialChain {
     /// # References
     /// docs/models.md 1.
     fn coriolis_matrix(&self, q: &[f64], qd: &[f64], c: &mut DMatrix<f64>) -> Result<()> {
-        let n = self.nq_internal();
-        self.check_state(q, qd)?;
-        check_out_mat("C", c, n, n)?;
-        let mut data = self.workspace();
-        self.c_or_mdot(&mut data, q, qd, Some(c), None);
-        Ok(())
+        self.coriolis_matrix_with(&mut self.data(), q, qd, c)
     }
 
     /// `g_k = dV/dq_k` from the composite masses and first moments.
@@ -327,12 +331,7 @@ impl NaturalSystem for SerialChain {
     /// # References
     /// docs/models.md 1.
     fn mass_matrix_dot(&self, q: &[f64], qd: &[f64], mdot: &mut DMatrix<f64>) -> Result<()> {
-        let n = self.nq_internal();
-        self.check_state(q, qd)?;
-        check_out_mat("Mdot", mdot, n, n)?;
-        let mut data = self.workspace();
-        self.c_or_mdot(&mut data, q, qd, None, Some(mdot));
-        Ok(())
+        self.mass_matrix_dot_with(&mut self.data(), q, qd, mdot)
     }
 
     /// `tau` by the recursive Newton-Euler algorithm.
@@ -364,6 +363,41 @@ impl NaturalSystem for SerialChain {
     fn kinetic_energy(&self, q: &[f64], qd: &[f64]) -> Result<f64> {
         self.check_state(q, qd)?;
         Ok(energy::kinetic_energy(self, q, qd))
+    }
+
+    /// A [`Data`] holding this chain's [`ChainData`].
+    fn data(&self) -> Data {
+        Data::with_chain(self.workspace())
+    }
+
+    /// As [`NaturalSystem::coriolis_matrix`], with the AD scratch in `data`.
+    fn coriolis_matrix_with(
+        &self,
+        data: &mut Data,
+        q: &[f64],
+        qd: &[f64],
+        c: &mut DMatrix<f64>,
+    ) -> Result<()> {
+        let n = self.nq_internal();
+        self.check_state(q, qd)?;
+        check_out_mat("C", c, n, n)?;
+        self.c_or_mdot(data.chain_mut(n), q, qd, Some(c), None);
+        Ok(())
+    }
+
+    /// As [`NaturalSystem::mass_matrix_dot`], with the AD scratch in `data`.
+    fn mass_matrix_dot_with(
+        &self,
+        data: &mut Data,
+        q: &[f64],
+        qd: &[f64],
+        mdot: &mut DMatrix<f64>,
+    ) -> Result<()> {
+        let n = self.nq_internal();
+        self.check_state(q, qd)?;
+        check_out_mat("Mdot", mdot, n, n)?;
+        self.c_or_mdot(data.chain_mut(n), q, qd, None, Some(mdot));
+        Ok(())
     }
 
     /// One AD pass for all four terms (overrides the default of four calls).

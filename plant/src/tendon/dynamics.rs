@@ -43,10 +43,10 @@ impl Dynamics for StiffTendonDynamics<'_> {
     fn rhs(&self, _t: f64, x: &[f64], u: &[f64], xd: &mut [f64]) -> Result<()> {
         check_vec("x", x, 4)?;
         let (q, qd) = x.split_at(2);
-        match self.model.acceleration(q, qd, u) {
-            Ok(qdd) => {
-                xd[..2].copy_from_slice(qd);
-                xd[2..].copy_from_slice(qdd.as_slice());
+        let (xd_q, xd_qd) = xd.split_at_mut(2);
+        match self.model.acceleration_into(q, qd, u, xd_qd) {
+            Ok(()) => {
+                xd_q.copy_from_slice(qd);
                 Ok(())
             }
             Err(e) => write_nan_on_outside(e, xd),
@@ -93,10 +93,10 @@ impl Dynamics for ElasticTendonDynamics<'_> {
         let n = self.model.nq();
         check_vec("x", x, 2 * n)?;
         let (q, qd) = x.split_at(n);
-        match self.model.acceleration(q, qd, u) {
-            Ok(acc) => {
-                xd[..n].copy_from_slice(qd);
-                xd[n..].copy_from_slice(acc.as_slice());
+        let (xd_q, xd_qd) = xd.split_at_mut(n);
+        match self.model.acceleration_into(q, qd, u, xd_qd) {
+            Ok(()) => {
+                xd_q.copy_from_slice(qd);
                 Ok(())
             }
             Err(e) => write_nan_on_outside(e, xd),
@@ -116,9 +116,9 @@ impl Dynamics for ElasticTendonDynamics<'_> {
             out[..2 * nt].fill(0.0);
             return Ok(());
         }
-        let e = self.model.extensions(&x[..n])?;
-        out[..nt].copy_from_slice(&e);
-        out[nt..2 * nt].copy_from_slice(&e);
+        let (slack, taut) = out[..2 * nt].split_at_mut(nt);
+        self.model.extensions_into(&x[..n], slack)?;
+        taut.copy_from_slice(slack);
         Ok(())
     }
 

@@ -8,7 +8,7 @@ use super::TendonParams;
 use crate::error::{
     check_finite, check_nonnegative, check_positive, check_vec, PlantError, Result,
 };
-use crate::system::{check_out_mat, check_out_vec, NaturalSystem, OutputMap};
+use crate::system::{check_out_mat, check_out_vec, Data, NaturalSystem, OutputMap};
 
 /// The planar tendon positioner with elastic tendons, as a natural system in the
 /// `2 + n_t` coordinates `(x, y, theta_1, ..., theta_nt)`:
@@ -162,10 +162,34 @@ impl ElasticTendonPositioner {
         (Vector2::new(q[0], q[1]), &q[2..])
     }
 
-    /// `l_i` and `b_i` of every tendon at the workpiece position `p`, from
-    /// [`TendonGeometry::tendons`] (no allocation, no checks).
-    fn tendons(&self, p: Vector2<f64>) -> impl Iterator<Item = Tendon> + '_ {
-        self.geometry.tendons(p)
+    /// Every tendon at `q = (x, y, theta)` with its extension
+    /// `e_i = l_i(q) - l_i0 + r theta_i` and spring tension `f_s,i = k max(e_i, 0)`,
+    /// from [`TendonGeometry::tendons`] (no allocation, no checks).
+    fn springs<'a>(&'a self, q: &'a [f64]) -> impl Iterator<Item = Spring> + 'a {
+        let (p, th) = self.split(q);
+        let r = self.params.pulley_radius;
+        self.geometry
+            .tendons(p)
+            .zip(&self.free_lengths)
+            .zip(th)
+            .map(move |((tendon, l0), th_i)| {
+                let extension = tendon.length - l0 + r * th_i;
+                Spring {
+                    tendon,
+                    extension,
+                    force: self.stiffness * extension.max(0.0),
+                }
+            })
+    }
+
+    /// `f_i = max(0, k e_i + c edot_i)` while taut (`e_i > 0`), else 0, with
+    /// `edot_i = -b_i^T qd + r thetad_i`.
+    fn tension(&self, s: &Spring, qd: Vector2<f64>, thetad: f64) -> f64 {
+        if s.extension <= 0.0 {
+            return 0.0;
+        }
+        let ed = -s.tendon.direction.dot(&qd) + self.params.pulley_radius * thetad;
+        (self.stiffness * s.extension + self.damping * ed).max(0.0)
     }
 
     /// Tendon extensions `e_i = l_i(q) - l_i0 + r theta_i` (m); `e_i <= 0` is slack.
@@ -173,14 +197,22 @@ impl ElasticTendonPositioner {
     /// # Errors
     /// As [`NaturalSystem::check_configuration`].
     pub fn extensions(&self, q: &[f64]) -> Result<Vec<f64>> {
+        let mut out = vec![0.0; self.n_tendons()];
+        self.extensions_into(q, &mut out)?;
+        Ok(out)
+    }
+
+    /// [`ElasticTendonPositioner::extensions`] into `out` (one per tendon).
+    ///
+    /// # Errors
+    /// As [`NaturalSystem::check_configuration`], or a wrong `out` length.
+    pub fn extensions_into(&self, q: &[f64], out: &mut [f64]) -> Result<()> {
         self.check_configuration(q)?;
-        let (p, th) = self.split(q);
-        let r = self.params.pulley_radius;
-        Ok(self
-            .tendons(p)
-            .enumerate()
-            .map(|(i, t)| t.length - self.free_lengths[i] + r * th[i])
-            .collect())
+        check_vec_out("extensions", out, self.n_tendons())?;
+        for (o, s) in out.iter_mut().zip(self.springs(q)) {
+            *o = s.extension;
+        }
+        Ok(())
     }
 
     /// Tendon tensions `f_i = max(0, k e_i + c edot_i)` for `e_i > 0`, else 0, with
@@ -190,20 +222,11 @@ impl ElasticTendonPositioner {
     /// As [`NaturalSystem::check_state`].
     pub fn tensions(&self, q: &[f64], qd: &[f64]) -> Result<Vec<f64>> {
         self.check_state(q, qd)?;
-        let (p, th) = self.split(q);
         let qdv = Vector2::new(qd[0], qd[1]);
-        let r = self.params.pulley_radius;
         Ok(self
-            .tendons(p)
-            .enumerate()
-            .map(|(i, t)| {
-                let e = t.length - self.free_lengths[i] + r * th[i];
-                if e <= 0.0 {
-                    return 0.0;
-                }
-                let ed = -t.direction.dot(&qdv) + r * qd[2 + i];
-                (self.stiffness * e + self.damping * ed).max(0.0)
-            })
+            .springs(q)
+            .zip(&qd[2..])
+            .map(|(s, &thd)| self.tension(&s, qdv, thd))
             .collect())
     }
 
@@ -218,48 +241,117 @@ impl ElasticTendonPositioner {
         qd: &[f64],
         torques: &[f64],
     ) -> Result<DVector<f64>> {
-        let n = self.n_tendons();
-        check_vec("T (motor torques)", torques, n)?;
-        check_finite("T (motor torques)", torques)?;
-        let f = self.tensions(q, qd)?;
-        let e = self.extensions(q)?;
-        let (p, _) = self.split(q);
-        let r = self.params.pulley_radius;
-        let alpha = self.params.coulomb_friction;
-        let mut out = DVector::zeros(2 + n);
-        for (i, t) in self.tendons(p).enumerate() {
-            // Damping part of the tension: total minus the spring part.
-            let fd = f[i] - self.stiffness * e[i].max(0.0);
-            out[0] += t.direction.x * fd;
-            out[1] += t.direction.y * fd;
-            out[2 + i] = torques[i] - r * fd - alpha * r * sign(qd[2 + i]);
-        }
+        let mut out = DVector::zeros(2 + self.n_tendons());
+        self.forces(q, qd, torques, |i, u, _| {
+            if i < 2 {
+                out[i] += u;
+            } else {
+                out[i] = u;
+            }
+        })?;
         Ok(out)
     }
 
     /// Accelerations `(qdd, thetadd)` under motor torques `T`.
     ///
     /// # Errors
-    /// As [`ElasticTendonPositioner::generalized_force`].
+    /// As [`ElasticTendonPositioner::acceleration_into`].
     pub fn acceleration(&self, q: &[f64], qd: &[f64], torques: &[f64]) -> Result<DVector<f64>> {
-        let u = self.generalized_force(q, qd, torques)?;
         let mut acc = DVector::zeros(2 + self.n_tendons());
-        self.inverse_mass_times(q, &(u - self.gravity_vec(q)?), &mut acc);
+        self.acceleration_into(q, qd, torques, acc.as_mut_slice())?;
         Ok(acc)
     }
 
-    fn gravity_vec(&self, q: &[f64]) -> Result<DVector<f64>> {
-        let mut g = DVector::zeros(2 + self.n_tendons());
-        self.gravity(q, &mut g)?;
-        Ok(g)
+    /// [`ElasticTendonPositioner::acceleration`] into `acc` (length `nq`):
+    /// `M^-1 (generalized_force - g)` with the diagonal `M`, no allocation.
+    ///
+    /// # Errors
+    /// As [`ElasticTendonPositioner::generalized_force`], or a wrong `acc` length.
+    pub fn acceleration_into(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        torques: &[f64],
+        acc: &mut [f64],
+    ) -> Result<()> {
+        check_vec_out("accelerations", acc, self.nq())?;
+        // The force and gravity sums, each from zero in tendon order, as
+        // `generalized_force` and `gravity` form them.
+        let (mut u, mut g) = ([0.0; 2], [0.0; 2]);
+        self.forces(q, qd, torques, |i, ui, gi| {
+            if i < 2 {
+                u[i] += ui;
+                g[i] -= gi;
+            } else {
+                acc[i] = (ui - gi) / self.params.rotor_inertia;
+            }
+        })?;
+        for i in 0..2 {
+            acc[i] = (u[i] - g[i]) / self.params.mass;
+        }
+        Ok(())
     }
 
-    fn inverse_mass_times(&self, _q: &[f64], rhs: &DVector<f64>, out: &mut DVector<f64>) {
-        let p = &self.params;
-        for i in 0..rhs.len() {
-            out[i] = rhs[i] / if i < 2 { p.mass } else { p.rotor_inertia };
+    /// Checks the inputs, then hands every term of the generalized force and of
+    /// gravity to `add(index, u, g)`: `(b_x f_d, b_x f_s)` for index 0,
+    /// `(b_y f_d, b_y f_s)` for 1, and `(T_i - r f_d - alpha r sign(thetad_i), r f_s)`
+    /// for `2 + i`, with the damping part `f_d = f_i - f_s` of the tension.
+    fn forces(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        torques: &[f64],
+        mut add: impl FnMut(usize, f64, f64),
+    ) -> Result<()> {
+        check_vec("T (motor torques)", torques, self.n_tendons())?;
+        check_finite("T (motor torques)", torques)?;
+        self.check_state(q, qd)?;
+        let qdv = Vector2::new(qd[0], qd[1]);
+        let r = self.params.pulley_radius;
+        let alpha = self.params.coulomb_friction;
+        for (i, s) in self.springs(q).enumerate() {
+            let thd = qd[2 + i];
+            let fd = self.tension(&s, qdv, thd) - s.force;
+            let b = s.tendon.direction;
+            add(0, b.x * fd, b.x * s.force);
+            add(1, b.y * fd, b.y * s.force);
+            add(
+                2 + i,
+                torques[i] - r * fd - alpha * r * sign(thd),
+                r * s.force,
+            );
+        }
+        Ok(())
+    }
+
+    fn mass_of(&self, i: usize) -> f64 {
+        if i < 2 {
+            self.params.mass
+        } else {
+            self.params.rotor_inertia
         }
     }
+}
+
+/// One tendon of the elastic rig at a configuration.
+struct Spring {
+    tendon: Tendon,
+    /// `e_i` (m).
+    extension: f64,
+    /// `f_s,i = k max(e_i, 0)` (N).
+    force: f64,
+}
+
+/// Checks an output slice's length.
+fn check_vec_out(what: &str, out: &[f64], n: usize) -> Result<()> {
+    if out.len() != n {
+        return Err(PlantError::DimensionMismatch {
+            what: format!("{what} (output buffer)"),
+            expected: n,
+            got: out.len(),
+        });
+    }
+    Ok(())
 }
 
 impl NaturalSystem for ElasticTendonPositioner {
@@ -278,11 +370,7 @@ impl NaturalSystem for ElasticTendonPositioner {
         check_out_mat("M", m, n, n)?;
         m.fill(0.0);
         for i in 0..n {
-            m[(i, i)] = if i < 2 {
-                self.params.mass
-            } else {
-                self.params.rotor_inertia
-            };
+            m[(i, i)] = self.mass_of(i);
         }
         Ok(())
     }
@@ -299,13 +387,12 @@ impl NaturalSystem for ElasticTendonPositioner {
         self.check_configuration(q)?;
         let n = self.nq();
         check_out_vec("g", g, n)?;
-        let (p, th) = self.split(q);
         let r = self.params.pulley_radius;
         g.fill(0.0);
-        for (i, t) in self.tendons(p).enumerate() {
-            let fs = self.stiffness * (t.length - self.free_lengths[i] + r * th[i]).max(0.0);
-            g[0] -= t.direction.x * fs;
-            g[1] -= t.direction.y * fs;
+        for (i, s) in self.springs(q).enumerate() {
+            let (b, fs) = (s.tendon.direction, s.force);
+            g[0] -= b.x * fs;
+            g[1] -= b.y * fs;
             g[2 + i] = r * fs;
         }
         Ok(())
@@ -331,13 +418,11 @@ impl NaturalSystem for ElasticTendonPositioner {
         let n = self.nq();
         check_vec("qdd", qdd, n)?;
         check_out_vec("tau", tau, n)?;
-        let (p, th) = self.split(q);
         let r = self.params.pulley_radius;
         let mut force = Vector2::new(qdd[0], qdd[1]) * self.params.mass;
-        for (i, t) in self.tendons(p).enumerate() {
-            let fs = self.stiffness * (t.length - self.free_lengths[i] + r * th[i]).max(0.0);
-            force -= t.direction * fs;
-            tau[2 + i] = self.params.rotor_inertia * qdd[2 + i] + r * fs;
+        for (i, s) in self.springs(q).enumerate() {
+            force -= s.tendon.direction * s.force;
+            tau[2 + i] = self.params.rotor_inertia * qdd[2 + i] + r * s.force;
         }
         tau[0] = force.x;
         tau[1] = force.y;
@@ -345,9 +430,10 @@ impl NaturalSystem for ElasticTendonPositioner {
     }
 
     fn potential_energy(&self, q: &[f64]) -> Result<f64> {
-        let e = self.extensions(q)?;
-        Ok(e.iter()
-            .map(|&ei| 0.5 * self.stiffness * ei.max(0.0).powi(2))
+        self.check_configuration(q)?;
+        Ok(self
+            .springs(q)
+            .map(|s| 0.5 * self.stiffness * s.extension.max(0.0).powi(2))
             .sum())
     }
 
@@ -359,8 +445,11 @@ impl NaturalSystem for ElasticTendonPositioner {
         Ok(work + rotors)
     }
 
-    fn forward_dynamics(
+    /// `qdd = M^-1 (tau - g)` with the diagonal `M` (`C = 0`), in place in
+    /// `qdd`; `data` is not needed.
+    fn forward_dynamics_with(
         &self,
+        _data: &mut Data,
         q: &[f64],
         qd: &[f64],
         tau: &[f64],
@@ -370,8 +459,10 @@ impl NaturalSystem for ElasticTendonPositioner {
         let n = self.nq();
         check_vec("tau", tau, n)?;
         check_out_vec("qdd", qdd, n)?;
-        let rhs = DVector::from_column_slice(tau) - self.gravity_vec(q)?;
-        self.inverse_mass_times(q, &rhs, qdd);
+        self.gravity(q, qdd)?;
+        for i in 0..n {
+            qdd[i] = (tau[i] - qdd[i]) / self.mass_of(i);
+        }
         Ok(())
     }
 }

@@ -1,11 +1,11 @@
 //! The stiff (inextensible) planar tendon positioner [Y97 2.1].
 
-use nalgebra::{DMatrix, DVector, Vector2};
+use nalgebra::{Cholesky, DMatrix, DVector, Matrix2, Vector2};
 
 use super::geometry::{Tendon, TendonGeometry};
 use super::TendonParams;
-use crate::error::{check_vec, Result};
-use crate::system::{check_out_mat, check_out_vec, NaturalSystem, OutputMap};
+use crate::error::{check_vec, PlantError, Result};
+use crate::system::{check_out_mat, check_out_vec, Data, NaturalSystem, OutputMap};
 
 /// The planar tendon positioner with inextensible tendons, a 2-DOF natural system
 ///
@@ -66,17 +66,36 @@ impl StiffTendonPositioner {
     /// `l_i = l_i0 - r theta_i` differentiated twice (docs/models.md 2.1).
     ///
     /// # Errors
-    /// As [`NaturalSystem::check_state`], or a wrong `qdd`.
+    /// As [`StiffTendonPositioner::pulley_accelerations_into`].
     pub fn pulley_accelerations(&self, q: &[f64], qd: &[f64], qdd: &[f64]) -> Result<Vec<f64>> {
+        let mut out = vec![0.0; self.n_tendons()];
+        self.pulley_accelerations_into(q, qd, qdd, &mut out)?;
+        Ok(out)
+    }
+
+    /// [`StiffTendonPositioner::pulley_accelerations`] into `out` (one per tendon).
+    ///
+    /// # Errors
+    /// As [`NaturalSystem::check_state`], a wrong `qdd` or `out` length.
+    pub fn pulley_accelerations_into(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        out: &mut [f64],
+    ) -> Result<()> {
         self.check_state(q, qd)?;
         check_vec("qdd", qdd, 2)?;
-        let qdv = Vector2::new(qd[0], qd[1]);
-        let qddv = Vector2::new(qdd[0], qdd[1]);
-        let r = self.params.pulley_radius;
-        Ok(self
-            .tendons(q)
-            .map(|t| (t.direction.dot(&qddv) + t.direction_rate(qdv).dot(&qdv)) / r)
-            .collect())
+        check_out_slice("pulley accelerations", out, self.n_tendons())?;
+        let (qdv, qddv) = (Vector2::new(qd[0], qd[1]), Vector2::new(qdd[0], qdd[1]));
+        for (o, t) in out.iter_mut().zip(self.tendons(q)) {
+            *o = self.pulley_acceleration(&t, qdv, qddv);
+        }
+        Ok(())
+    }
+
+    fn pulley_acceleration(&self, t: &Tendon, qd: Vector2<f64>, qdd: Vector2<f64>) -> f64 {
+        (t.direction.dot(&qdd) + t.direction_rate(qd).dot(&qd)) / self.params.pulley_radius
     }
 
     /// Pulley speeds `thetad_i = b_i^T qd / r` (winding positive).
@@ -84,10 +103,33 @@ impl StiffTendonPositioner {
     /// # Errors
     /// As [`NaturalSystem::check_state`].
     pub fn pulley_speeds(&self, q: &[f64], qd: &[f64]) -> Result<Vec<f64>> {
+        let mut out = vec![0.0; self.n_tendons()];
+        self.pulley_speeds_into(q, qd, &mut out)?;
+        Ok(out)
+    }
+
+    /// [`StiffTendonPositioner::pulley_speeds`] into `out` (one per tendon).
+    ///
+    /// # Errors
+    /// As [`NaturalSystem::check_state`], or a wrong `out` length.
+    pub fn pulley_speeds_into(&self, q: &[f64], qd: &[f64], out: &mut [f64]) -> Result<()> {
         self.check_state(q, qd)?;
+        check_out_slice("pulley speeds", out, self.n_tendons())?;
         let qdv = Vector2::new(qd[0], qd[1]);
+        for (o, t) in out.iter_mut().zip(self.tendons(q)) {
+            *o = self.pulley_speed(&t, qdv);
+        }
+        Ok(())
+    }
+
+    fn pulley_speed(&self, t: &Tendon, qd: Vector2<f64>) -> f64 {
+        t.direction.dot(&qd) / self.params.pulley_radius
+    }
+
+    /// Coulomb friction torque `alpha r sign(ldot_i)` of one pulley, `ldot_i = -r thetad_i`.
+    fn friction_torque(&self, t: &Tendon, qd: Vector2<f64>) -> f64 {
         let r = self.params.pulley_radius;
-        Ok(self.tendons(q).map(|t| t.direction.dot(&qdv) / r).collect())
+        self.params.coulomb_friction * r * sign(-r * self.pulley_speed(t, qd))
     }
 
     /// Pulley Coulomb friction torques `alpha r sign(ldot_i)` (zero without
@@ -97,11 +139,12 @@ impl StiffTendonPositioner {
     /// # Errors
     /// As [`NaturalSystem::check_state`].
     pub fn friction_torques(&self, q: &[f64], qd: &[f64]) -> Result<Vec<f64>> {
-        let speeds = self.pulley_speeds(q, qd)?;
-        let r = self.params.pulley_radius;
-        let alpha = self.params.coulomb_friction;
-        // ldot_i = -r thetad_i.
-        Ok(speeds.iter().map(|&w| alpha * r * sign(-r * w)).collect())
+        self.check_state(q, qd)?;
+        let qdv = Vector2::new(qd[0], qd[1]);
+        Ok(self
+            .tendons(q)
+            .map(|t| self.friction_torque(&t, qdv))
+            .collect())
     }
 
     /// Tensions `f_i = (T_i + tau_fric,i - J thetadd_i) / r` that the motors'
@@ -109,7 +152,7 @@ impl StiffTendonPositioner {
     /// its tension is positive.
     ///
     /// # Errors
-    /// As [`StiffTendonPositioner::pulley_accelerations`], or a wrong `torques` length.
+    /// As [`StiffTendonPositioner::tensions_into`].
     pub fn tensions(
         &self,
         q: &[f64],
@@ -117,13 +160,33 @@ impl StiffTendonPositioner {
         qdd: &[f64],
         torques: &[f64],
     ) -> Result<Vec<f64>> {
+        let mut out = vec![0.0; self.n_tendons()];
+        self.tensions_into(q, qd, qdd, torques, &mut out)?;
+        Ok(out)
+    }
+
+    /// [`StiffTendonPositioner::tensions`] into `out` (one per tendon).
+    ///
+    /// # Errors
+    /// As [`StiffTendonPositioner::pulley_accelerations`], a wrong `torques` or
+    /// `out` length.
+    pub fn tensions_into(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        torques: &[f64],
+        out: &mut [f64],
+    ) -> Result<()> {
         check_vec("T (motor torques)", torques, self.n_tendons())?;
-        let thdd = self.pulley_accelerations(q, qd, qdd)?;
-        let fric = self.friction_torques(q, qd)?;
+        self.pulley_accelerations_into(q, qd, qdd, out)?;
         let p = &self.params;
-        Ok((0..self.n_tendons())
-            .map(|i| (torques[i] + fric[i] - p.rotor_inertia * thdd[i]) / p.pulley_radius)
-            .collect())
+        let qdv = Vector2::new(qd[0], qd[1]);
+        for ((f, t), tau) in out.iter_mut().zip(self.tendons(q)).zip(torques) {
+            let thdd = *f;
+            *f = (tau + self.friction_torque(&t, qdv) - p.rotor_inertia * thdd) / p.pulley_radius;
+        }
+        Ok(())
     }
 
     /// The generalized force `r W(q) (T + tau_fric)` that motor torques produce.
@@ -136,27 +199,97 @@ impl StiffTendonPositioner {
         qd: &[f64],
         torques: &[f64],
     ) -> Result<DVector<f64>> {
+        let w = self.generalized_force2(q, qd, torques)?;
+        Ok(DVector::from_column_slice(w.as_slice()))
+    }
+
+    /// [`StiffTendonPositioner::generalized_force`] as a fixed-size vector.
+    fn generalized_force2(&self, q: &[f64], qd: &[f64], torques: &[f64]) -> Result<Vector2<f64>> {
         check_vec("T (motor torques)", torques, self.n_tendons())?;
-        let fric = self.friction_torques(q, qd)?;
+        self.check_state(q, qd)?;
+        let qdv = Vector2::new(qd[0], qd[1]);
         let r = self.params.pulley_radius;
         let mut w = Vector2::zeros();
-        for ((t, tau), tau_fric) in self.tendons(q).zip(torques).zip(&fric) {
-            w += t.direction * (r * (tau + tau_fric));
+        for (t, tau) in self.tendons(q).zip(torques) {
+            w += t.direction * (r * (tau + self.friction_torque(&t, qdv)));
         }
-        Ok(DVector::from_column_slice(w.as_slice()))
+        Ok(w)
     }
 
     /// Workpiece acceleration under motor torques `T`:
     /// `qdd = M^-1 (r W (T + tau_fric) - C qd)`.
     ///
     /// # Errors
-    /// As [`StiffTendonPositioner::generalized_force`].
+    /// As [`StiffTendonPositioner::acceleration_into`].
     pub fn acceleration(&self, q: &[f64], qd: &[f64], torques: &[f64]) -> Result<DVector<f64>> {
-        let w = self.generalized_force(q, qd, torques)?;
         let mut qdd = DVector::zeros(2);
-        self.forward_dynamics(q, qd, w.as_slice(), &mut qdd)?;
+        self.acceleration_into(q, qd, torques, qdd.as_mut_slice())?;
         Ok(qdd)
     }
+
+    /// [`StiffTendonPositioner::acceleration`] into `qdd` (length 2), on the
+    /// stack: fixed 2 x 2 algebra, no allocation.
+    ///
+    /// # Errors
+    /// As [`StiffTendonPositioner::generalized_force`], a wrong `qdd` length, or
+    /// [`crate::PlantError::Numerical`] if `M` is not positive definite.
+    pub fn acceleration_into(
+        &self,
+        q: &[f64],
+        qd: &[f64],
+        torques: &[f64],
+        qdd: &mut [f64],
+    ) -> Result<()> {
+        let w = self.generalized_force2(q, qd, torques)?;
+        check_out_slice("qdd", qdd, 2)?;
+        let a = self.solve_forward(q, Vector2::new(qd[0], qd[1]), w)?;
+        qdd.copy_from_slice(a.as_slice());
+        Ok(())
+    }
+
+    /// `M(q)` as a fixed 2 x 2 matrix (no checks).
+    fn mass2(&self, q: &[f64]) -> Matrix2<f64> {
+        let p = &self.params;
+        let d = p.mass * p.pulley_radius * p.pulley_radius;
+        let mut acc = Matrix2::identity() * d;
+        for t in self.tendons(q) {
+            let b = t.direction;
+            acc += b * b.transpose() * p.rotor_inertia;
+        }
+        acc
+    }
+
+    /// `C(q, qd) = J W Wdot^T` as a fixed 2 x 2 matrix (no checks).
+    fn coriolis2(&self, q: &[f64], qd: Vector2<f64>) -> Matrix2<f64> {
+        let mut acc = Matrix2::zeros();
+        for t in self.tendons(q) {
+            acc += t.direction * t.direction_rate(qd).transpose();
+        }
+        acc * self.params.rotor_inertia
+    }
+
+    /// `qdd = M^-1 (w - C qd)` by a fixed-size Cholesky solve (`g = 0`), for a
+    /// checked state.
+    fn solve_forward(&self, q: &[f64], qd: Vector2<f64>, w: Vector2<f64>) -> Result<Vector2<f64>> {
+        let rhs = w - self.coriolis2(q, qd) * qd;
+        let chol = Cholesky::new(self.mass2(q)).ok_or_else(|| PlantError::Numerical {
+            what: "forward dynamics".into(),
+            reason: "mass matrix is not positive definite".into(),
+        })?;
+        Ok(chol.solve(&rhs))
+    }
+}
+
+/// Checks an output slice's length.
+fn check_out_slice(what: &str, out: &[f64], n: usize) -> Result<()> {
+    if out.len() != n {
+        return Err(PlantError::DimensionMismatch {
+            what: format!("{what} (output buffer)"),
+            expected: n,
+            got: out.len(),
+        });
+    }
+    Ok(())
 }
 
 pub(crate) fn sign(x: f64) -> f64 {
@@ -181,26 +314,14 @@ impl NaturalSystem for StiffTendonPositioner {
     fn mass_matrix(&self, q: &[f64], m: &mut DMatrix<f64>) -> Result<()> {
         self.check_configuration(q)?;
         check_out_mat("M", m, 2, 2)?;
-        let p = &self.params;
-        let d = p.mass * p.pulley_radius * p.pulley_radius;
-        let mut acc = nalgebra::Matrix2::identity() * d;
-        for t in self.tendons(q) {
-            let b = t.direction;
-            acc += b * b.transpose() * p.rotor_inertia;
-        }
-        m.copy_from(&acc);
+        m.copy_from(&self.mass2(q));
         Ok(())
     }
 
     fn coriolis_matrix(&self, q: &[f64], qd: &[f64], c: &mut DMatrix<f64>) -> Result<()> {
         self.check_state(q, qd)?;
         check_out_mat("C", c, 2, 2)?;
-        let qdv = Vector2::new(qd[0], qd[1]);
-        let mut acc = nalgebra::Matrix2::zeros();
-        for t in self.tendons(q) {
-            acc += t.direction * t.direction_rate(qdv).transpose();
-        }
-        c.copy_from(&(acc * self.params.rotor_inertia));
+        c.copy_from(&self.coriolis2(q, Vector2::new(qd[0], qd[1])));
         Ok(())
     }
 
@@ -215,7 +336,7 @@ impl NaturalSystem for StiffTendonPositioner {
         self.check_state(q, qd)?;
         check_out_mat("Mdot", mdot, 2, 2)?;
         let qdv = Vector2::new(qd[0], qd[1]);
-        let mut acc = nalgebra::Matrix2::zeros();
+        let mut acc = Matrix2::zeros();
         for t in self.tendons(q) {
             let (b, bd) = (t.direction, t.direction_rate(qdv));
             acc += bd * b.transpose() + b * bd.transpose();
@@ -234,11 +355,14 @@ impl NaturalSystem for StiffTendonPositioner {
         tau: &mut DVector<f64>,
     ) -> Result<()> {
         check_out_vec("tau", tau, 2)?;
-        let thdd = self.pulley_accelerations(q, qd, qdd)?;
+        self.check_state(q, qd)?;
+        check_vec("qdd", qdd, 2)?;
         let p = &self.params;
         let r = p.pulley_radius;
-        let mut w = Vector2::new(qdd[0], qdd[1]) * (p.mass * r * r);
-        for (t, thdd_i) in self.tendons(q).zip(&thdd) {
+        let (qdv, qddv) = (Vector2::new(qd[0], qd[1]), Vector2::new(qdd[0], qdd[1]));
+        let mut w = qddv * (p.mass * r * r);
+        for t in self.tendons(q) {
+            let thdd_i = self.pulley_acceleration(&t, qdv, qddv);
             w += t.direction * (r * p.rotor_inertia * thdd_i);
         }
         tau.copy_from_slice(w.as_slice());
@@ -250,14 +374,37 @@ impl NaturalSystem for StiffTendonPositioner {
         Ok(0.0)
     }
 
+    /// The fixed-size solve of [`StiffTendonPositioner::acceleration_into`]
+    /// with the generalized force `tau`; `data` is not needed.
+    fn forward_dynamics_with(
+        &self,
+        _data: &mut Data,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        qdd: &mut DVector<f64>,
+    ) -> Result<()> {
+        check_vec("tau", tau, 2)?;
+        self.check_state(q, qd)?;
+        let a = self.solve_forward(q, Vector2::new(qd[0], qd[1]), Vector2::new(tau[0], tau[1]))?;
+        check_out_vec("qdd", qdd, 2)?;
+        qdd.copy_from(&a);
+        Ok(())
+    }
+
     /// `r^2 (1/2 m |qd|^2 + sum_i 1/2 J thetad_i^2)`: workpiece and rotors, in the
     /// `r^2`-scaled units of this model's `M`.
     fn kinetic_energy(&self, q: &[f64], qd: &[f64]) -> Result<f64> {
-        let w = self.pulley_speeds(q, qd)?;
+        self.check_state(q, qd)?;
+        let qdv = Vector2::new(qd[0], qd[1]);
         let p = &self.params;
         let r2 = p.pulley_radius * p.pulley_radius;
         let work = 0.5 * p.mass * (qd[0] * qd[0] + qd[1] * qd[1]);
-        let rotors: f64 = w.iter().map(|wi| 0.5 * p.rotor_inertia * wi * wi).sum();
+        let rotors: f64 = self
+            .tendons(q)
+            .map(|t| self.pulley_speed(&t, qdv))
+            .map(|wi| 0.5 * p.rotor_inertia * wi * wi)
+            .sum();
         Ok(r2 * (work + rotors))
     }
 }
