@@ -1,6 +1,6 @@
 //! The thesis's closed-form torque allocation with a null-space bias [Y97 (3.6)].
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::{DMatrix, DVector, Matrix2x4, Vector2, Vector4};
 use serde::Serialize;
 
 use crate::error::{check_len, Result, SynthError};
@@ -45,6 +45,29 @@ pub fn bias_allocation(
     bias: &[f64],
     bounds: Option<&TorqueBounds>,
 ) -> Result<BiasAllocation> {
+    let mut out = BiasAllocation {
+        torques: Vec::new(),
+        violations: Vec::new(),
+    };
+    bias_allocation_into(b, w, bias, bounds, &mut out)?;
+    Ok(out)
+}
+
+/// [`bias_allocation`] into `out`, reusing its vectors. For the planar rig with
+/// four tendons (`B` 2 x 4, the thesis rig) the pseudo-inverse is a fixed-size
+/// SVD on the stack, the same algorithm as the dynamic one, so a call allocates
+/// nothing unless a bound is violated (the violation is recorded); other
+/// shapes take the dynamic SVD, which allocates its work space.
+///
+/// # Errors
+/// As [`bias_allocation`].
+pub fn bias_allocation_into(
+    b: &DMatrix<f64>,
+    w: &[f64],
+    bias: &[f64],
+    bounds: Option<&TorqueBounds>,
+    out: &mut BiasAllocation,
+) -> Result<()> {
     let (nw, nt) = (b.nrows(), b.ncols());
     check_len("w (generalized force)", w, nw)?;
     check_len("bias N", bias, nt)?;
@@ -57,21 +80,33 @@ pub fn bias_allocation(
             value,
         });
     }
-    let pinv = b
-        .clone()
-        .pseudo_inverse(1e-12)
-        .map_err(|e| SynthError::OutOfRange {
-            what: "B = r W(q)".into(),
-            expected: format!("a matrix with a pseudo-inverse ({e})"),
-            got: f64::NAN,
-        })?;
-    let wv = DVector::from_column_slice(w);
-    let nv = DVector::from_column_slice(bias);
-    let t = &pinv * &wv + &nv - &pinv * (b * &nv);
-    let torques: Vec<f64> = t.iter().copied().collect();
-    let violations = bounds.map_or_else(Vec::new, |bounds| bounds.violations(&torques));
-    Ok(BiasAllocation {
-        torques,
-        violations,
-    })
+    out.torques.clear();
+    if (nw, nt) == (2, 4) {
+        let b = Matrix2x4::from_column_slice(b.as_slice());
+        let pinv = b.pseudo_inverse(1e-12).map_err(pinv_error)?;
+        let wv = Vector2::from_column_slice(w);
+        let nv = Vector4::from_column_slice(bias);
+        let t = pinv * wv + nv - pinv * (b * nv);
+        out.torques.extend_from_slice(t.as_slice());
+    } else {
+        let pinv = b.clone().pseudo_inverse(1e-12).map_err(pinv_error)?;
+        let wv = DVector::from_column_slice(w);
+        let nv = DVector::from_column_slice(bias);
+        let t = &pinv * &wv + &nv - &pinv * (b * &nv);
+        out.torques.extend_from_slice(t.as_slice());
+    }
+    out.violations.clear();
+    if let Some(bounds) = bounds {
+        // Collects nothing, and so allocates nothing, while every bound holds.
+        out.violations = bounds.violations(&out.torques);
+    }
+    Ok(())
+}
+
+fn pinv_error(e: &str) -> SynthError {
+    SynthError::OutOfRange {
+        what: "B = r W(q)".into(),
+        expected: format!("a matrix with a pseudo-inverse ({e})"),
+        got: f64::NAN,
+    }
 }

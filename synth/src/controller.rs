@@ -1,16 +1,17 @@
 //! The stiff-tendon controller: a control law for the generalized force, then the torque
 //! allocation `r W(q) T = w` (docs/models.md 4.3), with its typed configuration.
 
+use agon_plant::tendon::{LengthFormula, TendonKinematics};
 use agon_plant::{NaturalSystem, PlantError, StiffTendonPositioner};
-use nalgebra::DVector;
+use nalgebra::{DMatrix, DVector};
 
 use crate::allocation::{
     Allocation, AllocationStatus, Allocator, Method as AllocMethod, Objective, TorqueBounds,
 };
-use crate::bias_allocation::bias_allocation;
+use crate::bias_allocation::{bias_allocation_into, BiasAllocation};
 use crate::error::{Result, SynthError};
 use crate::gains::PdGains;
-use crate::laws::{ControlLaw, LawKind, LawWorkspace};
+use crate::laws::{ControlLaw, LawInput, LawKind, LawWorkspace};
 use crate::reference::{Reference, ReferencePoint};
 
 /// Torque allocation of a design.
@@ -64,6 +65,9 @@ pub struct StiffTendonController<'a> {
     alloc_out: Allocation,
     ws: LawWorkspace,
     w: DVector<f64>,
+    /// Scratch of the bias allocation: `W(q)`, `B = r W(q)`, the bias vector and
+    /// the result, reused at every call.
+    bias: BiasScratch,
     /// Allocation calls that could not produce the wrench within `[T_min, T_max]`:
     /// the bias method's bound violations, or the QP's infeasible wrenches (whose
     /// nearest feasible torques were applied). Never clipped silently.
@@ -113,8 +117,9 @@ impl<'a> StiffTendonController<'a> {
         };
         Ok(Self {
             model,
-            ws: law.workspace(),
+            ws: LawWorkspace::for_system(model),
             w: DVector::zeros(law.nq()),
+            bias: BiasScratch::new(n),
             law,
             trajectory,
             point,
@@ -130,13 +135,13 @@ impl<'a> StiffTendonController<'a> {
         })
     }
 
-    /// The generalized force `w` the law asks for at `(t, q, qd)`.
+    /// The generalized force `w` the law asks for at `(t, q, qd)` (`nq` entries).
     ///
     /// # Errors
     /// The model's errors for a bad state.
-    pub fn wrench(&mut self, t: f64, q: &[f64], qd: &[f64]) -> Result<[f64; 2]> {
+    pub fn wrench(&mut self, t: f64, q: &[f64], qd: &[f64]) -> Result<&[f64]> {
         self.law_wrench(t, q, qd)?;
-        Ok([self.w[0], self.w[1]])
+        Ok(self.w.as_slice())
     }
 
     /// The thesis's bias allocation [Y97 (3.6)] of the law's wrench at `(t, q, qd)`:
@@ -146,7 +151,8 @@ impl<'a> StiffTendonController<'a> {
     /// The model's errors for a bad state.
     pub fn bias_baseline(&mut self, t: f64, q: &[f64], qd: &[f64]) -> Result<Vec<f64>> {
         self.law_wrench(t, q, qd)?;
-        self.bias_of_wrench(q)
+        self.bias_of_wrench(q, self.bias_torque)?;
+        Ok(self.bias.out.torques.clone())
     }
 
     /// The bias baseline recorded at output time `t` (see
@@ -158,11 +164,30 @@ impl<'a> StiffTendonController<'a> {
         }
     }
 
-    /// The bias allocation of the wrench last computed, at `q`.
-    fn bias_of_wrench(&self, q: &[f64]) -> Result<Vec<f64>> {
-        let b = self.model.geometry.structure_matrix(q)? * self.model.params.pulley_radius;
-        let bias = vec![self.bias_torque; self.model.n_tendons()];
-        Ok(bias_allocation(&b, self.w.as_slice(), &bias, Some(&self.bounds))?.torques)
+    /// The bias allocation [Y97 (3.6)] with the bias `bias_torque` on every motor
+    /// of the wrench last computed, at `q`, into `self.bias.out` (no allocation
+    /// for the planar 4-tendon rig while the bounds hold, see
+    /// [`bias_allocation_into`]).
+    fn bias_of_wrench(&mut self, q: &[f64], bias_torque: f64) -> Result<()> {
+        let s = &mut self.bias;
+        let zero_rate = [0.0; 2];
+        self.model.geometry.kinematics_into(
+            q,
+            &zero_rate,
+            LengthFormula::SqrtSum,
+            &mut s.kinematics,
+        )?;
+        // B = r W(q), entry by entry as `W * r`.
+        s.b.copy_from(&s.kinematics.w);
+        s.b *= self.model.params.pulley_radius;
+        s.n.fill(bias_torque);
+        bias_allocation_into(
+            &s.b,
+            self.w.as_slice(),
+            &s.n,
+            Some(&self.bounds),
+            &mut s.out,
+        )
     }
 
     /// Motor torques at `(t, q, qd)` and whether they produce the law's wrench
@@ -190,11 +215,9 @@ impl<'a> StiffTendonController<'a> {
         }
         match self.allocation {
             AllocationKind::Bias { bias_torque } => {
-                let b = self.model.geometry.structure_matrix(q)? * self.model.params.pulley_radius;
-                let bias = vec![bias_torque; self.model.n_tendons()];
-                let a = bias_allocation(&b, self.w.as_slice(), &bias, Some(&self.bounds))?;
-                out.copy_from_slice(&a.torques);
-                Ok(a.violations.is_empty())
+                self.bias_of_wrench(q, bias_torque)?;
+                out.copy_from_slice(&self.bias.out.torques);
+                Ok(self.bias.out.violations.is_empty())
             }
             AllocationKind::Qp { fast, .. } => {
                 let method = if fast {
@@ -202,7 +225,6 @@ impl<'a> StiffTendonController<'a> {
                 } else {
                     AllocMethod::Clarabel
                 };
-                let w = [self.w[0], self.w[1]];
                 let Some(allocator) = self.allocator.as_mut() else {
                     return Err(SynthError::OutOfRange {
                         what: "controller.allocation".into(),
@@ -214,7 +236,7 @@ impl<'a> StiffTendonController<'a> {
                     method,
                     &self.model.geometry,
                     q,
-                    &w,
+                    self.w.as_slice(),
                     &mut self.alloc_out,
                 )?;
                 // An infeasible wrench applies the nearest feasible torques (within the
@@ -244,14 +266,38 @@ impl<'a> StiffTendonController<'a> {
 
     fn law_wrench(&mut self, t: f64, q: &[f64], qd: &[f64]) -> Result<()> {
         self.trajectory.at_into(t, &mut self.point);
-        self.law.wrench(
-            self.model,
+        let at = LawInput {
+            sys: self.model,
             q,
             qd,
-            &self.point,
-            &mut self.ws,
-            self.w.as_mut_slice(),
-        )
+            r: &self.point,
+        };
+        self.law.wrench(&at, &mut self.ws, self.w.as_mut_slice())
+    }
+}
+
+/// Buffers of the bias allocation in a closed loop.
+#[derive(Debug)]
+struct BiasScratch {
+    kinematics: TendonKinematics,
+    /// `B = r W(q)` (2 x n_t).
+    b: DMatrix<f64>,
+    /// The bias vector `N`.
+    n: Vec<f64>,
+    out: BiasAllocation,
+}
+
+impl BiasScratch {
+    fn new(n_tendons: usize) -> Self {
+        Self {
+            kinematics: TendonKinematics::new(n_tendons),
+            b: DMatrix::zeros(2, n_tendons),
+            n: vec![0.0; n_tendons],
+            out: BiasAllocation {
+                torques: Vec::with_capacity(n_tendons),
+                violations: Vec::new(),
+            },
+        }
     }
 }
 
@@ -260,8 +306,10 @@ impl agon_plant::sim::Controller for StiffTendonController<'_> {
         self.model.n_tendons()
     }
 
+    /// `x = (q, qd)` with `nq` entries each.
     fn control(&mut self, t: f64, x: &[f64], u: &mut [f64]) -> agon_plant::Result<()> {
-        match self.torques_into(t, &x[..2], &x[2..], u) {
+        let (q, qd) = x.split_at(self.model.nq().min(x.len()));
+        match self.torques_into(t, q, qd, u) {
             Ok(ok) => {
                 self.calls += 1;
                 // A non-finite command ends the run (it diverged); it is not an
@@ -296,8 +344,10 @@ impl agon_plant::sim::Controller for StiffTendonController<'_> {
     fn control_at_output(&mut self, t: f64, x: &[f64], u: &mut [f64]) -> agon_plant::Result<()> {
         self.control(t, x, u)?;
         if self.w.iter().all(|v| v.is_finite()) {
-            if let Ok(b) = self.bias_of_wrench(&x[..2]) {
-                self.baselines.push((t, b));
+            let q = &x[..self.model.nq().min(x.len())];
+            if self.bias_of_wrench(q, self.bias_torque).is_ok() {
+                // The sample's own copy: the recording allocates, the control path does not.
+                self.baselines.push((t, self.bias.out.torques.clone()));
                 return Ok(());
             }
         }

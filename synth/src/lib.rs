@@ -43,13 +43,13 @@ pub mod workspace_map;
 pub use allocation::{
     Allocation, AllocationStatus, Allocator, BoundActivity, Method, Objective, TorqueBounds,
 };
-pub use bias_allocation::{bias_allocation, BiasAllocation, BoundViolation};
+pub use bias_allocation::{bias_allocation, bias_allocation_into, BiasAllocation, BoundViolation};
 pub use controller::{AllocationKind, ControllerDesign, StiffTendonController};
 pub use error::{Bound, BoundsError, Result, SynthError};
 pub use gains::{pd_gains, scale_gains, PdGains, ScaledGains};
 pub use laws::{
-    computed_torque, mass_matrix_at, pd_plus, ComputedTorque, ControlLaw, LawKind, LawWorkspace,
-    LyapunovValue, PdPlus,
+    computed_torque, mass_matrix_at, pd_plus, ComputedTorque, ControlLaw, LawInput, LawKind,
+    LawWorkspace, LyapunovValue, PdPlus,
 };
 pub use lqr::{dlqe, dlqr, kalman, lqe, lqr, LqeSolution, LqrSolution};
 pub use lyapunov::{dlyap, dlyap_t, lyap, lyap_t, sylvester, LyapunovSolution, LyapunovStatus};

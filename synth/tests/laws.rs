@@ -6,9 +6,20 @@
 use agon_plant::sim::{simulate, FnController, Method, NaturalSystemDynamics, SimOptions};
 use agon_plant::{NaturalSystem, StiffTendonPositioner};
 use agon_synth::{
-    ComputedTorque, ControlLaw, LawKind, PdGains, PdPlus, Reference, ReferencePoint, ScaledGains,
+    ComputedTorque, ControlLaw, LawInput, LawKind, PdGains, PdPlus, Reference, ReferencePoint,
+    ScaledGains,
 };
 use nalgebra::{DMatrix, Matrix2, Vector2};
+
+/// The law's input at `(q, qd)` and the reference point `r`.
+fn at<'a>(
+    sys: &'a dyn NaturalSystem,
+    q: &'a [f64],
+    qd: &'a [f64],
+    r: &'a ReferencePoint,
+) -> LawInput<'a> {
+    LawInput { sys, q, qd, r }
+}
 
 fn rig() -> StiffTendonPositioner {
     StiffTendonPositioner::thesis_rig()
@@ -71,7 +82,7 @@ fn the_laws_match_a_hand_computation_at_the_origin() {
         let law = law(key, &sys, &g, &set_point);
         let mut ws = law.workspace();
         let mut w = [0.0; 2];
-        law.wrench(&sys, &[0.0, 0.0], &[0.0, 0.0], &r, &mut ws, &mut w)
+        law.wrench(&at(&sys, &[0.0, 0.0], &[0.0, 0.0], &r), &mut ws, &mut w)
             .unwrap();
         assert!((w[0] - 1.2e-5).abs() < 1e-18, "{key}: {w:?}");
         assert!(w[1].abs() < 1e-18, "{key}: {w:?}");
@@ -102,7 +113,7 @@ fn the_laws_match_the_model_document_off_centre_with_velocity() {
     let ct = ComputedTorque::new(2, g);
     let mut ws = ct.workspace();
     let mut w = [0.0; 2];
-    ct.wrench(&sys, &q, &qd, &r, &mut ws, &mut w).unwrap();
+    ct.wrench(&at(&sys, &q, &qd, &r), &mut ws, &mut w).unwrap();
     for i in 0..2 {
         assert!(
             (w[i] - ct_ref[i]).abs() < 1e-12 * ct_ref.norm(),
@@ -122,7 +133,7 @@ fn the_laws_match_the_model_document_off_centre_with_velocity() {
             kv: to_d(kv),
         },
     );
-    pd.wrench(&sys, &q, &qd, &r, &mut ws, &mut w).unwrap();
+    pd.wrench(&at(&sys, &q, &qd, &r), &mut ws, &mut w).unwrap();
     for i in 0..2 {
         assert!(
             (w[i] - pd_ref[i]).abs() < 1e-12 * pd_ref.norm(),
@@ -131,10 +142,10 @@ fn the_laws_match_the_model_document_off_centre_with_velocity() {
     }
 
     // The Lyapunov values at this state, by their formulas.
-    let ly = ct.lyapunov(&sys, &q, &qd, &r, &mut ws).unwrap();
+    let ly = ct.lyapunov(&at(&sys, &q, &qd, &r), &mut ws).unwrap();
     let v = 0.5 * ed.dot(&ed) + 0.5 * g.kp * e.dot(&e);
     assert!((ly.v - v).abs() < 1e-14 * v && (ly.vdot + g.kv * ed.dot(&ed)).abs() < 1e-12);
-    let ly = pd.lyapunov(&sys, &q, &qd, &r, &mut ws).unwrap();
+    let ly = pd.lyapunov(&at(&sys, &q, &qd, &r), &mut ws).unwrap();
     let v = 0.5 * ed.dot(&(m * ed)) + 0.5 * e.dot(&(kp * e));
     let vdot = -ed.dot(&(kv * ed));
     assert!((ly.v - v).abs() < 1e-12 * v, "{} vs {v}", ly.v);
@@ -153,21 +164,18 @@ fn a_wrong_workspace_or_reference_length_is_an_error_not_a_panic() {
     let r = ReferencePoint::zeros(2);
     let mut w = [0.0; 2];
     assert!(ct
-        .wrench(&sys, &[0.0; 2], &[0.0; 2], &r, &mut small, &mut w)
+        .wrench(&at(&sys, &[0.0; 2], &[0.0; 2], &r), &mut small, &mut w)
         .is_err());
     let mut ws = ct.workspace();
     assert!(ct
         .wrench(
-            &sys,
-            &[0.0; 2],
-            &[0.0; 2],
-            &ReferencePoint::zeros(3),
+            &at(&sys, &[0.0; 2], &[0.0; 2], &ReferencePoint::zeros(3)),
             &mut ws,
             &mut w
         )
         .is_err());
     assert!(ct
-        .wrench(&sys, &[0.0; 2], &[0.0; 2], &r, &mut ws, &mut [0.0; 3])
+        .wrench(&at(&sys, &[0.0; 2], &[0.0; 2], &r), &mut ws, &mut [0.0; 3])
         .is_err());
 }
 
@@ -228,7 +236,7 @@ fn run_law(
     let mut point = ReferencePoint::zeros(2);
     let mut ctrl = FnController::new(2, |t: f64, x: &[f64], u: &mut [f64]| {
         reference.at_into(t, &mut point);
-        law.wrench(&sys, &x[..2], &x[2..], &point, &mut ws, u)
+        law.wrench(&at(&sys, &x[..2], &x[2..], &point), &mut ws, u)
             .map_err(|e| agon_plant::PlantError::Numerical {
                 what: "law".into(),
                 reason: e.to_string(),
@@ -290,8 +298,11 @@ fn lyapunov_along(law: &dyn ControlLaw, reference: &Reference, x0: [f64; 4]) -> 
     let vals: Vec<_> = (0..traj.len())
         .map(|i| {
             let x = traj.x_at(i).unwrap();
-            law.lyapunov(&sys, &x[..2], &x[2..], &reference.at(traj.t[i]), &mut ws)
-                .unwrap()
+            law.lyapunov(
+                &at(&sys, &x[..2], &x[2..], &reference.at(traj.t[i])),
+                &mut ws,
+            )
+            .unwrap()
         })
         .collect();
     let v0 = vals[0].v;

@@ -190,11 +190,13 @@ fn sample(
     let (Some(x), Some(u)) = (traj.x_at(i), traj.u_at(i)) else {
         return Ok(None);
     };
-    if x.iter().chain(u).any(|v| !v.is_finite()) || model.check_configuration(&x[..2]).is_err() {
+    // x = (q, qd) with nq = 2 entries each: the rig is planar, and a sample's
+    // position fields are planar points.
+    let (q, qd) = x.split_at(model.nq());
+    if x.iter().chain(u).any(|v| !v.is_finite()) || model.check_configuration(q).is_err() {
         return Ok(None);
     }
     let t = traj.t[i];
-    let (q, qd) = (&x[..2], &x[2..4]);
     let qdd = model.acceleration(q, qd, u)?;
     let tensions = model.tensions(q, qd, qdd.as_slice(), u)?;
     let speeds = model.pulley_speeds(q, qd)?;

@@ -3,8 +3,7 @@
 use agon_plant::NaturalSystem;
 
 use super::{
-    check_out, check_reference, check_ws, pd_gain_row, ControlLaw, LawEntry, LawSetup,
-    LawWorkspace, LyapunovValue,
+    check_out, pd_gain_row, ControlLaw, LawEntry, LawInput, LawSetup, LawWorkspace, LyapunovValue,
 };
 use crate::error::Result;
 use crate::gains::PdGains;
@@ -38,11 +37,15 @@ pub fn computed_torque(
     ws: &mut LawWorkspace,
     out: &mut [f64],
 ) -> Result<()> {
-    let n = sys.nq();
-    check_ws(n, ws)?;
-    check_reference(n, reference)?;
+    let at = LawInput {
+        sys,
+        q,
+        qd,
+        r: reference,
+    };
+    let n = at.check(ws)?;
     check_out(n, out)?;
-    ws.eval(sys, q, qd)?;
+    ws.eval(&at)?;
     for i in 0..n {
         let e = q[i] - reference.q[i];
         let ed = qd[i] - reference.qd[i];
@@ -109,36 +112,18 @@ impl ControlLaw for ComputedTorque {
         self.nq
     }
 
-    fn wrench(
-        &self,
-        sys: &dyn NaturalSystem,
-        q: &[f64],
-        qd: &[f64],
-        r: &ReferencePoint,
-        ws: &mut LawWorkspace,
-        w: &mut [f64],
-    ) -> Result<()> {
-        computed_torque(sys, q, qd, r, &self.gains, ws, w)
+    fn wrench(&self, at: &LawInput<'_>, ws: &mut LawWorkspace, w: &mut [f64]) -> Result<()> {
+        computed_torque(at.sys, at.q, at.qd, at.r, &self.gains, ws, w)
     }
 
-    fn lyapunov(
-        &self,
-        sys: &dyn NaturalSystem,
-        q: &[f64],
-        qd: &[f64],
-        r: &ReferencePoint,
-        ws: &mut LawWorkspace,
-    ) -> Result<LyapunovValue> {
-        let n = sys.nq();
-        check_ws(n, ws)?;
-        check_reference(n, r)?;
-        sys.check_state(q, qd)?;
+    fn lyapunov(&self, at: &LawInput<'_>, ws: &mut LawWorkspace) -> Result<LyapunovValue> {
+        let n = at.check(ws)?;
+        at.sys.check_state(at.q, at.qd)?;
+        at.errors_into(&mut ws.v, &mut ws.u);
         let (mut ee, mut dd) = (0.0, 0.0);
         for i in 0..n {
-            let e = q[i] - r.q[i];
-            let ed = qd[i] - r.qd[i];
-            ee += e * e;
-            dd += ed * ed;
+            ee += ws.v[i] * ws.v[i];
+            dd += ws.u[i] * ws.u[i];
         }
         Ok(LyapunovValue {
             v: 0.5 * dd + 0.5 * self.gains.kp * ee,

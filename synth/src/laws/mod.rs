@@ -16,7 +16,7 @@
 //! "Globally asymptotically stable 'PD+' controller for robot manipulators",
 //! *Int. J. Control* 47(6), 1697-1712, 1988.
 
-use agon_plant::{NaturalSystem, Terms};
+use agon_plant::{Data, NaturalSystem, Terms};
 use nalgebra::{DMatrix, DVector};
 
 use crate::error::{check_len, Result, SynthError};
@@ -154,46 +154,70 @@ pub trait ControlLaw: std::fmt::Debug + Send + Sync {
     /// Number of coordinates it was built for.
     fn nq(&self) -> usize;
 
-    /// A workspace sized for this law (build once, reuse for every sample).
+    /// A workspace sized for this law (build once, reuse for every sample); the
+    /// plant's part of it is made on first use. [`LawWorkspace::for_system`]
+    /// builds it for a model up front.
     fn workspace(&self) -> LawWorkspace {
         LawWorkspace::new(self.nq())
     }
 
-    /// The generalized force `w` at the state `(q, qd)` for the reference point
-    /// `r`, into `w` (length `nq`).
+    /// The generalized force `w` at the state and reference point of `at`, into
+    /// `w` (length `nq`).
     ///
     /// # Errors
     /// The model's errors for a bad state; wrong reference, workspace or output
     /// lengths.
-    fn wrench(
-        &self,
-        sys: &dyn NaturalSystem,
-        q: &[f64],
-        qd: &[f64],
-        r: &ReferencePoint,
-        ws: &mut LawWorkspace,
-        w: &mut [f64],
-    ) -> Result<()>;
+    fn wrench(&self, at: &LawInput<'_>, ws: &mut LawWorkspace, w: &mut [f64]) -> Result<()>;
 
     /// Its Lyapunov function and that function's analytic derivative along the
-    /// closed loop, at `(q, qd)` and the reference point `r`.
+    /// closed loop, at the state and reference point of `at`.
     ///
     /// # Errors
     /// As [`ControlLaw::wrench`].
-    fn lyapunov(
-        &self,
-        sys: &dyn NaturalSystem,
-        q: &[f64],
-        qd: &[f64],
-        r: &ReferencePoint,
-        ws: &mut LawWorkspace,
-    ) -> Result<LyapunovValue>;
+    fn lyapunov(&self, at: &LawInput<'_>, ws: &mut LawWorkspace) -> Result<LyapunovValue>;
 }
 
-/// Scratch memory for the control laws, built once per model (no allocation per call).
+/// Where a law is evaluated: the model, the state `(q, qd)` and the reference
+/// point `r = (q_d, qd_d, qdd_d)` at the same instant.
+#[derive(Debug, Clone, Copy)]
+pub struct LawInput<'a> {
+    /// The model.
+    pub sys: &'a dyn NaturalSystem,
+    /// Generalized coordinates.
+    pub q: &'a [f64],
+    /// Their rates.
+    pub qd: &'a [f64],
+    /// The reference point.
+    pub r: &'a ReferencePoint,
+}
+
+impl LawInput<'_> {
+    /// Checks the workspace and the reference point against the model's `nq`
+    /// (the state is checked by the model itself), and returns `nq`.
+    pub(crate) fn check(&self, ws: &LawWorkspace) -> Result<usize> {
+        let n = self.sys.nq();
+        check_ws(n, ws)?;
+        check_reference(n, self.r)?;
+        Ok(n)
+    }
+
+    /// The position and velocity errors `e = q - q_d`, `edot = qd - qd_d` into
+    /// `e` and `ed` (length `nq`).
+    pub(crate) fn errors_into(&self, e: &mut DVector<f64>, ed: &mut DVector<f64>) {
+        for i in 0..self.q.len() {
+            e[i] = self.q[i] - self.r.q[i];
+            ed[i] = self.qd[i] - self.r.qd[i];
+        }
+    }
+}
+
+/// Scratch memory for the control laws, built once per model (no allocation per
+/// call): the law's own vectors and the plant's [`Data`] for `M`, `C` and `g`.
 #[derive(Debug, Clone)]
 pub struct LawWorkspace {
     pub(crate) terms: Terms,
+    /// The model's workspace.
+    pub(crate) data: Data,
     /// A copy of a state or reference vector, for a matrix product.
     pub(crate) x: DVector<f64>,
     /// The outer-loop acceleration or an error vector.
@@ -205,9 +229,21 @@ pub struct LawWorkspace {
 }
 
 impl LawWorkspace {
-    /// Buffers for a system with `nq` coordinates.
+    /// Buffers for a system with `nq` coordinates (a model that needs more
+    /// scratch, as a serial chain, makes it on the first call).
     pub fn new(nq: usize) -> Self {
+        Self::with_data(Data::new(nq))
+    }
+
+    /// Buffers for `sys`, with its [`NaturalSystem::data`].
+    pub fn for_system(sys: &dyn NaturalSystem) -> Self {
+        Self::with_data(sys.data())
+    }
+
+    fn with_data(data: Data) -> Self {
+        let nq = data.nq();
         Self {
+            data,
             terms: Terms::new(nq),
             x: DVector::zeros(nq),
             v: DVector::zeros(nq),
@@ -217,16 +253,19 @@ impl LawWorkspace {
     }
 
     /// `M(q)`, `C(q, qd)` and `g(q)` into the buffers.
-    pub(crate) fn eval(&mut self, sys: &dyn NaturalSystem, q: &[f64], qd: &[f64]) -> Result<()> {
-        sys.mass_matrix(q, &mut self.terms.m)?;
-        sys.coriolis_matrix(q, qd, &mut self.terms.c)?;
-        sys.gravity(q, &mut self.terms.g)?;
+    pub(crate) fn eval(&mut self, at: &LawInput<'_>) -> Result<()> {
+        let d = &mut self.data;
+        at.sys.mass_matrix_with(d, at.q, &mut self.terms.m)?;
+        at.sys
+            .coriolis_matrix_with(d, at.q, at.qd, &mut self.terms.c)?;
+        at.sys.gravity_with(d, at.q, &mut self.terms.g)?;
         Ok(())
     }
 
     /// `M(q)` alone into the buffers.
-    pub(crate) fn eval_mass(&mut self, sys: &dyn NaturalSystem, q: &[f64]) -> Result<()> {
-        sys.mass_matrix(q, &mut self.terms.m)?;
+    pub(crate) fn eval_mass(&mut self, at: &LawInput<'_>) -> Result<()> {
+        at.sys
+            .mass_matrix_with(&mut self.data, at.q, &mut self.terms.m)?;
         Ok(())
     }
 }

@@ -3,8 +3,8 @@
 use agon_plant::NaturalSystem;
 
 use super::{
-    check_out, check_reference, check_ws, mass_matrix_at, pd_gain_row, ControlLaw, LawEntry,
-    LawSetup, LawWorkspace, LyapunovValue,
+    check_out, mass_matrix_at, pd_gain_row, ControlLaw, LawEntry, LawInput, LawSetup, LawWorkspace,
+    LyapunovValue,
 };
 use crate::error::{Result, SynthError};
 use crate::gains::{scale_gains, PdGains, ScaledGains};
@@ -57,16 +57,17 @@ pub fn pd_plus(
     ws: &mut LawWorkspace,
     out: &mut [f64],
 ) -> Result<()> {
-    let n = sys.nq();
-    check_ws(n, ws)?;
-    check_reference(n, reference)?;
+    let at = LawInput {
+        sys,
+        q,
+        qd,
+        r: reference,
+    };
+    let n = at.check(ws)?;
     check_gains(n, gains)?;
     check_out(n, out)?;
-    ws.eval(sys, q, qd)?;
-    for i in 0..n {
-        ws.v[i] = q[i] - reference.q[i];
-        ws.u[i] = qd[i] - reference.qd[i];
-    }
+    ws.eval(&at)?;
+    at.errors_into(&mut ws.v, &mut ws.u);
     let [m_qdd, c_qd, kp_e, kv_ed] = &mut ws.p;
     ws.x.copy_from_slice(&reference.qdd);
     ws.terms.m.mul_to(&ws.x, m_qdd);
@@ -148,36 +149,16 @@ impl ControlLaw for PdPlus {
         self.gains.kp.nrows()
     }
 
-    fn wrench(
-        &self,
-        sys: &dyn NaturalSystem,
-        q: &[f64],
-        qd: &[f64],
-        r: &ReferencePoint,
-        ws: &mut LawWorkspace,
-        w: &mut [f64],
-    ) -> Result<()> {
-        pd_plus(sys, q, qd, r, &self.gains, ws, w)
+    fn wrench(&self, at: &LawInput<'_>, ws: &mut LawWorkspace, w: &mut [f64]) -> Result<()> {
+        pd_plus(at.sys, at.q, at.qd, at.r, &self.gains, ws, w)
     }
 
-    fn lyapunov(
-        &self,
-        sys: &dyn NaturalSystem,
-        q: &[f64],
-        qd: &[f64],
-        r: &ReferencePoint,
-        ws: &mut LawWorkspace,
-    ) -> Result<LyapunovValue> {
-        let n = sys.nq();
-        check_ws(n, ws)?;
-        check_reference(n, r)?;
+    fn lyapunov(&self, at: &LawInput<'_>, ws: &mut LawWorkspace) -> Result<LyapunovValue> {
+        let n = at.check(ws)?;
         check_gains(n, &self.gains)?;
-        sys.check_state(q, qd)?;
-        ws.eval_mass(sys, q)?;
-        for i in 0..n {
-            ws.v[i] = q[i] - r.q[i];
-            ws.u[i] = qd[i] - r.qd[i];
-        }
+        at.sys.check_state(at.q, at.qd)?;
+        ws.eval_mass(at)?;
+        at.errors_into(&mut ws.v, &mut ws.u);
         let (e, ed) = (&ws.v, &ws.u);
         let [me, kpe, kve, _] = &mut ws.p;
         ws.terms.m.mul_to(ed, me);
