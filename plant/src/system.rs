@@ -379,8 +379,8 @@ fn forward_dynamics_in<S: NaturalSystem + ?Sized>(
     sys.gravity_with(data, q, &mut fd.g)?;
     fd.qd.copy_from_slice(qd);
     fd.c.mul_to(&fd.qd, &mut fd.cqd);
-    for i in 0..n {
-        fd.rhs[i] = tau[i] - fd.cqd[i] - fd.g[i];
+    for (((r, t), cqd), g) in fd.rhs.iter_mut().zip(tau).zip(&fd.cqd).zip(&fd.g) {
+        *r = t - cqd - g;
     }
     let mut factor = std::mem::take(&mut fd.factor);
     if factor.shape() != (n, n) {
@@ -413,11 +413,16 @@ pub(crate) fn check_out_mat(what: &str, m: &DMatrix<f64>, rows: usize, cols: usi
 
 /// Checks that an output vector buffer has length `n`.
 pub(crate) fn check_out_vec(what: &str, v: &DVector<f64>, n: usize) -> Result<()> {
-    if v.len() != n {
+    check_out_slice(what, v.as_slice(), n)
+}
+
+/// Checks that an output slice has length `n`.
+pub(crate) fn check_out_slice(what: &str, out: &[f64], n: usize) -> Result<()> {
+    if out.len() != n {
         return Err(PlantError::DimensionMismatch {
             what: format!("{what} (output buffer)"),
             expected: n,
-            got: v.len(),
+            got: out.len(),
         });
     }
     Ok(())

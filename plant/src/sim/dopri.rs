@@ -4,7 +4,7 @@ use crate::error::{check_nonnegative, check_positive, PlantError, Result};
 
 use super::events::Dense;
 use super::options::{Dopri5Options, StepControl};
-use super::run::{all_finite, Recorder, Rhs};
+use super::run::{all_finite, Rhs, Run};
 use super::trajectory::SimStatus;
 
 // Butcher tableau of DOPRI5 [HNW93] II.5, Table 5.2.
@@ -319,14 +319,8 @@ impl Work {
 /// fourth-order continuous extension, coefficients as in the code `DOPRI5`);
 /// Dormand, Prince, "A family of embedded Runge-Kutta formulae", J. Comp.
 /// Appl. Math. 6 (1980) 19-26.
-pub(crate) fn integrate(
-    opts: &Dopri5Options,
-    x0: &[f64],
-    rhs: &mut Rhs<'_>,
-    rec: &mut Recorder,
-    t0: f64,
-    tf: f64,
-) -> Result<SimStatus> {
+pub(crate) fn integrate(opts: &Dopri5Options, x0: &[f64], run: Run<'_, '_>) -> Result<SimStatus> {
+    let Run { rhs, rec, t0, tf } = run;
     let nx = x0.len();
     let p = check(opts, nx, t0, tf)?;
     let tc = rec.tc;

@@ -101,9 +101,15 @@ pub fn simulate(
     }
     let mut rec = run::Recorder::new(dynamics, opts, &checked);
     let mut rhs = run::Rhs::new(dynamics, ctrl, opts);
+    let run = run::Run {
+        rhs: &mut rhs,
+        rec: &mut rec,
+        t0: opts.t0,
+        tf: opts.tf,
+    };
     let status = match &opts.method {
-        Method::Rk4 { h } => rk4::integrate(*h, x0, &mut rhs, &mut rec, opts.t0, opts.tf)?,
-        Method::Dopri5(d) => dopri::integrate(d, x0, &mut rhs, &mut rec, opts.t0, opts.tf)?,
+        Method::Rk4 { h } => rk4::integrate(*h, x0, run)?,
+        Method::Dopri5(d) => dopri::integrate(d, x0, run)?,
     };
     let stats = rhs.stats;
     Ok(rec.into_trajectory(status, stats))

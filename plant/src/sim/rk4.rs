@@ -3,7 +3,7 @@
 use crate::error::Result;
 
 use super::events::Dense;
-use super::run::{all_finite, Recorder, Rhs};
+use super::run::{all_finite, Run};
 use super::trajectory::SimStatus;
 
 /// Cubic Hermite interpolation on `[t0, t0 + h]` from the values and slopes at both
@@ -58,14 +58,8 @@ impl Dense for Hermite<'_> {
 ///
 /// # References
 /// \[HNW93\] II.1, Table 1.2 (Kutta 1901).
-pub(crate) fn integrate(
-    h: f64,
-    x0: &[f64],
-    rhs: &mut Rhs<'_>,
-    rec: &mut Recorder,
-    t0: f64,
-    tf: f64,
-) -> Result<SimStatus> {
+pub(crate) fn integrate(h: f64, x0: &[f64], run: Run<'_, '_>) -> Result<SimStatus> {
+    let Run { rhs, rec, t0, tf } = run;
     let nx = x0.len();
     let tc = rec.tc;
     let mut x = x0.to_vec();

@@ -17,6 +17,15 @@ pub(crate) fn all_finite(v: &[f64]) -> bool {
 }
 
 /// The closed-loop right-hand side `f(t, x, u)` with `u` continuous or held.
+/// What an integrator drives from `t0` to `tf`: the right-hand side (with the
+/// controller) and the recorder.
+pub(crate) struct Run<'r, 'a> {
+    pub rhs: &'r mut Rhs<'a>,
+    pub rec: &'r mut Recorder,
+    pub t0: f64,
+    pub tf: f64,
+}
+
 pub(crate) struct Rhs<'a> {
     pub dynamics: &'a dyn Dynamics,
     ctrl: &'a mut dyn Controller,

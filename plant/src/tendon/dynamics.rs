@@ -22,6 +22,26 @@ fn write_nan_on_outside(e: PlantError, xd: &mut [f64]) -> Result<()> {
     }
 }
 
+/// `xd = (qd, qdd)` at `x = (q, qd)` (`n` coordinates each), the accelerations
+/// written by `accel(q, qd, qdd)` straight into `xd`: no allocation.
+fn second_order(
+    n: usize,
+    x: &[f64],
+    xd: &mut [f64],
+    accel: impl FnOnce(&[f64], &[f64], &mut [f64]) -> Result<()>,
+) -> Result<()> {
+    check_vec("x", x, 2 * n)?;
+    let (q, qd) = x.split_at(n);
+    let (xd_q, xd_qd) = xd.split_at_mut(n);
+    match accel(q, qd, xd_qd) {
+        Ok(()) => {
+            xd_q.copy_from_slice(qd);
+            Ok(())
+        }
+        Err(e) => write_nan_on_outside(e, xd),
+    }
+}
+
 /// Stiff rig: `x = (q, qd)` (4 states), `u = T` (motor torques),
 /// `qd' = M^-1 (r W (T + tau_fric) - C qd)` (docs/models.md 2.1). Event: the
 /// workspace margin falling through zero (stop).
@@ -41,16 +61,9 @@ impl Dynamics for StiffTendonDynamics<'_> {
     }
 
     fn rhs(&self, _t: f64, x: &[f64], u: &[f64], xd: &mut [f64]) -> Result<()> {
-        check_vec("x", x, 4)?;
-        let (q, qd) = x.split_at(2);
-        let (xd_q, xd_qd) = xd.split_at_mut(2);
-        match self.model.acceleration_into(q, qd, u, xd_qd) {
-            Ok(()) => {
-                xd_q.copy_from_slice(qd);
-                Ok(())
-            }
-            Err(e) => write_nan_on_outside(e, xd),
-        }
+        second_order(2, x, xd, |q, qd, qdd| {
+            self.model.acceleration_into(q, qd, u, qdd)
+        })
     }
 
     fn n_events(&self) -> usize {
@@ -90,17 +103,9 @@ impl Dynamics for ElasticTendonDynamics<'_> {
     }
 
     fn rhs(&self, _t: f64, x: &[f64], u: &[f64], xd: &mut [f64]) -> Result<()> {
-        let n = self.model.nq();
-        check_vec("x", x, 2 * n)?;
-        let (q, qd) = x.split_at(n);
-        let (xd_q, xd_qd) = xd.split_at_mut(n);
-        match self.model.acceleration_into(q, qd, u, xd_qd) {
-            Ok(()) => {
-                xd_q.copy_from_slice(qd);
-                Ok(())
-            }
-            Err(e) => write_nan_on_outside(e, xd),
-        }
+        second_order(self.model.nq(), x, xd, |q, qd, qdd| {
+            self.model.acceleration_into(q, qd, u, qdd)
+        })
     }
 
     fn n_events(&self) -> usize {

@@ -8,7 +8,9 @@ use super::TendonParams;
 use crate::error::{
     check_finite, check_nonnegative, check_positive, check_vec, PlantError, Result,
 };
-use crate::system::{check_out_mat, check_out_vec, Data, NaturalSystem, OutputMap};
+use crate::system::{
+    check_out_mat, check_out_slice, check_out_vec, Data, NaturalSystem, OutputMap,
+};
 
 /// The planar tendon positioner with elastic tendons, as a natural system in the
 /// `2 + n_t` coordinates `(x, y, theta_1, ..., theta_nt)`:
@@ -208,7 +210,7 @@ impl ElasticTendonPositioner {
     /// As [`NaturalSystem::check_configuration`], or a wrong `out` length.
     pub fn extensions_into(&self, q: &[f64], out: &mut [f64]) -> Result<()> {
         self.check_configuration(q)?;
-        check_vec_out("extensions", out, self.n_tendons())?;
+        check_out_slice("extensions", out, self.n_tendons())?;
         for (o, s) in out.iter_mut().zip(self.springs(q)) {
             *o = s.extension;
         }
@@ -274,7 +276,7 @@ impl ElasticTendonPositioner {
         torques: &[f64],
         acc: &mut [f64],
     ) -> Result<()> {
-        check_vec_out("accelerations", acc, self.nq())?;
+        check_out_slice("accelerations", acc, self.nq())?;
         // The force and gravity sums, each from zero in tendon order, as
         // `generalized_force` and `gravity` form them.
         let (mut u, mut g) = ([0.0; 2], [0.0; 2]);
@@ -340,18 +342,6 @@ struct Spring {
     extension: f64,
     /// `f_s,i = k max(e_i, 0)` (N).
     force: f64,
-}
-
-/// Checks an output slice's length.
-fn check_vec_out(what: &str, out: &[f64], n: usize) -> Result<()> {
-    if out.len() != n {
-        return Err(PlantError::DimensionMismatch {
-            what: format!("{what} (output buffer)"),
-            expected: n,
-            got: out.len(),
-        });
-    }
-    Ok(())
 }
 
 impl NaturalSystem for ElasticTendonPositioner {

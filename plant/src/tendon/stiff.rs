@@ -5,7 +5,9 @@ use nalgebra::{Cholesky, DMatrix, DVector, Matrix2, Vector2};
 use super::geometry::{Tendon, TendonGeometry};
 use super::TendonParams;
 use crate::error::{check_vec, PlantError, Result};
-use crate::system::{check_out_mat, check_out_vec, Data, NaturalSystem, OutputMap};
+use crate::system::{
+    check_out_mat, check_out_slice, check_out_vec, Data, NaturalSystem, OutputMap,
+};
 
 /// The planar tendon positioner with inextensible tendons, a 2-DOF natural system
 ///
@@ -278,18 +280,6 @@ impl StiffTendonPositioner {
         })?;
         Ok(chol.solve(&rhs))
     }
-}
-
-/// Checks an output slice's length.
-fn check_out_slice(what: &str, out: &[f64], n: usize) -> Result<()> {
-    if out.len() != n {
-        return Err(PlantError::DimensionMismatch {
-            what: format!("{what} (output buffer)"),
-            expected: n,
-            got: out.len(),
-        });
-    }
-    Ok(())
 }
 
 pub(crate) fn sign(x: f64) -> f64 {

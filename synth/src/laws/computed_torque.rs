@@ -1,13 +1,10 @@
 //! Computed torque (exact linearization in joint space) [Y97 (3.3)], [K87 (23)].
 
-use agon_plant::NaturalSystem;
-
 use super::{
     check_out, pd_gain_row, ControlLaw, LawEntry, LawInput, LawSetup, LawWorkspace, LyapunovValue,
 };
 use crate::error::Result;
 use crate::gains::PdGains;
-use crate::reference::ReferencePoint;
 
 /// The registration of [`ComputedTorque`] as `controller.law = "computed-torque"`.
 pub(crate) const ENTRY: LawEntry = LawEntry {
@@ -29,23 +26,15 @@ pub(crate) const ENTRY: LawEntry = LawEntry {
 /// # References
 /// [Y97] eq. (3.3); [K87] eq. (23) with `J = I`; docs/models.md 4.2, 4.3.
 pub fn computed_torque(
-    sys: &dyn NaturalSystem,
-    q: &[f64],
-    qd: &[f64],
-    reference: &ReferencePoint,
+    at: &LawInput<'_>,
     gains: &PdGains,
     ws: &mut LawWorkspace,
     out: &mut [f64],
 ) -> Result<()> {
-    let at = LawInput {
-        sys,
-        q,
-        qd,
-        r: reference,
-    };
     let n = at.check(ws)?;
     check_out(n, out)?;
-    ws.eval(&at)?;
+    ws.eval(at)?;
+    let (q, qd, reference) = (at.q, at.qd, at.r);
     for i in 0..n {
         let e = q[i] - reference.q[i];
         let ed = qd[i] - reference.qd[i];
@@ -113,7 +102,7 @@ impl ControlLaw for ComputedTorque {
     }
 
     fn wrench(&self, at: &LawInput<'_>, ws: &mut LawWorkspace, w: &mut [f64]) -> Result<()> {
-        computed_torque(at.sys, at.q, at.qd, at.r, &self.gains, ws, w)
+        computed_torque(at, &self.gains, ws, w)
     }
 
     fn lyapunov(&self, at: &LawInput<'_>, ws: &mut LawWorkspace) -> Result<LyapunovValue> {

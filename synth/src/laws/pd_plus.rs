@@ -8,7 +8,6 @@ use super::{
 };
 use crate::error::{Result, SynthError};
 use crate::gains::{scale_gains, PdGains, ScaledGains};
-use crate::reference::ReferencePoint;
 
 /// The registration of [`PdPlus`] as `controller.law = "pd-plus"`: gains scaled by
 /// `M(q_d(0))`, the mass matrix at the reference at time zero.
@@ -49,29 +48,20 @@ fn check_gains(n: usize, gains: &ScaledGains) -> Result<()> {
 /// # References
 /// [Y97] eqs. (3.14), (3.17); [PP88]; docs/models.md 4.3.
 pub fn pd_plus(
-    sys: &dyn NaturalSystem,
-    q: &[f64],
-    qd: &[f64],
-    reference: &ReferencePoint,
+    at: &LawInput<'_>,
     gains: &ScaledGains,
     ws: &mut LawWorkspace,
     out: &mut [f64],
 ) -> Result<()> {
-    let at = LawInput {
-        sys,
-        q,
-        qd,
-        r: reference,
-    };
     let n = at.check(ws)?;
     check_gains(n, gains)?;
     check_out(n, out)?;
-    ws.eval(&at)?;
+    ws.eval(at)?;
     at.errors_into(&mut ws.v, &mut ws.u);
     let [m_qdd, c_qd, kp_e, kv_ed] = &mut ws.p;
-    ws.x.copy_from_slice(&reference.qdd);
+    ws.x.copy_from_slice(&at.r.qdd);
     ws.terms.m.mul_to(&ws.x, m_qdd);
-    ws.x.copy_from_slice(&reference.qd);
+    ws.x.copy_from_slice(&at.r.qd);
     ws.terms.c.mul_to(&ws.x, c_qd);
     gains.kp.mul_to(&ws.v, kp_e);
     gains.kv.mul_to(&ws.u, kv_ed);
@@ -150,7 +140,7 @@ impl ControlLaw for PdPlus {
     }
 
     fn wrench(&self, at: &LawInput<'_>, ws: &mut LawWorkspace, w: &mut [f64]) -> Result<()> {
-        pd_plus(at.sys, at.q, at.qd, at.r, &self.gains, ws, w)
+        pd_plus(at, &self.gains, ws, w)
     }
 
     fn lyapunov(&self, at: &LawInput<'_>, ws: &mut LawWorkspace) -> Result<LyapunovValue> {
