@@ -275,9 +275,9 @@ impl Terms {
 /// [`NaturalSystem::data`] and overwritten at every state, so that per-sample
 /// calls allocate nothing. The model stays immutable.
 ///
-/// It holds the buffers of the forward dynamics (`M`, `C`, `g`, `C qd`, the
-/// right-hand side and the Cholesky factor) and, for a serial chain, its
-/// [`ChainData`] (the mass-matrix partials `dM/dq_k`).
+/// It holds the buffers of the generic forward dynamics (`M`, `C`, `g`, `C qd`,
+/// the right-hand side and the Cholesky factor, made on first use) and, for a
+/// serial chain, its [`ChainData`] (the mass-matrix partials `dM/dq_k`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Data {
     nq: usize,
@@ -286,11 +286,14 @@ pub struct Data {
 }
 
 impl Data {
-    /// Buffers for a model with `nq` coordinates (and no chain scratch).
+    /// A workspace for a model with `nq` coordinates, without chain scratch.
+    /// Nothing is allocated here: the forward-dynamics buffers are sized by the
+    /// first [`NaturalSystem::forward_dynamics_with`] that needs them (models with
+    /// a closed-form forward dynamics never do), then reused.
     pub fn new(nq: usize) -> Self {
         Self {
             nq,
-            fd: ForwardBuffers::new(nq),
+            fd: ForwardBuffers::default(),
             chain: None,
         }
     }
@@ -374,6 +377,10 @@ fn forward_dynamics_in<S: NaturalSystem + ?Sized>(
     qdd: &mut DVector<f64>,
 ) -> Result<()> {
     let n = tau.len();
+    if fd.m.shape() != (n, n) {
+        // The first call (the buffers are made on first use).
+        *fd = ForwardBuffers::new(n);
+    }
     sys.mass_matrix_with(data, q, &mut fd.m)?;
     sys.coriolis_matrix_with(data, q, qd, &mut fd.c)?;
     sys.gravity_with(data, q, &mut fd.g)?;
