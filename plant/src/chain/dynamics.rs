@@ -268,6 +268,27 @@ impl SerialChain {
         Ok(())
     }
 
+    /// [`SerialChain::c_or_mdot`] after checking the state and the output shapes.
+    fn c_or_mdot_checked(
+        &self,
+        data: &mut ChainData,
+        q: &[f64],
+        qd: &[f64],
+        c: Option<&mut DMatrix<f64>>,
+        mdot: Option<&mut DMatrix<f64>>,
+    ) -> Result<()> {
+        let n = self.nq_internal();
+        self.check_state(q, qd)?;
+        if let Some(c) = c.as_deref() {
+            check_out_mat("C", c, n, n)?;
+        }
+        if let Some(m) = mdot.as_deref() {
+            check_out_mat("Mdot", m, n, n)?;
+        }
+        self.c_or_mdot(data, q, qd, c, mdot);
+        Ok(())
+    }
+
     /// `C(q, qd)` (and optionally `Mdot`) in place using `data` as scratch.
     fn c_or_mdot(
         &self,
@@ -312,7 +333,7 @@ impl NaturalSystem for SerialChain {
     /// # References
     /// docs/models.md 1.
     fn coriolis_matrix(&self, q: &[f64], qd: &[f64], c: &mut DMatrix<f64>) -> Result<()> {
-        self.coriolis_matrix_with(&mut self.data(), q, qd, c)
+        self.c_or_mdot_checked(&mut self.workspace(), q, qd, Some(c), None)
     }
 
     /// `g_k = dV/dq_k` from the composite masses and first moments.
@@ -331,7 +352,7 @@ impl NaturalSystem for SerialChain {
     /// # References
     /// docs/models.md 1.
     fn mass_matrix_dot(&self, q: &[f64], qd: &[f64], mdot: &mut DMatrix<f64>) -> Result<()> {
-        self.mass_matrix_dot_with(&mut self.data(), q, qd, mdot)
+        self.c_or_mdot_checked(&mut self.workspace(), q, qd, None, Some(mdot))
     }
 
     /// `tau` by the recursive Newton-Euler algorithm.
@@ -378,11 +399,7 @@ impl NaturalSystem for SerialChain {
         qd: &[f64],
         c: &mut DMatrix<f64>,
     ) -> Result<()> {
-        let n = self.nq_internal();
-        self.check_state(q, qd)?;
-        check_out_mat("C", c, n, n)?;
-        self.c_or_mdot(data.chain_mut(n), q, qd, Some(c), None);
-        Ok(())
+        self.c_or_mdot_checked(data.chain_mut(self.nq_internal()), q, qd, Some(c), None)
     }
 
     /// As [`NaturalSystem::mass_matrix_dot`], with the AD scratch in `data`.
@@ -393,11 +410,7 @@ impl NaturalSystem for SerialChain {
         qd: &[f64],
         mdot: &mut DMatrix<f64>,
     ) -> Result<()> {
-        let n = self.nq_internal();
-        self.check_state(q, qd)?;
-        check_out_mat("Mdot", mdot, n, n)?;
-        self.c_or_mdot(data.chain_mut(n), q, qd, None, Some(mdot));
-        Ok(())
+        self.c_or_mdot_checked(data.chain_mut(self.nq_internal()), q, qd, None, Some(mdot))
     }
 
     /// One AD pass for all four terms (overrides the default of four calls).
