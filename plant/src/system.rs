@@ -10,8 +10,12 @@
 //! `C_ij = sum_k 1/2 (dM_ij/dq_k + dM_ik/dq_j - dM_jk/dq_i) qd_k` (the choice that
 //! makes `Mdot - 2C` skew-symmetric) and `g = dV/dq` (docs/models.md section 1).
 //!
-//! Methods write into caller-owned outputs so that sweeps allocate nothing per
-//! sample; [`Terms`] bundles the four outputs for one state.
+//! Methods write into caller-owned outputs; [`Terms`] bundles the four outputs for
+//! one state. A model is immutable: the scratch memory of a per-sample call lives
+//! in a [`Data`] built once by [`NaturalSystem::data`] and passed to the `*_with`
+//! methods (Pinocchio's model/data split), so that a sweep or a closed loop
+//! allocates nothing per sample. The methods without `_with` are conveniences
+//! that make their scratch per call.
 
 use nalgebra::{Cholesky, DMatrix, DVector};
 

@@ -12,8 +12,8 @@
 use agon_design::Design;
 use agon_plant::chain::ta81_arm;
 use agon_plant::sim::{simulate, Controller, Dynamics, Method, SimOptions};
-use agon_plant::tendon::StiffTendonDynamics;
-use agon_plant::{NaturalSystem, PlantModel, StiffTendonPositioner};
+use agon_plant::tendon::{ElasticTendonDynamics, StiffTendonDynamics};
+use agon_plant::{ElasticTendonPositioner, NaturalSystem, PlantModel, StiffTendonPositioner};
 use agon_synth::{
     AllocationKind, ControllerDesign, LawInput, LawKind, LawWorkspace, Reference, ReferencePoint,
     StiffTendonController,
@@ -248,4 +248,31 @@ fn chain_calls_with_data_allocate_nothing() {
     arm.forward_dynamics(&q, &qd, &tau, &mut qdd_plain)
         .expect("qdd");
     assert_eq!(qdd, qdd_plain);
+}
+
+/// The elastic rig's right-hand side and event functions (slack, taut, workspace)
+/// at states around its rest point [Y97 2.2], with the thesis pretension.
+#[test]
+fn elastic_rig_rhs_and_events_allocate_nothing() {
+    let rig = ElasticTendonPositioner::thesis_rig();
+    let dynamics = ElasticTendonDynamics { model: &rig };
+    let (nx, ne) = (dynamics.nx(), dynamics.n_events());
+    assert_eq!((nx, ne), (12, 9));
+    let mut x = vec![0.0; nx];
+    let mut xd = vec![0.0; nx];
+    let mut g = vec![0.0; ne];
+    let u = [0.05, 0.06, 0.04, 0.05];
+    let info = measure(|| {
+        for k in 0..1000 {
+            let s = (k as f64 * 1e-2).sin();
+            x[0] = 0.01 * s;
+            x[1] = -0.005 * s;
+            x[2] = 1e-3 * s;
+            x[6] = 0.1 * s;
+            dynamics.rhs(0.0, &x, &u, &mut xd).expect("rhs");
+            dynamics.event_values(0.0, &x, &mut g).expect("events");
+            assert!(xd.iter().chain(&g).all(|v| v.is_finite()));
+        }
+    });
+    assert_eq!(info.count_total, 0);
 }
