@@ -268,7 +268,8 @@ impl SerialChain {
         Ok(())
     }
 
-    /// [`SerialChain::c_or_mdot`] after checking the state and the output shapes.
+    /// `C(q, qd)` (and optionally `Mdot`) in place using `data` as scratch, after
+    /// checking the state and the output shapes.
     fn c_or_mdot_checked(
         &self,
         data: &mut ChainData,
@@ -285,23 +286,10 @@ impl SerialChain {
         if let Some(m) = mdot.as_deref() {
             check_out_mat("Mdot", m, n, n)?;
         }
-        self.c_or_mdot(data, q, qd, c, mdot);
-        Ok(())
-    }
-
-    /// `C(q, qd)` (and optionally `Mdot`) in place using `data` as scratch.
-    fn c_or_mdot(
-        &self,
-        data: &mut ChainData,
-        q: &[f64],
-        qd: &[f64],
-        c: Option<&mut DMatrix<f64>>,
-        mdot: Option<&mut DMatrix<f64>>,
-    ) {
-        let n = self.nq_internal();
         // M is recomputed as a by-product of the AD pass, into the scratch.
         self.dual_pass(q, &mut data.m, &mut data.dm, None);
         christoffel(n, &data.dm, qd, c, mdot);
+        Ok(())
     }
 }
 
