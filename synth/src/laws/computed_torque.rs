@@ -1,14 +1,10 @@
 //! Computed torque (exact linearization in joint space) [Y97 (3.3)], [K87 (23)].
 
-use agon_plant::NaturalSystem;
-
 use super::{
-    check_out, check_reference, check_ws, pd_gain_row, ControlLaw, LawEntry, LawSetup,
-    LawWorkspace, LyapunovValue,
+    check_out, pd_gain_row, ControlLaw, LawEntry, LawInput, LawSetup, LawWorkspace, LyapunovValue,
 };
 use crate::error::Result;
 use crate::gains::PdGains;
-use crate::reference::ReferencePoint;
 
 /// The registration of [`ComputedTorque`] as `controller.law = "computed-torque"`.
 pub(crate) const ENTRY: LawEntry = LawEntry {
@@ -30,19 +26,15 @@ pub(crate) const ENTRY: LawEntry = LawEntry {
 /// # References
 /// [Y97] eq. (3.3); [K87] eq. (23) with `J = I`; docs/models.md 4.2, 4.3.
 pub fn computed_torque(
-    sys: &dyn NaturalSystem,
-    q: &[f64],
-    qd: &[f64],
-    reference: &ReferencePoint,
+    at: &LawInput<'_>,
     gains: &PdGains,
     ws: &mut LawWorkspace,
     out: &mut [f64],
 ) -> Result<()> {
-    let n = sys.nq();
-    check_ws(n, ws)?;
-    check_reference(n, reference)?;
+    let n = at.check(ws)?;
     check_out(n, out)?;
-    ws.eval(sys, q, qd)?;
+    ws.eval(at)?;
+    let (q, qd, reference) = (at.q, at.qd, at.r);
     for i in 0..n {
         let e = q[i] - reference.q[i];
         let ed = qd[i] - reference.qd[i];
@@ -109,36 +101,18 @@ impl ControlLaw for ComputedTorque {
         self.nq
     }
 
-    fn wrench(
-        &self,
-        sys: &dyn NaturalSystem,
-        q: &[f64],
-        qd: &[f64],
-        r: &ReferencePoint,
-        ws: &mut LawWorkspace,
-        w: &mut [f64],
-    ) -> Result<()> {
-        computed_torque(sys, q, qd, r, &self.gains, ws, w)
+    fn wrench(&self, at: &LawInput<'_>, ws: &mut LawWorkspace, w: &mut [f64]) -> Result<()> {
+        computed_torque(at, &self.gains, ws, w)
     }
 
-    fn lyapunov(
-        &self,
-        sys: &dyn NaturalSystem,
-        q: &[f64],
-        qd: &[f64],
-        r: &ReferencePoint,
-        ws: &mut LawWorkspace,
-    ) -> Result<LyapunovValue> {
-        let n = sys.nq();
-        check_ws(n, ws)?;
-        check_reference(n, r)?;
-        sys.check_state(q, qd)?;
+    fn lyapunov(&self, at: &LawInput<'_>, ws: &mut LawWorkspace) -> Result<LyapunovValue> {
+        let n = at.check(ws)?;
+        at.sys.check_state(at.q, at.qd)?;
+        at.errors_into(&mut ws.v, &mut ws.u);
         let (mut ee, mut dd) = (0.0, 0.0);
         for i in 0..n {
-            let e = q[i] - r.q[i];
-            let ed = qd[i] - r.qd[i];
-            ee += e * e;
-            dd += ed * ed;
+            ee += ws.v[i] * ws.v[i];
+            dd += ws.u[i] * ws.u[i];
         }
         Ok(LyapunovValue {
             v: 0.5 * dd + 0.5 * self.gains.kp * ee,
