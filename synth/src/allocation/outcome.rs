@@ -131,6 +131,9 @@ mod tests {
             }
         ));
         let json = serde_json::to_string(&s).unwrap();
-        assert!(json.contains(r#""solver_status":"MaxIterations""#), "{json}");
+        assert!(
+            json.contains(r#""solver_status":"MaxIterations""#),
+            "{json}"
+        );
     }
 }
