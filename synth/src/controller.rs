@@ -98,6 +98,15 @@ impl<'a> StiffTendonController<'a> {
         let point = trajectory.at(0.0);
         model.check_configuration(&point.q)?;
         let law = controller.law.build(model, &controller.gains, trajectory)?;
+        // The rig's task position is its configuration: either space has dimension 2.
+        let want = law.reference_space().dim(model.nq(), 2);
+        if trajectory.dim() != want {
+            return Err(SynthError::DimensionMismatch {
+                what: format!("reference ({:?} space of the law)", law.reference_space()),
+                expected: want.to_string(),
+                got: trajectory.dim().to_string(),
+            });
+        }
         let n = model.n_tendons();
         let [t_min, t_max] = controller.torque_bounds;
         let bounds = TorqueBounds::uniform(n, t_min, t_max)?;

@@ -55,7 +55,7 @@ pub use lqr::{dlqe, dlqr, kalman, lqe, lqr, LqeSolution, LqrSolution};
 pub use lyapunov::{dlyap, dlyap_t, lyap, lyap_t, sylvester, LyapunovSolution, LyapunovStatus};
 pub use observer::decentralized::{disturbance_observer_gains, DecentralizedObserverGains};
 pub use place::{acker, place, place_observer, PlaceObserverSolution, PlaceSolution, PlaceStatus};
-pub use reference::{Reference, ReferencePoint};
+pub use reference::{Reference, ReferencePoint, Space};
 pub use riccati::{
     care, care_g, dare, dare_g, CareOptions, DareOptions, RiccatiOptions, RiccatiSolution,
     RiccatiStatus,

@@ -9,6 +9,29 @@ use serde::Serialize;
 
 use crate::error::{check_len, check_positive, Result};
 
+/// The coordinates a reference is written in, as the law that tracks it reads them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Space {
+    /// The plant's generalized coordinates `q` (joint angles; for a tendon rig, the
+    /// workpiece position, which is also its task position).
+    Configuration,
+    /// The output `y = h(q)` of an output map (a hand's position and orientation,
+    /// [TA81] eq. 32, [K87]): the task-space laws track `y_d(t)`.
+    Task,
+}
+
+impl Space {
+    /// The dimension a reference in this space has for a plant with `nq`
+    /// coordinates and `ny` outputs.
+    pub fn dim(self, nq: usize, ny: usize) -> usize {
+        match self {
+            Self::Configuration => nq,
+            Self::Task => ny,
+        }
+    }
+}
+
 /// A reference `(q_d, qd_d, qdd_d)` at one instant.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ReferencePoint {

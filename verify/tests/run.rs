@@ -120,3 +120,19 @@ fn a_review_adds_the_start_at_the_centre_only_for_a_circle_started_elsewhere() {
     set_point.simulation.duration = 0.02;
     assert!(agon_verify::review(&set_point).unwrap().extra.is_empty());
 }
+
+#[test]
+fn a_reference_of_the_wrong_dimension_is_refused_before_simulating() {
+    // The laws here track the rig's configuration (agon_synth::Space::Configuration,
+    // two coordinates): a 3-D set point is an error, not a run.
+    let mut s = setup("computed-torque", true, [0.01, 0.0], [0.0, 0.0]);
+    s.reference = Reference::SetPoint {
+        q: vec![0.01, 0.0, 0.0],
+    };
+    let e = run_closed_loop(&s).unwrap_err().to_string();
+    assert!(
+        e.contains("expected length 2, got 3") || e.contains("reference"),
+        "{e}"
+    );
+    assert_eq!(agon_synth::Space::Task.dim(2, 3), 3);
+}

@@ -154,6 +154,14 @@ pub trait ControlLaw: std::fmt::Debug + Send + Sync {
     /// Number of coordinates it was built for.
     fn nq(&self) -> usize;
 
+    /// The coordinates its reference is written in: the generalized coordinates
+    /// (the default: computed torque and PD+ track `q_d(t)`) or a task space `y = h(q)`
+    /// (the task-space laws of [TA81] and [K87] track `y_d(t)`). A closed loop checks
+    /// the reference's dimension against it.
+    fn reference_space(&self) -> crate::reference::Space {
+        crate::reference::Space::Configuration
+    }
+
     /// A workspace sized for this law (build once, reuse for every sample); the
     /// plant's part of it is made on first use. [`LawWorkspace::for_system`]
     /// builds it for a model up front.
