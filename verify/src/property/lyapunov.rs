@@ -5,7 +5,7 @@ use agon_plant::sim::{Controller, Dynamics};
 use agon_plant::tendon::StiffTendonDynamics;
 use agon_plant::StiffTendonPositioner;
 use agon_synth::{
-    ControllerDesign, LawWorkspace, Reference, ReferencePoint, StiffTendonController,
+    ControllerDesign, LawInput, LawWorkspace, Reference, ReferencePoint, StiffTendonController,
 };
 
 use super::{Eval, Property};
@@ -69,9 +69,13 @@ impl<'a> Lyapunov<'a> {
             });
         };
         self.reference.at_into(t, &mut ws.point);
-        let l = ctrl
-            .law()
-            .lyapunov(self.plant, &x[..2], &x[2..4], &ws.point, law)?;
+        let input = LawInput {
+            sys: self.plant,
+            q: &x[..2],
+            qd: &x[2..4],
+            r: &ws.point,
+        };
+        let l = ctrl.law().lyapunov(&input, law)?;
         Ok((l.v, l.vdot))
     }
 
