@@ -1,7 +1,7 @@
 //! `mass-matrix`: `M(q)` symmetric positive definite with margin over a region, and the
 //! bounds `lambda_min`, `lambda_max` of its eigenvalues there.
 
-use agon_plant::NaturalSystem;
+use agon_plant::{Data, NaturalSystem};
 use nalgebra::DMatrix;
 
 use super::{Eval, Property};
@@ -36,6 +36,7 @@ impl<'a> MassMatrix<'a> {
 /// Scratch: the mass matrix and its symmetric part.
 #[derive(Debug)]
 pub struct MassWorkspace {
+    data: Data,
     m: DMatrix<f64>,
 }
 
@@ -64,12 +65,13 @@ impl Property for MassMatrix<'_> {
     fn workspace(&self) -> MassWorkspace {
         let n = self.sys.nq();
         MassWorkspace {
+            data: self.sys.data(),
             m: DMatrix::zeros(n, n),
         }
     }
 
     fn evaluate(&self, x: &[f64], ws: &mut MassWorkspace) -> Result<Eval> {
-        self.sys.mass_matrix(x, &mut ws.m)?;
+        self.sys.mass_matrix_with(&mut ws.data, x, &mut ws.m)?;
         let norm = ws.m.norm().max(f64::MIN_POSITIVE);
         let asym = (&ws.m - ws.m.transpose()).norm() / norm;
         let sym = (&ws.m + ws.m.transpose()) * 0.5;

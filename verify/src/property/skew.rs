@@ -1,6 +1,6 @@
 //! `skew`: `x^T (Mdot - 2 C) x = 0` with the exact `Mdot`, over states and test vectors.
 
-use agon_plant::NaturalSystem;
+use agon_plant::{Data, NaturalSystem};
 use nalgebra::{DMatrix, DVector};
 
 use super::{Eval, Property};
@@ -33,6 +33,7 @@ impl<'a> Skew<'a> {
 /// Scratch for one evaluation.
 #[derive(Debug)]
 pub struct SkewWorkspace {
+    data: Data,
     mdot: DMatrix<f64>,
     c: DMatrix<f64>,
     x: DVector<f64>,
@@ -60,6 +61,7 @@ impl Property for Skew<'_> {
     fn workspace(&self) -> SkewWorkspace {
         let n = self.sys.nq();
         SkewWorkspace {
+            data: self.sys.data(),
             mdot: DMatrix::zeros(n, n),
             c: DMatrix::zeros(n, n),
             x: DVector::zeros(n),
@@ -70,8 +72,10 @@ impl Property for Skew<'_> {
     fn evaluate(&self, p: &[f64], ws: &mut SkewWorkspace) -> Result<Eval> {
         let n = self.sys.nq();
         let (q, qd, x) = (&p[..n], &p[n..2 * n], &p[2 * n..3 * n]);
-        self.sys.mass_matrix_dot(q, qd, &mut ws.mdot)?;
-        self.sys.coriolis_matrix(q, qd, &mut ws.c)?;
+        self.sys
+            .mass_matrix_dot_with(&mut ws.data, q, qd, &mut ws.mdot)?;
+        self.sys
+            .coriolis_matrix_with(&mut ws.data, q, qd, &mut ws.c)?;
         ws.x.copy_from_slice(x);
         // y = (Mdot - 2C) x, without a temporary matrix.
         ws.mdot.mul_to(&ws.x, &mut ws.y);
