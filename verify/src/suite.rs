@@ -10,11 +10,11 @@ use crate::closed_loop::check_run;
 use crate::error::{Result, VerifyError};
 use crate::experiments::Y1_SETTLE_BAND;
 use crate::property::{
-    check, check_with_progress, Feasibility, Identities, Lyapunov, MassMatrix, PropertyReport,
-    SampleOptions, Skew, StaticAllocation, StaticBound, Status,
+    check, check_with_progress, lyapunov_along_runs, Feasibility, Identities, Lyapunov, MassMatrix,
+    PropertyReport, SampleOptions, Skew, StaticAllocation, StaticBound, Status,
 };
 use crate::run::{run_closed_loop, ClosedLoopRun};
-use crate::sampling::Block;
+use crate::sampling::{Block, Domain};
 use crate::setup::Setup;
 
 /// Every property's name, as `--property` and the JSON give it.
@@ -48,6 +48,9 @@ pub struct SuiteOptions {
     pub qd_max: f64,
     /// Told how far each sampled property has got (a terminal's progress bar).
     pub progress: Option<Progress>,
+    /// Simulated runs of the `lyapunov` check along trajectories (from sampled initial
+    /// states, 0.25 s each or the design's duration if shorter; default 4).
+    pub lyapunov_runs: u64,
     /// Also compute each sampled property's margin map on this `nx x ny` grid (the
     /// minimum over 64 draws of the other coordinates per grid point).
     pub map: Option<(usize, usize)>,
@@ -62,6 +65,7 @@ impl std::fmt::Debug for SuiteOptions {
             .field("qd_max", &self.qd_max)
             .field("progress", &self.progress.is_some())
             .field("map", &self.map)
+            .field("lyapunov_runs", &self.lyapunov_runs)
             .finish()
     }
 }
@@ -75,6 +79,7 @@ impl Default for SuiteOptions {
             qd_max: 0.5,
             progress: None,
             map: None,
+            lyapunov_runs: 4,
         }
     }
 }
@@ -239,6 +244,13 @@ pub fn verify_setup(
             qd,
         );
         out.push(o.check(&p)?);
+        let runs = Domain::new(vec![
+            q.clone(),
+            Block::new("qd", vec![-o.qd_max; 2], vec![o.qd_max; 2]),
+        ]);
+        if let Some(r) = lyapunov_along_runs(setup, &runs, o.lyapunov_runs, 0.25, o.sample.seed)? {
+            out.push(r);
+        }
     }
     if let Some(set) = forces {
         for (name, bound) in [

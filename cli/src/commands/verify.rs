@@ -121,6 +121,7 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<Outcome> {
         region: args.region.clone(),
         qd_max: args.qd_max,
         map: args.heatmaps.as_ref().map(|_| (61, 61)),
+        lyapunov_runs: 4,
         progress: bar
             .clone()
             .map(|b| std::sync::Arc::new(move |k: u64| b.inc(k)) as agon_verify::suite::Progress),

@@ -17,6 +17,7 @@ use crate::sampling::{Domain, Sampler};
 
 pub mod identities;
 pub mod lyapunov;
+pub mod lyapunov_runs;
 pub mod map;
 pub mod mass_matrix;
 pub mod skew;
@@ -24,6 +25,7 @@ pub mod static_allocation;
 
 pub use identities::Identities;
 pub use lyapunov::Lyapunov;
+pub use lyapunov_runs::lyapunov_along_runs;
 pub use map::{margin_map, MarginMap};
 pub use mass_matrix::MassMatrix;
 pub use skew::Skew;
