@@ -11,6 +11,16 @@ use crate::run::run_closed_loop;
 use crate::sampling::{Domain, Sampler};
 use crate::setup::Setup;
 
+/// The largest rise of `V` (relative to `V(t_0)`) seen: where and from which start.
+struct Rise {
+    rise: f64,
+    t: f64,
+    q0: Vec<f64>,
+    qd0: Vec<f64>,
+    q: [f64; 2],
+    qd: [f64; 2],
+}
+
 /// Runs `setup` from `runs` initial states `(q0, qd0)` drawn (scrambled Sobol, `seed`)
 /// from `q` and `qd` for `horizon` seconds, evaluates the law's `V(t, q, qd)` at every
 /// output sample, and checks `V(t_k+1) <= V(t_k) + tol`, `tol = 1e-6 V(t_0)` (RK4's
@@ -31,7 +41,7 @@ pub fn lyapunov_along_runs(
     };
     let d = domain.dim();
     let (mut u, mut x) = (vec![0.0; d], vec![0.0; d]);
-    let mut worst: Option<(f64, f64, Vec<f64>, Vec<f64>, [f64; 2], [f64; 2])> = None;
+    let mut worst: Option<Rise> = None;
     let (mut evaluated, mut skipped) = (0u64, 0u64);
     let start = std::time::Instant::now();
     let mut samples = 0u64;
@@ -68,8 +78,19 @@ pub fn lyapunov_along_runs(
             }
             if let Some(p) = prev {
                 let rise = (l.v - p) / v0.abs().max(f64::MIN_POSITIVE);
-                if worst.as_ref().map_or(true, |w| rise > w.0) {
-                    worst = Some((rise, smp.t, s.q0.clone(), s.qd0.clone(), smp.q, smp.qd));
+                let larger = match &worst {
+                    None => true,
+                    Some(w) => rise > w.rise,
+                };
+                if larger {
+                    worst = Some(Rise {
+                        rise,
+                        t: smp.t,
+                        q0: s.q0.clone(),
+                        qd0: s.qd0.clone(),
+                        q: smp.q,
+                        qd: smp.qd,
+                    });
                 }
             }
             prev = Some(l.v);
@@ -113,7 +134,14 @@ pub fn lyapunov_along_runs(
         None => {
             report.reason = Some("no run produced two output samples".into());
         }
-        Some((rise, t, q0, qd0, q, qd)) => {
+        Some(Rise {
+            rise,
+            t,
+            q0,
+            qd0,
+            q,
+            qd,
+        }) => {
             report.status = if rise <= tol {
                 Status::Holds
             } else {
