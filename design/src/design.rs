@@ -12,8 +12,8 @@ use crate::error::{DesignError, Location};
 use crate::plant::{build_plant, elastic_at};
 use crate::schema::DesignFile;
 use crate::setup::{
-    build_controller, build_motor, build_simulation, build_trajectory, build_workspace,
-    WorkspaceDesign,
+    build_controller, build_motor, build_simulation, build_trajectory, build_verify,
+    build_workspace, VerifyDesign, WorkspaceDesign,
 };
 use crate::spans::KeyIndex;
 
@@ -31,6 +31,8 @@ pub struct Design {
     pub setup: Setup,
     /// The wrench-feasible workspace request.
     pub workspace: WorkspaceDesign,
+    /// What `agon verify` checks.
+    pub verify: VerifyDesign,
     /// The raw file, for reference in reports.
     pub raw: DesignFile,
     /// Directory that relative paths in the file are resolved against.
@@ -132,6 +134,7 @@ fn build(raw: DesignFile, ctx: &Ctx<'_>, base_dir: &Path) -> Result<Design, Desi
     };
     let simulation = build_simulation(&raw.simulation, plant.n_actuators(), ctx)?;
     let workspace = build_workspace(&raw.workspace, &plant, &trajectory, ctx)?;
+    let verify = build_verify(&raw.verify, &plant, ctx)?;
     Ok(Design {
         source: ctx.file.to_string(),
         name: raw.name.clone().unwrap_or_else(|| "design".into()),
@@ -146,6 +149,7 @@ fn build(raw: DesignFile, ctx: &Ctx<'_>, base_dir: &Path) -> Result<Design, Desi
             simulation,
         },
         workspace,
+        verify,
         raw,
         base_dir: base_dir.to_path_buf(),
     })

@@ -31,6 +31,8 @@ pub use models::{load_model, load_plant, LoadedModel, PRESETS};
 pub use plant::chain_preset;
 pub use schema::{
     ControllerSpec, DesignFile, InitialSpec, LinkSpec, MotorSpec, PlantSpec, SimulationSpec,
-    TrajectorySpec, WorkspaceSpec,
+    TrajectorySpec, VerifySpec, WorkspaceSpec,
 };
-pub use setup::{WorkspaceDesign, MAX_SIM_SAMPLES, MAX_SIM_STEPS};
+pub use setup::{
+    VerifyDesign, WorkspaceDesign, MAX_SIM_SAMPLES, MAX_SIM_STEPS, MAX_VERIFY_SAMPLES,
+};

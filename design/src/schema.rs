@@ -198,4 +198,26 @@ pub struct DesignFile {
     /// `[workspace]`.
     #[serde(default)]
     pub workspace: WorkspaceSpec,
+    /// `[verify]`.
+    #[serde(default)]
+    pub verify: VerifySpec,
+}
+
+/// `[verify]`: what `agon verify DESIGN` checks and how (command-line flags override).
+#[derive(Debug, Clone, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct VerifySpec {
+    /// Properties to check (default: every one that applies).
+    pub properties: Option<Vec<String>>,
+    /// Points sampled per property.
+    pub samples: Option<u64>,
+    /// Seed of the uniform and Sobol samplers.
+    pub seed: Option<u64>,
+    /// `sobol`, `uniform` or `grid`.
+    pub sampler: Option<String>,
+    /// Largest sampled speed per coordinate (m/s or rad/s).
+    pub qd_max: Option<f64>,
+    /// The configuration region: `[xmin, xmax, ymin, ymax]` for a tendon rig, `lo, hi`
+    /// per joint for a chain.
+    pub region: Option<Vec<f64>>,
 }

@@ -464,3 +464,107 @@ pub(crate) fn build_workspace(
     };
     Ok(WorkspaceDesign { wrench, grid })
 }
+
+/// A checked `[verify]` table (every field optional: the command line and the
+/// defaults fill the rest).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct VerifyDesign {
+    /// Properties to check; empty: every one that applies.
+    pub properties: Vec<String>,
+    /// Points per property.
+    pub samples: Option<u64>,
+    /// Sampler seed.
+    pub seed: Option<u64>,
+    /// Sampler.
+    pub sampler: Option<agon_verify::Sampler>,
+    /// Largest sampled speed.
+    pub qd_max: Option<f64>,
+    /// The configuration region.
+    pub region: Option<Vec<f64>>,
+}
+
+/// Most points per property a design may ask for (about an hour for the slowest
+/// property, the static Clarabel allocation, on one core).
+pub const MAX_VERIFY_SAMPLES: u64 = 100_000_000;
+
+pub(crate) fn build_verify(
+    v: &crate::schema::VerifySpec,
+    plant: &PlantModel,
+    ctx: &Ctx<'_>,
+) -> Result<VerifyDesign, DesignError> {
+    let mut properties = Vec::new();
+    for (i, p) in v.properties.iter().flatten().enumerate() {
+        if !agon_verify::PROPERTIES.contains(&p.as_str()) {
+            return Err(ctx.err(
+                "verify",
+                &format!("properties[{i}]"),
+                format!(
+                    "unknown property \"{p}\": expected one of {}",
+                    agon_verify::PROPERTIES.join(", ")
+                ),
+            ));
+        }
+        properties.push(p.clone());
+    }
+    if let Some(n) = v.samples {
+        if n == 0 || n > MAX_VERIFY_SAMPLES {
+            return Err(ctx.err(
+                "verify",
+                "samples",
+                format!("expected 1 to {MAX_VERIFY_SAMPLES} points per property, got {n}"),
+            ));
+        }
+    }
+    let sampler = match &v.sampler {
+        None => None,
+        Some(k) => Some(agon_verify::Sampler::from_key(k).ok_or_else(|| {
+            ctx.err(
+                "verify",
+                "sampler",
+                format!("unknown sampler \"{k}\": expected sobol, uniform or grid"),
+            )
+        })?),
+    };
+    if let Some(q) = v.qd_max {
+        if !(q.is_finite() && q >= 0.0) {
+            return Err(ctx.err(
+                "verify",
+                "qd_max",
+                format!("expected a finite speed >= 0, got {}", Num(q)),
+            ));
+        }
+    }
+    if let Some(r) = &v.region {
+        let want = match plant.tendon_geometry() {
+            Some(_) => 4,
+            None => 2 * plant.system().nq(),
+        };
+        let what = if want == 4 && plant.tendon_geometry().is_some() {
+            "[xmin, xmax, ymin, ymax] (m)".to_string()
+        } else {
+            format!("lo, hi per joint ({want} numbers)")
+        };
+        if r.len() != want {
+            return Err(ctx.err(
+                "verify",
+                "region",
+                format!("expected {what}, got {} numbers", r.len()),
+            ));
+        }
+        if r.iter().any(|x| !x.is_finite()) || r.chunks(2).any(|p| p[0] > p[1]) {
+            return Err(ctx.err(
+                "verify",
+                "region",
+                format!("expected finite pairs lo <= hi: {what}"),
+            ));
+        }
+    }
+    Ok(VerifyDesign {
+        properties,
+        samples: v.samples,
+        seed: v.seed,
+        sampler,
+        qd_max: v.qd_max,
+        region: v.region.clone(),
+    })
+}

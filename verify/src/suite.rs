@@ -37,8 +37,8 @@ pub type Progress = std::sync::Arc<dyn Fn(u64) + Send + Sync>;
 pub struct SuiteOptions {
     /// How each sampled property is sampled.
     pub sample: SampleOptions,
-    /// Only this property (else every one that applies).
-    pub only: Option<String>,
+    /// Only these properties (empty: every one that applies).
+    pub only: Vec<String>,
     /// The configuration region: for a tendon rig `[xmin, xmax, ymin, ymax]` (m),
     /// intersected with its workspace; for a chain `2 n` numbers, the joint box
     /// `[lo_1, hi_1, ..., lo_n, hi_n]`. `None`: the rig's workspace, the chain's joint
@@ -74,7 +74,7 @@ impl Default for SuiteOptions {
     fn default() -> Self {
         Self {
             sample: SampleOptions::default(),
-            only: None,
+            only: Vec::new(),
             region: None,
             qd_max: 0.5,
             progress: None,
@@ -97,10 +97,7 @@ impl SuiteOptions {
     }
 
     fn wants(&self, name: &str) -> bool {
-        match self.only.as_deref() {
-            None => true,
-            Some(o) => o == name,
-        }
+        self.only.is_empty() || self.only.iter().any(|o| o == name)
     }
 }
 
@@ -360,6 +357,10 @@ fn along_run(run: &ClosedLoopRun, allocation: AllocationKind) -> Vec<PropertyRep
         let mut point = serde_json::Map::new();
         point.insert("t".into(), worst.at_t.into());
         point.insert("q".into(), worst.at_q.to_vec().into());
+        // The state's velocity, from the run's sample at that time.
+        if let Some(smp) = run.samples.iter().find(|x| x.t == worst.at_t) {
+            point.insert("qd".into(), smp.qd.to_vec().into());
+        }
         let mut details = serde_json::Map::new();
         details.insert("mode".into(), "along the design's run".into());
         details.insert("allocation".into(), method.into());

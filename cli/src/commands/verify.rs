@@ -22,21 +22,23 @@ pub struct VerifyArgs {
     /// tension-positivity, voltage, feasibility.
     #[arg(long)]
     property: Option<String>,
-    /// Points sampled per property (a grid rounds down to k^d).
-    #[arg(long, default_value_t = 10_000)]
-    samples: u64,
-    /// Seed of the uniform and Sobol samplers.
-    #[arg(long, default_value_t = 1)]
-    seed: u64,
-    /// Sampler: sobol (scrambled Sobol), uniform (seeded random) or grid.
-    #[arg(long, default_value = "sobol")]
-    sampler: String,
+    /// Points sampled per property (a grid rounds down to k^d; default: the design's
+    /// [verify] samples, else 10000).
+    #[arg(long)]
+    samples: Option<u64>,
+    /// Seed of the uniform and Sobol samplers (default: the design's, else 1).
+    #[arg(long)]
+    seed: Option<u64>,
+    /// Sampler: sobol (scrambled Sobol), uniform (seeded random) or grid (default: the
+    /// design's, else sobol).
+    #[arg(long)]
+    sampler: Option<String>,
     /// Region: xmin,xmax,ymin,ymax (m) for a tendon rig; lo,hi per joint for a chain.
     #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
     region: Option<Vec<f64>>,
-    /// Largest sampled speed per coordinate (m/s or rad/s).
-    #[arg(long, default_value_t = 0.5)]
-    qd_max: f64,
+    /// Largest sampled speed per coordinate, m/s or rad/s (default: the design's, else 0.5).
+    #[arg(long)]
+    qd_max: Option<f64>,
     /// This run's share of every sample: i/n (points with index = i mod n).
     #[arg(long)]
     shard: Option<String>,
@@ -76,22 +78,21 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<Outcome> {
         );
     }
     let design_path = args.targets.first();
-    let sampler = agon_verify::Sampler::from_key(&args.sampler).ok_or_else(|| {
-        anyhow::anyhow!(
-            "--sampler: unknown sampler \"{}\": expected sobol, uniform or grid",
-            args.sampler
-        )
-    })?;
+    let sampler = match &args.sampler {
+        None => None,
+        Some(k) => Some(agon_verify::Sampler::from_key(k).ok_or_else(|| {
+            anyhow::anyhow!("--sampler: unknown sampler \"{k}\": expected sobol, uniform or grid")
+        })?),
+    };
     if let Some(p) = &args.property {
         agon_verify::suite::check_property_name(p)?;
     }
-    if !(args.qd_max.is_finite() && args.qd_max >= 0.0) {
-        anyhow::bail!(
-            "--qd-max: expected a finite speed >= 0, got {}",
-            args.qd_max
-        );
+    if let Some(q) = args.qd_max {
+        if !(q.is_finite() && q >= 0.0) {
+            anyhow::bail!("--qd-max: expected a finite speed >= 0, got {q}");
+        }
     }
-    if args.samples == 0 {
+    if args.samples == Some(0) {
         anyhow::bail!("--samples: expected at least 1, got 0");
     }
     let shard = match &args.shard {
@@ -108,37 +109,45 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<Outcome> {
             .build_global()
             .map_err(|e| anyhow::anyhow!("--threads {t}: {e}"))?;
     }
+    // The design, if any: its [verify] table gives the defaults the flags override.
+    let subject = match (&args.model, design_path) {
+        (Some(m), Some(d)) => anyhow::bail!(
+            "--model {m}: checks a model, not the design {} (give one or the other)",
+            d.display()
+        ),
+        (Some(m), None) => Subject::Model(Box::new(agon_design::load_plant(m)?)),
+        (None, d) => Subject::Design(Box::new(super::read_design(d.map(PathBuf::as_path))?)),
+    };
+    let dv = match &subject {
+        Subject::Design(d) => d.verify.clone(),
+        Subject::Model(_) => agon_design::VerifyDesign::default(),
+    };
     let bar = progress_bar();
     let opts = agon_verify::SuiteOptions {
         sample: agon_verify::SampleOptions {
-            samples: args.samples,
-            seed: args.seed,
-            sampler,
+            samples: args.samples.or(dv.samples).unwrap_or(10_000),
+            seed: args.seed.or(dv.seed).unwrap_or(1),
+            sampler: sampler
+                .or(dv.sampler)
+                .unwrap_or(agon_verify::Sampler::Sobol),
             shard,
             ..agon_verify::SampleOptions::default()
         },
-        only: args.property.clone(),
-        region: args.region.clone(),
-        qd_max: args.qd_max,
+        only: match &args.property {
+            Some(p) => vec![p.clone()],
+            None => dv.properties.clone(),
+        },
+        region: args.region.clone().or(dv.region.clone()),
+        qd_max: args.qd_max.or(dv.qd_max).unwrap_or(0.5),
         map: args.heatmaps.as_ref().map(|_| (61, 61)),
         lyapunov_runs: 4,
         progress: bar
             .clone()
             .map(|b| std::sync::Arc::new(move |k: u64| b.inc(k)) as agon_verify::suite::Progress),
     };
-    let reports = match &args.model {
-        Some(m) => {
-            if let Some(d) = design_path {
-                anyhow::bail!(
-                    "--model {m}: checks a model, not the design {} (give one or the other)",
-                    d.display()
-                );
-            }
-            let plant = agon_design::load_plant(m)?;
-            agon_verify::verify_model(&plant, &opts).context("--model")?
-        }
-        None => {
-            let design = super::read_design(design_path.map(PathBuf::as_path))?;
+    let reports = match &subject {
+        Subject::Model(plant) => agon_verify::verify_model(plant, &opts).context("--model")?,
+        Subject::Design(design) => {
             agon_verify::verify_setup(&design.setup, Some(&design.workspace.wrench), &opts)
                 .with_context(|| format!("invalid design {}", design.source))?
         }
@@ -207,6 +216,12 @@ fn merge(files: &[PathBuf], json: bool) -> anyhow::Result<Outcome> {
     }
     let merged = agon_verify::merge(&shards).context("verify merge")?;
     print(&merged, json)
+}
+
+/// What is checked: a model (`--model`) or a design (the built-in one by default).
+enum Subject {
+    Model(Box<agon_plant::PlantModel>),
+    Design(Box<agon_design::Design>),
 }
 
 /// `i/n` with `0 <= i < n`.

@@ -124,6 +124,34 @@ pub fn cases() -> Vec<Case> {
         )
         .file("maps/notes.txt", "mine")
         .says("--force"),
+        Case::new("verify-table-unknown-property", "verify {dir}/d.toml", 2)
+            .file("d.toml", "[plant]\npreset = \"thesis-rig\"\n[verify]\nproperties = [\"skew\", \"stiffness\"]\n")
+            .says("d.toml:4")
+            .says("verify.properties[1]")
+            .says("unknown property \"stiffness\""),
+        Case::new("verify-table-zero-samples", "verify {dir}/d.toml", 2)
+            .file("d.toml", "[plant]\npreset = \"thesis-rig\"\n[verify]\nsamples = 0\n")
+            .says("d.toml:4")
+            .says("verify.samples"),
+        Case::new("verify-table-bad-sampler", "verify {dir}/d.toml", 2)
+            .file("d.toml", "[plant]\npreset = \"thesis-rig\"\n[verify]\nsampler = \"halton\"\n")
+            .says("verify.sampler"),
+        Case::new("verify-table-region-length", "verify {dir}/d.toml", 2)
+            .file("d.toml", "[plant]\npreset = \"thesis-rig\"\n[verify]\nregion = [0.0, 0.01]\n")
+            .says("verify.region")
+            .says("xmin, xmax, ymin, ymax"),
+        Case::new("verify-table-unknown-key", "verify {dir}/d.toml", 2)
+            .file("d.toml", "[plant]\npreset = \"thesis-rig\"\n[verify]\nsample = 10\n")
+            .says("d.toml:4")
+            .says("sample"),
+        Case::new(
+            "verify-table-selects-properties",
+            "verify {dir}/d.toml --samples 50",
+            0,
+        )
+        .file("d.toml", "[plant]\npreset = \"thesis-rig\"\n[verify]\nproperties = [\"skew\"]\n")
+        .says("holds: skew")
+        .never("mass-matrix"),
         Case::new(
             "verify-model-holds",
             "verify --model planar-2link --samples 200",
