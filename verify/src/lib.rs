@@ -19,6 +19,7 @@ pub mod closed_loop;
 pub mod error;
 pub mod experiments;
 pub mod identities;
+pub mod interval;
 pub mod merge;
 pub mod property;
 pub mod review;
