@@ -15,6 +15,7 @@
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
 )]
 
+pub mod certify;
 pub mod closed_loop;
 pub mod error;
 pub mod experiments;
