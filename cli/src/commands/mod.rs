@@ -8,6 +8,7 @@ pub mod observer;
 pub mod plant_eval;
 pub mod report;
 pub mod verify;
+pub mod verify_certify;
 pub mod workspace;
 
 /// Writes `text` to stdout; a closed pipe (`agon ... | head`) ends output quietly.

@@ -12,8 +12,9 @@ use crate::Outcome;
 #[derive(Debug, Args)]
 pub struct VerifyArgs {
     /// A design file (default: the built-in thesis rig; not with --model), or
-    /// `merge FILE...`: combine the `--json` outputs of the shards of one sweep.
-    #[arg(value_name = "DESIGN | merge FILE...")]
+    /// `merge FILE...`: combine the `--json` outputs of the shards of one sweep, or
+    /// `check-certificate FILE`: re-verify a certificate written by --certify.
+    #[arg(value_name = "DESIGN | merge FILE... | check-certificate FILE")]
     targets: Vec<PathBuf>,
     /// Check a model instead of a design: a preset, a .urdf or a .toml file.
     #[arg(long)]
@@ -40,6 +41,19 @@ pub struct VerifyArgs {
     /// This run's share of every sample: i/n (points with index = i mod n).
     #[arg(long)]
     shard: Option<String>,
+    /// Prove the property (--property) over the region by branch and bound with
+    /// interval enclosures: proved, fails (a rechecked counterexample) or undecided.
+    #[arg(long)]
+    certify: bool,
+    /// With --certify: write the certificate (JSON) to this file.
+    #[arg(long, value_name = "OUT.json")]
+    certificate: Option<PathBuf>,
+    /// With --certify --property mass-matrix: also prove lambda_min(M) >= this (kg m^2).
+    #[arg(long, value_name = "F")]
+    lambda_min: Option<f64>,
+    /// With --certify: most boxes enclosed before the verdict is undecided.
+    #[arg(long, default_value_t = 200_000)]
+    max_boxes: usize,
     /// Print JSON: {"properties": [...]}.
     #[arg(long)]
     json: bool,
@@ -53,6 +67,19 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<Outcome> {
         .is_some_and(|t| t.as_os_str() == "merge")
     {
         return merge(&args.targets[1..], args.json);
+    }
+    if args
+        .targets
+        .first()
+        .is_some_and(|t| t.as_os_str() == "check-certificate")
+    {
+        return super::verify_certify::check(&args.targets[1..], args.json);
+    }
+    if args.certify {
+        return certify(args);
+    }
+    if args.certificate.is_some() || args.lambda_min.is_some() {
+        anyhow::bail!("--certificate and --lambda-min: only with --certify");
     }
     if args.targets.len() > 1 {
         anyhow::bail!(
@@ -118,6 +145,42 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<Outcome> {
         }
     };
     print(&reports, args.json)
+}
+
+/// `--certify`: one property proved over the region (see verify_certify.rs).
+fn certify(args: &VerifyArgs) -> anyhow::Result<Outcome> {
+    if args.targets.len() > 1 {
+        anyhow::bail!("verify --certify: expected one design file, got {}", args.targets.len());
+    }
+    let region = args.region.as_deref();
+    let (p, c) = (args.property.as_deref(), args.certificate.as_deref());
+    let m = super::verify_certify::Search {
+        max_boxes: args.max_boxes,
+        lambda_min: args.lambda_min,
+    };
+    match &args.model {
+        Some(model) => {
+            if let Some(d) = args.targets.first() {
+                anyhow::bail!(
+                    "--model {model}: checks a model, not the design {} (give one or the other)",
+                    d.display()
+                );
+            }
+            let plant = agon_design::load_plant(model)?;
+            super::verify_certify::run(&plant, None, p, region, m, c, args.json)
+        }
+        None => {
+            let design = super::read_design(args.targets.first().map(PathBuf::as_path))?;
+            let ctl = &design.setup.controller;
+            let limits = super::verify_certify::DesignLimits {
+                torque_bounds: ctl.torque_bounds,
+                bias_torque: ctl.bias_torque,
+                forces: design.workspace.wrench.clone(),
+            };
+            super::verify_certify::run(&design.setup.plant, Some(&limits), p, region, m, c, args.json)
+                .with_context(|| format!("design {}", design.source))
+        }
+    }
 }
 
 /// Prints the reports (JSON or one line each); exit 1 when a gating property fails.

@@ -111,5 +111,162 @@ pub fn cases() -> Vec<Case> {
         )
         .says("FAILS: torque-bounds [bias, along the design's run]")
         .says("t = 0"),
+        // --certify and check-certificate (issue 9, "Sampling and proof").
+        Case::new("verify-certify-no-property", "verify --certify", 2)
+            .says("--certify")
+            .says("--property NAME"),
+        Case::new(
+            "verify-certify-property-without-enclosure",
+            "verify --certify --property skew",
+            2,
+        )
+        .says("no enclosure for property \"skew\"")
+        .says("torque-bounds"),
+        Case::new(
+            "verify-certify-zero-boxes",
+            "verify --certify --property mass-matrix --max-boxes 0",
+            2,
+        )
+        .says("--max-boxes"),
+        Case::new(
+            "verify-certificate-without-certify",
+            "verify --certificate {dir}/c.json --samples 10",
+            2,
+        )
+        .says("only with --certify")
+        .leaves_no("c.json"),
+        Case::new(
+            "verify-certify-nan-floor",
+            "verify --model planar-2link --property mass-matrix --certify --lambda-min NaN",
+            2,
+        )
+        .says("--lambda-min")
+        .says("finite"),
+        Case::new(
+            "verify-certify-floor-on-forces",
+            "verify --certify --property tension-positivity --lambda-min 1",
+            2,
+        )
+        .says("--lambda-min")
+        .says("only with --property mass-matrix"),
+        Case::new(
+            "verify-certify-model-forces",
+            "verify --model planar-2link --property torque-bounds --certify",
+            2,
+        )
+        .says("needs a design's torque bounds"),
+        Case::new(
+            "verify-certify-chain-region-length",
+            "verify --model ta81-arm --property mass-matrix --certify --region 0,1,0",
+            2,
+        )
+        .says("--region")
+        .says("8 numbers"),
+        Case::new(
+            "verify-certify-region-reversed",
+            "verify --certify --property tension-positivity --region 0.01,-0.01,0,0.01",
+            2,
+        )
+        .says("--region")
+        .says("lo <= hi"),
+        Case::new(
+            "verify-certify-unwritable-certificate",
+            "verify --model planar-2link --property mass-matrix --certify --certificate {dir}/no/such/c.json",
+            2,
+        )
+        .says("--certificate")
+        .says("cannot write"),
+        Case::new(
+            "verify-certify-proves-the-arm",
+            "verify --model planar-2link --property mass-matrix --certify --region 0,0.1,0,0.1 --certificate {dir}/c.json",
+            0,
+        )
+        .says("proved: mass-matrix (certified")
+        .says("assuming:")
+        .says("libm")
+        .leaves("c.json"),
+        Case::new(
+            "verify-certify-refutes-the-rig",
+            "verify --certify --property tension-positivity",
+            1,
+        )
+        .says("FAILS: tension-positivity (certified")
+        .says("rechecked in interval arithmetic"),
+        Case::new(
+            "verify-check-certificate-missing",
+            "verify check-certificate {dir}/none.json",
+            2,
+        )
+        .says("none.json")
+        .says("cannot read"),
+        Case::new(
+            "verify-check-certificate-two-files",
+            "verify check-certificate {dir}/a.json {dir}/b.json",
+            2,
+        )
+        .says("expected one certificate file, got 2"),
+        Case::new(
+            "verify-check-certificate-not-json",
+            "verify check-certificate {dir}/c.json",
+            2,
+        )
+        .file("c.json", "{\n\"format\": \"agon-certificate/1\",\n\"leaves\": [1, 2\n")
+        .says("c.json:3"),
+        Case::new(
+            "verify-check-certificate-wrong-format",
+            "verify check-certificate {dir}/c.json",
+            2,
+        )
+        .file("c.json", certificate("agon-certificate/0", "revolute", 0.0))
+        .says("c.json:2")
+        .says("format")
+        .says("agon-certificate/1"),
+        Case::new(
+            "verify-check-certificate-bad-joint",
+            "verify check-certificate {dir}/c.json",
+            2,
+        )
+        .file("c.json", certificate("agon-certificate/1", "spherical", 0.0))
+        .says("model.joints.kind")
+        .says("revolute or prismatic"),
+        Case::new(
+            "verify-check-certificate-holds",
+            "verify check-certificate {dir}/c.json",
+            0,
+        )
+        .file("c.json", certificate("agon-certificate/1", "revolute", 0.0))
+        .says("holds: mass-matrix proved (1 leaves re-verified"),
+        Case::new(
+            "verify-check-certificate-tampered-bound",
+            "verify check-certificate {dir}/c.json",
+            1,
+        )
+        .file("c.json", certificate("agon-certificate/1", "revolute", 5.0))
+        .says("does NOT hold")
+        .says("leaves[0]"),
     ]
+}
+
+/// A one-leaf certificate of the 2-link arm's mass matrix on `[0, 0.1]^2` (as
+/// `agon verify --model planar-2link --property mass-matrix --certify --region
+/// 0,0.1,0,0.1 --certificate c.json` writes it, whose bound is 0.0638), with the
+/// format, joint kind and leaf bound given.
+fn certificate(format: &str, kind: &str, bound: f64) -> String {
+    let joint = |t: f64| {
+        format!(
+            r#"{{"kind": "{kind}", "axis": [0.0, 0.0, 1.0], "rotation": [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], "translation": [{t}, 0.0, 0.0], "mass": 1.0, "com": [0.5, 0.0, 0.0], "inertia": [[0.0, 0.0, 0.0], [0.0, 0.08333333333333333, 0.0], [0.0, 0.0, 0.08333333333333333]]}}"#
+        )
+    };
+    let head = format!(
+        "{{\n\"format\": \"{format}\",\n\"property\": \"mass-matrix\",\n\"statement\": \"M positive definite\",\n\"status\": \"proved\",\n"
+    );
+    let model = format!(
+        "\"model\": {{\"kind\": \"chain\", \"joints\": [\n{},\n{}\n]}},\n",
+        joint(0.0),
+        joint(1.0)
+    );
+    let rest = format!(
+        "\"spec\": {{\"kind\": \"mass-matrix\", \"ratio\": 1e-9, \"floor\": 0.0}},\n\"region_lo\": [0.0, 0.0],\n\"region_hi\": [0.1, 0.1],\n\"assumptions\": [],\n\"boxes\": 1,\n\"leaves\": [{{\"lo\": [0.0, 0.0], \"hi\": [0.1, 0.1], \"test\": \"weyl\", \"margin_lower\": {bound:?}}}]\n}}\n"
+    );
+    head + &model + &rest
 }

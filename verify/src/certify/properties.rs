@@ -88,7 +88,7 @@ impl Certify for MassCertify<'_> {
             // Every member of [M] - s I positive definite (interval Cholesky) gives
             // lambda_min > s; s from the estimate of lambda_min down to what is needed.
             let est = lmin.hi;
-            for s in [0.9 * est, 0.6 * est, 0.3 * est, need.hi] {
+            for s in [0.9 * est, 0.6 * est, 0.3 * est, 0.1 * est, need.hi] {
                 if s >= need.hi && interval_cholesky(&m, n, Interval::point(s)) {
                     let lo = (Interval::point(s) - Interval::point(need.hi)).lo.max(0.0);
                     return Enclosure {
