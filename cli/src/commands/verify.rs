@@ -150,7 +150,10 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<Outcome> {
 /// `--certify`: one property proved over the region (see verify_certify.rs).
 fn certify(args: &VerifyArgs) -> anyhow::Result<Outcome> {
     if args.targets.len() > 1 {
-        anyhow::bail!("verify --certify: expected one design file, got {}", args.targets.len());
+        anyhow::bail!(
+            "verify --certify: expected one design file, got {}",
+            args.targets.len()
+        );
     }
     let region = args.region.as_deref();
     let (p, c) = (args.property.as_deref(), args.certificate.as_deref());
@@ -177,8 +180,16 @@ fn certify(args: &VerifyArgs) -> anyhow::Result<Outcome> {
                 bias_torque: ctl.bias_torque,
                 forces: design.workspace.wrench.clone(),
             };
-            super::verify_certify::run(&design.setup.plant, Some(&limits), p, region, m, c, args.json)
-                .with_context(|| format!("design {}", design.source))
+            super::verify_certify::run(
+                &design.setup.plant,
+                Some(&limits),
+                p,
+                region,
+                m,
+                c,
+                args.json,
+            )
+            .with_context(|| format!("design {}", design.source))
         }
     }
 }

@@ -13,7 +13,12 @@ use agon_verify::{PropertyReport, Status};
 use crate::Outcome;
 
 /// The properties `--certify` has enclosures for.
-pub const CERTIFIED: &[&str] = &["mass-matrix", "tension-positivity", "feasibility", "torque-bounds"];
+pub const CERTIFIED: &[&str] = &[
+    "mass-matrix",
+    "tension-positivity",
+    "feasibility",
+    "torque-bounds",
+];
 
 /// What a certified run needs besides the plant: the design's torque bounds, bias
 /// torque and force set (absent for `--model`).
@@ -38,7 +43,12 @@ pub struct Search {
 fn model_spec(plant: &PlantModel) -> anyhow::Result<ModelSpec> {
     match plant {
         PlantModel::TendonStiff(p) => Ok(ModelSpec::TendonRig(RigSpec {
-            passage_points: p.geometry.passage_points().iter().map(|v| [v[0], v[1]]).collect(),
+            passage_points: p
+                .geometry
+                .passage_points()
+                .iter()
+                .map(|v| [v[0], v[1]])
+                .collect(),
             mass: p.params.mass,
             pulley_radius: p.params.pulley_radius,
             rotor_inertia: p.params.rotor_inertia,
@@ -113,12 +123,22 @@ pub fn run(
         }
     };
     let block = agon_verify::suite::configuration_block(plant, region)?;
-    let run = certify_spec(&model, &spec, &block.lo, &block.hi, &CertifyOptions { max_boxes })
-        .map_err(|e| anyhow::anyhow!("--certify: {e}"))?;
+    let run = certify_spec(
+        &model,
+        &spec,
+        &block.lo,
+        &block.hi,
+        &CertifyOptions { max_boxes },
+    )
+    .map_err(|e| anyhow::anyhow!("--certify: {e}"))?;
     if let Some(path) = certificate {
         let text = serde_json::to_string(&run.certificate)? + "\n";
         std::fs::write(path, text).map_err(|e| {
-            anyhow::anyhow!("--certificate {}: cannot write: {}", path.display(), super::io_cause(&e))
+            anyhow::anyhow!(
+                "--certificate {}: cannot write: {}",
+                path.display(),
+                super::io_cause(&e)
+            )
         })?;
     }
     let r = &run.report;
@@ -141,11 +161,15 @@ pub fn run(
 fn line(r: &PropertyReport) -> String {
     let d = &r.details;
     let boxes = d.get("boxes").and_then(|v| v.as_u64()).unwrap_or(0);
-    let mut s = format!("{}: {} (certified, {boxes} boxes", match r.status {
-        Status::Proved => "proved",
-        Status::Fails => "FAILS",
-        _ => "undecided",
-    }, r.property);
+    let mut s = format!(
+        "{}: {} (certified, {boxes} boxes",
+        match r.status {
+            Status::Proved => "proved",
+            Status::Fails => "FAILS",
+            _ => "undecided",
+        },
+        r.property
+    );
     if let Some(v) = d.get("seconds").and_then(|v| v.as_f64()) {
         s.push_str(&format!(", {v:.3} s"));
     }
@@ -191,7 +215,18 @@ pub fn check(files: &[PathBuf], json: bool) -> anyhow::Result<Outcome> {
         // "model.mass: expected ..." -> the line of "mass", labelled model.mass.
         let (label, msg) = e.split_once(": ").unwrap_or(("certificate", e.as_str()));
         let key = label.rsplit(['.', '/']).next().unwrap_or(label);
-        input.error_nth(key, 0, label, msg)
+        // The line of the offending value when the message quotes it (`got "x"`).
+        let quoted = msg
+            .rsplit_once("got \"")
+            .and_then(|(_, v)| v.split('"').next());
+        let line = quoted.and_then(|v| {
+            let needle = format!("\"{v}\"");
+            input.text.lines().position(|l| l.contains(&needle))
+        });
+        match line {
+            Some(l) => anyhow::anyhow!("{}:{}: {label}: {msg}", input.name, l + 1),
+            None => input.error_nth(key, 0, label, msg),
+        }
     })?;
     let text = if json {
         format!(
@@ -225,5 +260,9 @@ pub fn check(files: &[PathBuf], json: bool) -> anyhow::Result<Outcome> {
         s
     };
     super::out(&text)?;
-    Ok(if c.holds { Outcome::Ok } else { Outcome::PropertyFails })
+    Ok(if c.holds {
+        Outcome::Ok
+    } else {
+        Outcome::PropertyFails
+    })
 }

@@ -227,6 +227,7 @@ pub fn cases() -> Vec<Case> {
             2,
         )
         .file("c.json", certificate("agon-certificate/1", "spherical", 0.0))
+        .says("c.json:7")
         .says("model.joints.kind")
         .says("revolute or prismatic"),
         Case::new(

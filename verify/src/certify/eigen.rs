@@ -136,7 +136,7 @@ pub fn interval_cholesky(a: &[Interval], n: usize, s: Interval) -> bool {
         for k in 0..j {
             d = d - l[j * n + k].sqr();
         }
-        if !(d.lo > 0.0) {
+        if d.lo.is_nan() || d.lo <= 0.0 {
             return false;
         }
         let ljj = d.sqrt();

@@ -28,16 +28,19 @@ use crate::interval::Interval;
 
 pub mod certificate;
 pub mod chain;
+pub mod cover;
 pub mod eigen;
 pub mod properties;
 pub mod report;
 pub mod rig;
+pub mod spec;
 
-pub use certificate::{check_certificate, Certificate, CertificateCheck, ModelSpec, PropertySpec};
+pub use certificate::{check_certificate, Certificate, CertificateCheck};
 pub use chain::ChainSpec;
 pub use properties::{BiasTorqueCertify, FeasibilityCertify, IntervalMass, MassCertify};
 pub use report::{assumptions, certify_spec, CertifiedRun};
 pub use rig::RigSpec;
+pub use spec::{with_certify, ModelSpec, PropertySpec};
 
 /// A force set (N), as the certificate records it.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -212,7 +215,10 @@ fn step(p: &dyn Certify, lo: &[f64], hi: &[f64], scale: &[f64]) -> Step {
         } else {
             gain
         };
-        let better = best.map_or(true, |(_, g, bw)| gain > g || (gain == g && w > bw));
+        let better = match best {
+            None => true,
+            Some((_, g, bw)) => gain > g || (gain == g && w > bw),
+        };
         if better {
             best = Some((k, gain, w));
         }
@@ -269,7 +275,11 @@ pub fn certify(p: &dyn Certify, lo: &[f64], hi: &[f64], opts: &CertifyOptions) -
                     leaves.push(leaf);
                 }
                 Step::Fails(x, m) => {
-                    if counterexample.as_ref().map_or(true, |(_, c)| m.hi < c.hi) {
+                    let worse = match &counterexample {
+                        None => true,
+                        Some((_, c)) => m.hi < c.hi,
+                    };
+                    if worse {
                         counterexample = Some((x, m));
                     }
                 }

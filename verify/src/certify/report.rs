@@ -3,7 +3,8 @@
 
 use serde_json::{json, Map, Value};
 
-use super::certificate::{with_certify, RecordedCounterexample, FORMAT};
+use super::certificate::{RecordedCounterexample, FORMAT};
+use super::spec::with_certify;
 use super::{
     certify, Certificate, Certify, CertifyOptions, CertifyOutcome, ModelSpec, PropertySpec,
 };

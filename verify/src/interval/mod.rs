@@ -22,6 +22,8 @@ use std::ops::{Add, Div, Mul, Neg, Sub};
 
 pub mod elementary;
 #[cfg(test)]
+mod reference_values;
+#[cfg(test)]
 mod tests;
 
 pub use elementary::LIBM_ULPS;
