@@ -149,6 +149,9 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<Outcome> {
 
 /// `--certify`: one property proved over the region (see verify_certify.rs).
 fn certify(args: &VerifyArgs) -> anyhow::Result<Outcome> {
+    if let Some(s) = &args.shard {
+        anyhow::bail!("--shard {s}: not with --certify (a proof covers the whole region; narrow --region to split it)");
+    }
     if args.targets.len() > 1 {
         anyhow::bail!(
             "verify --certify: expected one design file, got {}",

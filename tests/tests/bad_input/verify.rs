@@ -150,6 +150,13 @@ pub fn cases() -> Vec<Case> {
         .says("--lambda-min")
         .says("only with --property mass-matrix"),
         Case::new(
+            "verify-certify-sharded",
+            "verify --certify --property mass-matrix --shard 0/2",
+            2,
+        )
+        .says("--shard 0/2")
+        .says("not with --certify"),
+        Case::new(
             "verify-certify-model-forces",
             "verify --model planar-2link --property torque-bounds --certify",
             2,
