@@ -79,6 +79,28 @@ fn the_chain_enclosure_contains_the_plants_mass_matrix() {
                     assert!(e.width() < 0.05 * m.amax(), "{e:?}");
                 }
             }
+            // A wider box (the mean-value form matters there): points inside lie in it.
+            let qi: Vec<Interval> = q.iter().map(|&x| Interval::new(x - 0.3, x + 0.3)).collect();
+            spec.mass_matrix(&qi, &mut enc);
+            for t in 0..20 {
+                let x: Vec<f64> = q
+                    .iter()
+                    .enumerate()
+                    .map(|(i, &c)| c + 0.3 * ((t * 5 + i * 3) as f64 * 0.71).sin())
+                    .collect();
+                chain.mass_matrix(&x, &mut m).unwrap();
+                for i in 0..n {
+                    for j in 0..n {
+                        let e = enc[i * n + j];
+                        let tol = 1e-12 * m.amax();
+                        assert!(
+                            e.lo - tol <= m[(i, j)] && m[(i, j)] <= e.hi + tol,
+                            "{x:?} ({i},{j}): {e:?} vs {}",
+                            m[(i, j)]
+                        );
+                    }
+                }
+            }
         }
     }
 }

@@ -27,10 +27,14 @@ use agon_plant::chain::JointKind;
 use agon_plant::SerialChain;
 use serde::{Deserialize, Serialize};
 
+use super::dual::{Dual, Scalar};
 use crate::interval::Interval;
 
-type V3 = [Interval; 3];
-type M3 = [[Interval; 3]; 3];
+/// Most joints for which [`ChainSpec::mass_matrix`] adds the mean-value form.
+pub const MVF_JOINTS: usize = 6;
+
+type V3<S = Interval> = [S; 3];
+type M3<S = Interval> = [[S; 3]; 3];
 
 /// One joint and the link it carries, as the certificate records them.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -62,11 +66,11 @@ fn p(x: f64) -> Interval {
     Interval::point(x)
 }
 
-fn dot(a: &V3, b: &V3) -> Interval {
+fn dot<S: Scalar>(a: &V3<S>, b: &V3<S>) -> S {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
-fn cross(a: &V3, b: &V3) -> V3 {
+fn cross<S: Scalar>(a: &V3<S>, b: &V3<S>) -> V3<S> {
     [
         a[1] * b[2] - a[2] * b[1],
         a[2] * b[0] - a[0] * b[2],
@@ -74,25 +78,21 @@ fn cross(a: &V3, b: &V3) -> V3 {
     ]
 }
 
-fn mat_vec(m: &M3, v: &V3) -> V3 {
+fn mat_vec<S: Scalar>(m: &M3<S>, v: &V3<S>) -> V3<S> {
     [0, 1, 2].map(|i| m[i][0] * v[0] + m[i][1] * v[1] + m[i][2] * v[2])
 }
 
 /// `m^T v`.
-fn mat_t_vec(m: &M3, v: &V3) -> V3 {
+fn mat_t_vec<S: Scalar>(m: &M3<S>, v: &V3<S>) -> V3<S> {
     [0, 1, 2].map(|i| m[0][i] * v[0] + m[1][i] * v[1] + m[2][i] * v[2])
 }
 
-fn mat_mul(a: &M3, b: &M3) -> M3 {
+fn mat_mul<S: Scalar>(a: &M3<S>, b: &M3<S>) -> M3<S> {
     [0, 1, 2].map(|i| [0, 1, 2].map(|j| a[i][0] * b[0][j] + a[i][1] * b[1][j] + a[i][2] * b[2][j]))
 }
 
-fn transpose(m: &M3) -> M3 {
+fn transpose<S: Scalar>(m: &M3<S>) -> M3<S> {
     [0, 1, 2].map(|i| [0, 1, 2].map(|j| m[j][i]))
-}
-
-fn point_mat(m: &[[f64; 3]; 3]) -> M3 {
-    m.map(|r| r.map(p))
 }
 
 impl ChainSpec {
@@ -139,17 +139,63 @@ impl ChainSpec {
         v.map(|x| x / n)
     }
 
-    /// `M(q)` over the box `q` (row-major, `n x n`, into `m`).
+    /// `M(q)` over the box `q` (row-major, `n x n`, into `m`): the natural interval
+    /// extension intersected, for up to [`MVF_JOINTS`] joints, with the mean-value form
+    /// `M(q_c) + sum_k dM/dq_k([q]) ([q_k] - q_c,k)` (see [`super::dual`]).
     pub fn mass_matrix(&self, q: &[Interval], m: &mut [Interval]) {
+        self.crba(q, m);
+        let n = self.nq();
+        if n > MVF_JOINTS || q.iter().all(|x| x.lo == x.hi) {
+            return;
+        }
+        match n {
+            1 => self.mean_value::<1>(q, m),
+            2 => self.mean_value::<2>(q, m),
+            3 => self.mean_value::<3>(q, m),
+            4 => self.mean_value::<4>(q, m),
+            5 => self.mean_value::<5>(q, m),
+            _ => self.mean_value::<MVF_JOINTS>(q, m),
+        }
+    }
+
+    /// Intersects `m` with the mean-value form of `M` over `q` (`N >= nq` partials).
+    fn mean_value<const N: usize>(&self, q: &[Interval], m: &mut [Interval]) {
+        let n = self.nq();
+        let qc: Vec<Interval> = q.iter().map(|x| Interval::point(x.mid())).collect();
+        let mut mc = vec![Interval::point(0.0); n * n];
+        self.crba(&qc, &mut mc);
+        let qd: Vec<Dual<N>> = q
+            .iter()
+            .enumerate()
+            .map(|(k, &x)| Dual::var(x, k))
+            .collect();
+        let mut md = vec![Dual::lift(Interval::point(0.0)); n * n];
+        self.crba(&qd, &mut md);
+        for (e, (c, d)) in m.iter_mut().zip(mc.iter().zip(&md)) {
+            let mut f = *c;
+            // k = 0 is skipped: M does not depend on q_1 (see the module docs).
+            for k in 1..n {
+                f = f + d.d[k] * (q[k] - qc[k]);
+            }
+            let (lo, hi) = (e.lo.max(f.lo), e.hi.min(f.hi));
+            if lo <= hi {
+                *e = Interval::new(lo, hi);
+            }
+        }
+    }
+
+    /// The composite-rigid-body algorithm of the module docs on any [`Scalar`].
+    fn crba<S: Scalar>(&self, q: &[S], m: &mut [S]) {
+        let p = |x: f64| S::lift(Interval::point(x));
         let n = self.nq();
         // Per joint: E_k, r_k (in the parent frame), S_k = (w, v) in frame k.
-        let mut e_k: Vec<M3> = Vec::with_capacity(n);
-        let mut r_k: Vec<V3> = Vec::with_capacity(n);
-        let mut s_k: Vec<(V3, V3)> = Vec::with_capacity(n);
-        let zero: V3 = [p(0.0); 3];
+        let mut e_k: Vec<M3<S>> = Vec::with_capacity(n);
+        let mut r_k: Vec<V3<S>> = Vec::with_capacity(n);
+        let mut s_k: Vec<(V3<S>, V3<S>)> = Vec::with_capacity(n);
+        let zero: V3<S> = [p(0.0); 3];
         for (j, &qk) in self.joints.iter().zip(q) {
-            let a = Self::unit_axis(j);
-            let rot0 = point_mat(&j.rotation);
+            let a = Self::unit_axis(j).map(S::lift);
+            let rot0: M3<S> = j.rotation.map(|r| r.map(p));
             let t = j.translation.map(p);
             let axis_in_k = mat_t_vec(&rot0, &a);
             if j.kind == "prismatic" {
@@ -158,16 +204,16 @@ impl ChainSpec {
                 s_k.push((zero, axis_in_k));
             } else {
                 let (s, c) = (qk.sin(), qk.cos());
-                let rod: M3 = [0, 1, 2].map(|i| {
+                let rod: M3<S> = [0, 1, 2].map(|i| {
                     [0, 1, 2].map(|jj| {
                         let aa = a[i] * a[jj];
                         let delta = if i == jj { 1.0 } else { 0.0 };
                         let k = match (i, jj) {
-                            (0, 1) => -a[2],
+                            (0, 1) => p(0.0) - a[2],
                             (0, 2) => a[1],
                             (1, 0) => a[2],
-                            (1, 2) => -a[0],
-                            (2, 0) => -a[1],
+                            (1, 2) => p(0.0) - a[0],
+                            (2, 0) => p(0.0) - a[1],
                             (2, 1) => a[0],
                             _ => p(0.0),
                         };
@@ -180,7 +226,7 @@ impl ChainSpec {
             }
         }
         // Composite bodies, outermost first, each in its own frame.
-        let body = |j: &JointSpec| -> (Interval, V3, M3) {
+        let body = |j: &JointSpec| -> (S, V3<S>, M3<S>) {
             let mass = p(j.mass);
             let c = j.com.map(p);
             let cc = dot(&c, &c);
@@ -192,7 +238,7 @@ impl ChainSpec {
             });
             (mass, c.map(|x| x * mass), ibar)
         };
-        let mut comp: Vec<(Interval, V3, M3)> = self.joints.iter().map(body).collect();
+        let mut comp: Vec<(S, V3<S>, M3<S>)> = self.joints.iter().map(body).collect();
         for k in (1..n).rev() {
             let (mc, hc, ic) = comp[k];
             let (e, r) = (&e_k[k], &r_k[k]);
@@ -203,7 +249,7 @@ impl ChainSpec {
             let rh = dot(r, &h1);
             let ibar = [0, 1, 2].map(|a| {
                 [0, 1, 2].map(|b| {
-                    let d = if a == b { rr * mc + rh * 2.0 } else { p(0.0) };
+                    let d = if a == b { rr * mc + rh + rh } else { p(0.0) };
                     eie[a][b] + d - mc * r[a] * r[b] - r[a] * h1[b] - h1[a] * r[b]
                 })
             });
@@ -218,8 +264,8 @@ impl ChainSpec {
             let hv = cross(&hc, &v);
             let hw = cross(&hc, &w);
             let iw = mat_vec(&ic, &w);
-            let mut nn: V3 = [0, 1, 2].map(|i| iw[i] + hv[i]);
-            let mut ff: V3 = [0, 1, 2].map(|i| v[i] * mc - hw[i]);
+            let mut nn: V3<S> = [0, 1, 2].map(|i| iw[i] + hv[i]);
+            let mut ff: V3<S> = [0, 1, 2].map(|i| v[i] * mc - hw[i]);
             m[j * n + j] = dot(&w, &nn) + dot(&v, &ff);
             for i in (0..j).rev() {
                 let (e, r) = (&e_k[i + 1], &r_k[i + 1]);

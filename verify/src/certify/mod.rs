@@ -29,6 +29,7 @@ use crate::interval::Interval;
 pub mod certificate;
 pub mod chain;
 pub mod cover;
+pub mod dual;
 pub mod eigen;
 pub mod properties;
 pub mod report;
