@@ -17,6 +17,10 @@
 //! `M_jj = S_j . F_j`, and `F` moves to the parent as `f <- E f`, `n <- E n + r x f`,
 //! giving `M_ij = S_i . F` for `i < j`.
 //!
+//! The same code runs on [`Dual`] numbers, so [`ChainSpec::mass_matrix`] intersects the
+//! natural extension with the mean-value form `M(q_c) + sum_k dM/dq_k([q]) ([q_k] - q_c,k)`
+//! (second-order overestimation on small boxes; see [`super::dual`]).
+//!
 //! # References
 //! Featherstone, *Rigid Body Dynamics Algorithms*, 2008, 6.2 (CRBA) and 2.13 (spatial
 //! inertia); a test checks the enclosure against [`agon_plant::SerialChain`]'s `M(q)`.
