@@ -16,10 +16,12 @@
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
 )]
 
+pub mod certify;
 pub mod closed_loop;
 pub mod error;
 pub mod experiments;
 pub mod identities;
+pub mod interval;
 pub mod merge;
 pub mod property;
 pub mod review;
