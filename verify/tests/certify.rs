@@ -3,6 +3,9 @@
 //! the other, agreement with the wrench-feasible map, and certificates re-checked
 //! (and rejected when tampered with).
 
+mod common;
+use common::lambda_min_2link;
+
 use agon_plant::chain::{planar_2link, ta81_arm};
 use agon_plant::{NaturalSystem, StiffTendonPositioner, TendonGeometry};
 use agon_synth::{wrench_feasible_map, TorqueBounds, WrenchSet};
@@ -35,17 +38,6 @@ fn thesis_rig() -> RigSpec {
 
 fn mass(ratio: f64, floor: f64) -> PropertySpec {
     PropertySpec::MassMatrix { ratio, floor }
-}
-
-/// `lambda_min` of the 2-link arm's `M(q2)` in closed form (Spong, Hutchinson,
-/// Vidyasagar 2006, sec. 7.4.1, with l = m = 1, lc = 0.5, I = 1/12), as in
-/// tests/properties.rs.
-fn lambda_min_2link(q2: f64) -> f64 {
-    let (a, b, c) = (0.25 + 1.0 + 0.25 + 2.0 / 12.0, 0.5, 0.25 + 1.0 / 12.0);
-    let cs = q2.cos();
-    let tr = a + c + 2.0 * b * cs;
-    let det = (a + 2.0 * b * cs) * c - (c + b * cs).powi(2);
-    (tr - (tr * tr - 4.0 * det).sqrt()) / 2.0
 }
 
 #[test]

@@ -11,6 +11,16 @@ use crate::interval::Interval;
 /// The test name of a box outside the workspace (not part of the region).
 pub const OUTSIDE: &str = "outside-workspace";
 
+/// The enclosure of a box that lies wholly outside the workspace polygon `hull`: no
+/// model there, so the box leaves the region (closed by the `outside-workspace` test).
+fn outside(hull: &[[f64; 2]], q: &[Interval]) -> Option<Enclosure> {
+    RigSpec::box_outside(hull, q).then_some(Enclosure {
+        margin: Interval::ENTIRE,
+        test: OUTSIDE,
+        range: None,
+    })
+}
+
 /// A model whose mass matrix can be enclosed over a box.
 pub trait IntervalMass: Sync + std::fmt::Debug {
     /// Coordinates.
@@ -160,12 +170,8 @@ impl Certify for FeasibilityCertify<'_> {
         2
     }
     fn enclose(&self, q: &[Interval]) -> Enclosure {
-        if RigSpec::box_outside(&self.hull, q) {
-            return Enclosure {
-                margin: Interval::ENTIRE,
-                test: OUTSIDE,
-                range: None,
-            };
+        if let Some(e) = outside(&self.hull, q) {
+            return e;
         }
         Enclosure {
             margin: self
@@ -225,12 +231,8 @@ impl Certify for BiasTorqueCertify<'_> {
         2
     }
     fn enclose(&self, q: &[Interval]) -> Enclosure {
-        if RigSpec::box_outside(&self.hull, q) {
-            return Enclosure {
-                margin: Interval::ENTIRE,
-                test: OUTSIDE,
-                range: None,
-            };
+        if let Some(e) = outside(&self.hull, q) {
+            return e;
         }
         Enclosure {
             margin: self
