@@ -152,6 +152,19 @@ pub fn cases() -> Vec<Case> {
         .file("d.toml", "[plant]\npreset = \"thesis-rig\"\n[verify]\nproperties = [\"skew\"]\n")
         .says("holds: skew")
         .never("mass-matrix"),
+        // Torque bounds too tight for the law (T_max = 0.08 N m): the allocation
+        // cannot give the law's wrench at fast states, and V rises there.
+        Case::new(
+            "verify-lyapunov-finds-inexact-allocation",
+            "verify {dir}/tight.toml --property lyapunov --samples 4000",
+            1,
+        )
+        .file(
+            "tight.toml",
+            include_str!("../../../designs/thesis-rig.toml")
+                .replace("torque_max = 1.13", "torque_max = 0.08"),
+        )
+        .says("FAILS: lyapunov"),
         Case::new(
             "verify-model-holds",
             "verify --model planar-2link --samples 200",
