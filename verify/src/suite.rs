@@ -253,6 +253,7 @@ pub fn verify_setup(
         for (name, bound) in [
             ("torque-bounds", StaticBound::Torque),
             ("tension-positivity", StaticBound::Tension),
+            ("voltage", StaticBound::Voltage(setup.motor)),
         ] {
             if !o.wants(name) {
                 continue;

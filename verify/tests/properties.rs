@@ -292,3 +292,40 @@ proptest::proptest! {
         proptest::prop_assert!(r < 1e-9, "{r:e} at q {q:?} qd {qd:?}");
     }
 }
+
+#[test]
+fn static_voltage_at_rest_is_r_over_kt_times_the_torque() {
+    // The bias allocation of a zero force at the centre of the square gives T_i = N on
+    // every motor [Y97 (3.6)], so at rest u_V = (R / k_t) N = 1.2 / 0.0565 * 0.055
+    // = 1.16814... V (docs/models.md 2.4, the thesis motor): within 24 V, beyond 1 V.
+    let plant = StiffTendonPositioner::thesis_rig();
+    let bounds = TorqueBounds::uniform(4, 0.0, 1.13).unwrap();
+    let centre = Block::new("q", vec![0.0, 0.0], vec![1e-12, 1e-12]);
+    let verdict = |limit: f64| {
+        let mut motor = agon_plant::DcMotor::clifton_jdth_2250();
+        motor.voltage_limit = limit;
+        let p = StaticAllocation::new(
+            &plant,
+            bounds.clone(),
+            Method::Bias { n: 0.055 },
+            Objective::MinNorm,
+            WrenchSet::Disk {
+                center: [0.0, 0.0],
+                radius: 0.0,
+            },
+            StaticBound::Voltage(motor),
+            centre.clone(),
+        );
+        assert_eq!(p.name(), "voltage");
+        check(&p, &opts(64)).unwrap()
+    };
+    let ok = verdict(24.0);
+    assert_eq!(ok.status, Status::Holds);
+    let want = 1.2 / 0.0565 * 0.055;
+    assert!(
+        (ok.worst_value - want).abs() < 1e-6,
+        "{} vs {want}",
+        ok.worst_value
+    );
+    assert_eq!(verdict(1.0).status, Status::Fails);
+}

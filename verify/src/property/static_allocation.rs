@@ -11,12 +11,15 @@ use crate::error::Result;
 use crate::sampling::{Block, Domain};
 
 /// Which bound a static allocation property checks.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum StaticBound {
     /// `T_min <= T_i <= T_max` for every motor, and the force produced.
     Torque,
     /// `f_i = T_i / r >= 0` for every tendon, and the force produced.
     Tension,
+    /// `|u_V| = |(R / k_t) T_i| <= u_max` for every motor, held at rest (`thetad = 0`:
+    /// no back EMF, docs/models.md 2.4), and the force produced.
+    Voltage(agon_plant::DcMotor),
 }
 
 /// Every force `F` of a set, at every workpiece position `q` of the workspace, allocated
@@ -108,6 +111,7 @@ impl Property for StaticAllocation<'_> {
         match self.bound {
             StaticBound::Torque => "torque-bounds",
             StaticBound::Tension => "tension-positivity",
+            StaticBound::Voltage(_) => "voltage",
         }
     }
 
@@ -119,6 +123,10 @@ impl Property for StaticAllocation<'_> {
                 self.bounds.upper()[0]
             ),
             StaticBound::Tension => "every tendon tension f_i = T_i / r >= 0".into(),
+            StaticBound::Voltage(m) => format!(
+                "every motor voltage at rest |u_V| = |(R / k_t) T_i| <= {} V",
+                m.voltage_limit
+            ),
         };
         format!(
             "{what}, and the force produced (a force the torques cannot produce counts with its shortfall in N as the worst value), for every force of the set at every workspace position, by the {} allocation (docs/models.md 6)",
@@ -173,6 +181,10 @@ impl Property for StaticAllocation<'_> {
                     (a.min(b), t)
                 }
                 StaticBound::Tension => (t / r, t / r),
+                StaticBound::Voltage(motor) => {
+                    let v = motor.voltage(t, 0.0);
+                    (motor.voltage_limit - v.abs(), v)
+                }
             };
             if m < worst.margin || m.is_nan() {
                 worst = Eval {
