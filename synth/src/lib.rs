@@ -64,4 +64,6 @@ pub use structure::{
     controllability_rank, ctrb, is_detectable, is_stabilizable, observability_rank, obsv, PbhMode,
     PbhReport,
 };
-pub use workspace_map::{wrench_feasible_map, wrench_margin, WrenchFeasibleMap, WrenchSet};
+pub use workspace_map::{
+    wrench_feasible_map, wrench_margin, wrench_margin_with, WrenchFeasibleMap, WrenchSet,
+};

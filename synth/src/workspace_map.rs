@@ -179,11 +179,27 @@ pub fn wrench_margin(
     set: &WrenchSet,
     q: &[f64],
 ) -> Result<f64> {
+    let mut k = TendonKinematics::new(geometry.n_tendons());
+    wrench_margin_with(geometry, pulley_radius, bounds, set, q, &mut k)
+}
+
+/// As [`wrench_margin`], with the kinematics buffer `k` (sized for the geometry's
+/// tendons) supplied by the caller, so that a sweep allocates nothing per point.
+///
+/// # Errors
+/// As [`wrench_margin`], and a `k` sized for another tendon count.
+pub fn wrench_margin_with(
+    geometry: &TendonGeometry,
+    pulley_radius: f64,
+    bounds: &TorqueBounds,
+    set: &WrenchSet,
+    q: &[f64],
+    k: &mut TendonKinematics,
+) -> Result<f64> {
     crate::error::check_positive("pulley radius r", pulley_radius)?;
     check_bounds(geometry, bounds)?;
     set.check()?;
-    let mut k = TendonKinematics::new(geometry.n_tendons());
-    geometry.kinematics_into(q, &[0.0, 0.0], LengthFormula::Hypot, &mut k)?;
+    geometry.kinematics_into(q, &[0.0, 0.0], LengthFormula::Hypot, k)?;
     Ok(margin_unchecked(&k.w, pulley_radius, bounds, set))
 }
 

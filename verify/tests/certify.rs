@@ -40,6 +40,23 @@ fn mass(ratio: f64, floor: f64) -> PropertySpec {
     PropertySpec::MassMatrix { ratio, floor }
 }
 
+/// Every entry of the plant's `M` at `q` lies in the interval enclosure `enc`
+/// (row-major), up to 1e-12 of M's largest entry (the plant's own rounding).
+fn assert_encloses(enc: &[Interval], m: &nalgebra::DMatrix<f64>, q: &[f64]) {
+    let n = m.nrows();
+    let tol = 1e-12 * m.amax();
+    for i in 0..n {
+        for j in 0..n {
+            let e = enc[i * n + j];
+            assert!(
+                e.lo - tol <= m[(i, j)] && m[(i, j)] <= e.hi + tol,
+                "{q:?} ({i},{j}): {e:?} vs {}",
+                m[(i, j)]
+            );
+        }
+    }
+}
+
 #[test]
 fn the_chain_enclosure_contains_the_plants_mass_matrix() {
     // At points (degenerate boxes) the enclosure holds the plant's own M(q) (CRBA),
@@ -59,17 +76,9 @@ fn the_chain_enclosure_contains_the_plants_mass_matrix() {
                 .map(|&x| Interval::new(x - 1e-3, x + 1e-3))
                 .collect();
             spec.mass_matrix(&qi, &mut enc);
-            for i in 0..n {
-                for j in 0..n {
-                    let e = enc[i * n + j];
-                    let tol = 1e-12 * m.amax();
-                    assert!(
-                        e.lo - tol <= m[(i, j)] && m[(i, j)] <= e.hi + tol,
-                        "{q:?} ({i},{j}): {e:?} vs {}",
-                        m[(i, j)]
-                    );
-                    assert!(e.width() < 0.05 * m.amax(), "{e:?}");
-                }
+            assert_encloses(&enc, &m, &q);
+            for e in &enc {
+                assert!(e.width() < 0.05 * m.amax(), "{e:?}");
             }
             // A wider box (the mean-value form matters there): points inside lie in it.
             let qi: Vec<Interval> = q.iter().map(|&x| Interval::new(x - 0.3, x + 0.3)).collect();
@@ -81,17 +90,7 @@ fn the_chain_enclosure_contains_the_plants_mass_matrix() {
                     .map(|(i, &c)| c + 0.3 * ((t * 5 + i * 3) as f64 * 0.71).sin())
                     .collect();
                 chain.mass_matrix(&x, &mut m).unwrap();
-                for i in 0..n {
-                    for j in 0..n {
-                        let e = enc[i * n + j];
-                        let tol = 1e-12 * m.amax();
-                        assert!(
-                            e.lo - tol <= m[(i, j)] && m[(i, j)] <= e.hi + tol,
-                            "{x:?} ({i},{j}): {e:?} vs {}",
-                            m[(i, j)]
-                        );
-                    }
-                }
+                assert_encloses(&enc, &m, &x);
             }
         }
     }

@@ -1,9 +1,9 @@
 //! `torque-bounds`, `tension-positivity` (static: over the workspace for a force set) and
 //! `feasibility` (the reference's required wrenches in the wrench-feasible set).
 
-use agon_plant::{NaturalSystem, StiffTendonPositioner};
+use agon_plant::{NaturalSystem, StiffTendonPositioner, TendonKinematics};
 use agon_synth::allocation::{Allocation, AllocationStatus, Allocator, Method, Objective};
-use agon_synth::{wrench_margin, Reference, ReferencePoint, TorqueBounds, WrenchSet};
+use agon_synth::{wrench_margin_with, Reference, ReferencePoint, TorqueBounds, WrenchSet};
 use nalgebra::DVector;
 
 use super::{Eval, Property};
@@ -240,6 +240,7 @@ impl<'a> Feasibility<'a> {
 pub struct FeasibilityWorkspace {
     point: ReferencePoint,
     w: DVector<f64>,
+    kinematics: TendonKinematics,
 }
 
 impl Property for Feasibility<'_> {
@@ -261,6 +262,7 @@ impl Property for Feasibility<'_> {
         FeasibilityWorkspace {
             point: ReferencePoint::zeros(2),
             w: DVector::zeros(2),
+            kinematics: TendonKinematics::new(self.plant.n_tendons()),
         }
     }
 
@@ -274,7 +276,14 @@ impl Property for Feasibility<'_> {
             center: [ws.w[0] / (r * r), ws.w[1] / (r * r)],
             radius: 0.0,
         };
-        let m = wrench_margin(&self.plant.geometry, r, &self.bounds, &set, &pt.q)?;
+        let m = wrench_margin_with(
+            &self.plant.geometry,
+            r,
+            &self.bounds,
+            &set,
+            &pt.q,
+            &mut ws.kinematics,
+        )?;
         Ok(Eval::new(m, m))
     }
 }
