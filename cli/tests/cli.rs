@@ -434,3 +434,49 @@ fn workspace_writes_the_grid_and_the_map() {
     assert_eq!(csv.lines().count(), 1 + 81 * 81);
     assert!(out.join("workspace.png").is_file());
 }
+
+/// The thesis's own design (issue 9 acceptance): `agon verify designs/y1-thesis-bias.toml
+/// --json` says what it violates, with the value, the time and the state, and exits 1.
+#[test]
+fn verify_json_reports_the_thesis_designs_violations_with_time_and_state() {
+    let design = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../designs/y1-thesis-bias.toml"
+    );
+    let o = agon(&["verify", design, "--samples", "2000", "--json"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let props = v["properties"].as_array().unwrap();
+    let find = |name: &str, mode: &str| {
+        props
+            .iter()
+            .find(|p| p["property"] == name && p["details"]["mode"] == mode)
+            .unwrap_or_else(|| panic!("no {name} [{mode}] in {v}"))
+    };
+    // Along the run: the computed-torque law asks for a negative torque at t = 0, from
+    // rest at the origin (the 4 cm radial step of docs/experiments.md Y1).
+    let run = find("torque-bounds", "along the design's run");
+    assert_eq!(run["status"], "fails");
+    let c = &run["counterexample"];
+    assert_eq!(c["point"]["t"], 0.0);
+    assert_eq!(c["point"]["q"], serde_json::json!([0.0, 0.0]));
+    assert_eq!(c["point"]["qd"], serde_json::json!([0.0, 0.0]));
+    assert!(run["worst_value"].as_f64().unwrap() < 0.0, "{run}");
+    assert!(c["component"].as_str().unwrap().starts_with("motor "));
+    // Static: the bias allocation of the circle's forces goes below T_min = 0 somewhere
+    // in the workspace; the counterexample names the motor, the force and the position.
+    let stat = find("torque-bounds", "static");
+    assert_eq!(stat["status"], "fails");
+    let c = &stat["counterexample"];
+    assert!(c["rechecked"].as_bool().unwrap());
+    assert!(c["margin"].as_f64().unwrap() < 0.0);
+    assert_eq!(c["value"], stat["worst_value"]);
+    assert!(c["component"].as_str().unwrap().starts_with("motor "));
+    let f = c["point"]["force"].as_array().unwrap();
+    // The circle's forces are m qdd_d = 0.01 kg * 0.04 m * (5 rad/s)^2 = 0.01 N in size.
+    let norm = f[0].as_f64().unwrap().hypot(f[1].as_f64().unwrap());
+    assert!((norm - 0.01).abs() < 1e-9, "{norm}");
+    assert_eq!(c["point"]["q"].as_array().unwrap().len(), 2);
+    // The static voltage at rest holds: 1.13 N m at most is 24 V.
+    assert_eq!(find("voltage", "static")["status"], "holds");
+}

@@ -381,6 +381,15 @@ fn along_run(run: &ClosedLoopRun, allocation: AllocationKind) -> Vec<PropertyRep
                 margin: f64::NAN,
                 value: worst.worst,
                 index: Some(worst.index),
+                component: Some(format!(
+                    "{} {}",
+                    if name == "tension-positivity" {
+                        "tendon"
+                    } else {
+                        "motor"
+                    },
+                    worst.index + 1
+                )),
                 rechecked: false,
             }),
             bounds: serde_json::Map::new(),

@@ -352,8 +352,10 @@ fn line(r: &agon_verify::PropertyReport) -> String {
                 .collect::<Vec<_>>()
                 .join(", ");
             s.push_str(&format!(" at {at}"));
-            if let Some(i) = c.index {
-                s.push_str(&format!(" (#{})", i + 1));
+            match (&c.component, c.index) {
+                (Some(what), _) => s.push_str(&format!(" ({what})")),
+                (None, Some(i)) => s.push_str(&format!(" (#{})", i + 1)),
+                (None, None) => {}
             }
         }
     }

@@ -58,6 +58,7 @@ pub fn report(
             margin: m.hi,
             value: m.hi,
             index: None,
+            component: None,
             rechecked: true,
         }
     });

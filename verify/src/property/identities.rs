@@ -64,6 +64,12 @@ impl Property for Identities<'_> {
         IdentityWorkspace::new(self.sys.nq())
     }
 
+    fn component(&self, e: &Eval) -> Option<String> {
+        e.index
+            .and_then(|i| Self::NAMES.get(i))
+            .map(|n| (*n).to_string())
+    }
+
     fn evaluate(&self, p: &[f64], ws: &mut IdentityWorkspace) -> Result<Eval> {
         let n = self.sys.nq();
         let (q, qd) = (&p[..n], &p[n..2 * n]);

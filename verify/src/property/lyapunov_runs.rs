@@ -160,6 +160,7 @@ pub fn lyapunov_along_runs(
                 margin: tol - rise,
                 value: rise,
                 index: None,
+                component: None,
                 rechecked: false,
             });
         }

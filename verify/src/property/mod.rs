@@ -77,6 +77,16 @@ pub trait Property: Sync {
         None
     }
 
+    /// What the worst value of `e` belongs to, in words for the counterexample (e.g.
+    /// `motor 2`, `force shortfall (N)`, an identity); by default its index, from 1.
+    fn component(&self, e: &Eval) -> Option<String> {
+        e.index.map(|i| format!("#{}", i + 1))
+    }
+
+    /// Adds what the coordinates of `x` stand for to a counterexample's `point` (e.g.
+    /// the force a set's angle parametrizes); by default nothing.
+    fn describe_point(&self, _x: &[f64], _point: &mut serde_json::Map<String, serde_json::Value>) {}
+
     /// A fresh workspace.
     fn workspace(&self) -> Self::Workspace;
 
@@ -155,6 +165,9 @@ pub struct Counterexample {
     /// The component (motor, identity) the value belongs to.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub index: Option<usize>,
+    /// What the value belongs to, in words (e.g. `motor 2`, `force shortfall (N)`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub component: Option<String>,
     /// Whether it was re-evaluated from its printed coordinates and still violates.
     pub rechecked: bool,
 }
@@ -422,7 +435,10 @@ pub fn check_with_progress<P: Property>(
     };
     report.worst_value = eval.value;
     report.margin = eval.margin;
-    report.counterexample = Some(counterexample(domain, &x, &eval, rechecked));
+    let mut c = counterexample(domain, &x, &eval, rechecked);
+    c.component = p.component(&eval);
+    p.describe_point(&x, &mut c.point);
+    report.counterexample = Some(c);
     Ok(report)
 }
 
@@ -441,6 +457,7 @@ pub fn counterexample(domain: &Domain, x: &[f64], e: &Eval, rechecked: bool) -> 
         margin: e.margin,
         value: e.value,
         index: e.index,
+        component: e.index.map(|i| format!("#{}", i + 1)),
         rechecked,
     }
 }

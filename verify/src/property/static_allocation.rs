@@ -150,6 +150,25 @@ impl Property for StaticAllocation<'_> {
         }
     }
 
+    fn component(&self, e: &Eval) -> Option<String> {
+        Some(match e.index {
+            Some(i) => match self.bound {
+                StaticBound::Tension => format!("tendon {}", i + 1),
+                _ => format!("motor {}", i + 1),
+            },
+            None => "force shortfall (N)".into(),
+        })
+    }
+
+    fn describe_point(&self, x: &[f64], point: &mut serde_json::Map<String, serde_json::Value>) {
+        let fp = &x[2..];
+        if let WrenchSet::List(l) = &self.set {
+            let i = (fp[0].floor().max(0.0) as usize).min(l.len().saturating_sub(1));
+            point.insert("force_index".into(), i.into());
+        }
+        point.insert("force".into(), self.force(fp).to_vec().into());
+    }
+
     fn evaluate(&self, p: &[f64], ws: &mut AllocationWorkspace) -> Result<Eval> {
         let r = self.plant.params.pulley_radius;
         let (q, fp) = (&p[..2], &p[2..]);
