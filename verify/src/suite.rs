@@ -119,6 +119,52 @@ pub fn check_property_name(name: &str) -> Result<()> {
     }
 }
 
+/// The properties that apply to `plant`: its model's, and with `design` (a setup with
+/// its controller) for a stiff tendon rig the law's and the allocation's (the bounds
+/// along the design's run, and statically when a force set is given).
+pub fn applicable(plant: &PlantModel, design: bool) -> Vec<&'static str> {
+    let mut out = vec!["mass-matrix", "skew", "identities"];
+    if design && matches!(plant, PlantModel::TendonStiff(_)) {
+        out.extend([
+            "lyapunov",
+            "torque-bounds",
+            "tension-positivity",
+            "voltage",
+            "feasibility",
+        ]);
+    }
+    out
+}
+
+/// Checks that every property `o` asks for applies (see [`applicable`]), so that no
+/// property asked for is silently left out of the answer.
+fn check_applicable(plant: &PlantModel, design: bool, o: &SuiteOptions) -> Result<()> {
+    let ok = applicable(plant, design);
+    for name in &o.only {
+        if ok.contains(&name.as_str()) {
+            continue;
+        }
+        let kind = match plant {
+            PlantModel::TendonStiff(_) => "a stiff tendon rig",
+            PlantModel::TendonElastic(_) => "an elastic tendon rig",
+            PlantModel::Chain { .. } => "a serial chain",
+        };
+        let needs = if design || !matches!(plant, PlantModel::TendonStiff(_)) {
+            format!(
+                "it is checked on a stiff tendon rig's design only; for {kind} expected one of {}",
+                ok.join(", ")
+            )
+        } else {
+            "it needs a design's controller, torque bounds and [workspace] force set: give a design file (e.g. designs/thesis-rig.toml) instead of --model".into()
+        };
+        return Err(VerifyError::InvalidOption {
+            what: format!("property \"{name}\""),
+            reason: format!("does not apply to {kind} here: {needs}"),
+        });
+    }
+    Ok(())
+}
+
 /// The configuration block of `sys` (a tendon rig's workspace, a chain's joint box).
 ///
 /// # Errors
@@ -192,6 +238,12 @@ pub fn configuration_block(plant: &PlantModel, region: Option<&[f64]>) -> Result
 /// # Errors
 /// A bad region or option.
 pub fn verify_model(plant: &PlantModel, o: &SuiteOptions) -> Result<Vec<PropertyReport>> {
+    check_applicable(plant, false, o)?;
+    verify_model_unchecked(plant, o)
+}
+
+/// [`verify_model`] for the properties of `o` that apply to a model.
+fn verify_model_unchecked(plant: &PlantModel, o: &SuiteOptions) -> Result<Vec<PropertyReport>> {
     let sys: &dyn NaturalSystem = plant.system();
     let q = configuration_block(plant, o.region.as_deref())?;
     let n = sys.nq();
@@ -221,7 +273,8 @@ pub fn verify_setup(
     forces: Option<&WrenchSet>,
     o: &SuiteOptions,
 ) -> Result<Vec<PropertyReport>> {
-    let mut out = verify_model(&setup.plant, o)?;
+    check_applicable(&setup.plant, true, o)?;
+    let mut out = verify_model_unchecked(&setup.plant, o)?;
     let PlantModel::TendonStiff(plant) = &setup.plant else {
         return Ok(out);
     };

@@ -13,6 +13,21 @@ pub fn cases() -> Vec<Case> {
         .says("--property")
         .says("unknown property \"stiffness\"")
         .says("mass-matrix"),
+        // A property asked for that does not apply is an error, never an empty answer.
+        Case::new(
+            "verify-model-without-force-set",
+            "verify --model thesis-rig --property tension-positivity --samples 10",
+            2,
+        )
+        .says("property \"tension-positivity\"")
+        .says("give a design file"),
+        Case::new(
+            "verify-law-property-on-an-arm",
+            "verify --model ta81-arm --property lyapunov --samples 10",
+            2,
+        )
+        .says("does not apply to a serial chain")
+        .says("mass-matrix, skew, identities"),
         Case::new(
             "verify-unknown-sampler",
             "verify --sampler halton --samples 10",
