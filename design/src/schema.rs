@@ -149,6 +149,12 @@ pub struct SimulationSpec {
     pub rtol: Option<f64>,
     /// DOPRI5 absolute tolerance.
     pub atol: Option<f64>,
+    /// `sampled` (a digital controller with a zero-order hold, the default) or
+    /// `continuous` (the law evaluated at every integrator stage).
+    pub control: Option<String>,
+    /// Control period of a sampled controller (s; default 1e-4); it divides
+    /// `output_step`.
+    pub control_period: Option<f64>,
 }
 
 /// `[workspace]`: the wrench set of the wrench-feasible workspace map.

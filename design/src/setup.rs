@@ -29,6 +29,11 @@ pub struct WorkspaceDesign {
 /// couple of minutes per run.
 pub const MAX_SIM_STEPS: f64 = 1e6;
 
+/// Control period of a design's digital controller when it names none (s): 10 kHz,
+/// the RK4 step of the shipped designs, so a sampled run evaluates the law once per
+/// step where a continuous one evaluates it at each of RK4's four stages.
+pub const DEFAULT_CONTROL_PERIOD: f64 = 1e-4;
+
 /// Most output samples a design's simulation may record (each is kept in memory).
 pub const MAX_SIM_SAMPLES: f64 = 1e6;
 
@@ -324,10 +329,49 @@ pub(crate) fn build_simulation(
             ))
         }
     };
+    let control = match s.control.as_deref().unwrap_or("sampled") {
+        "sampled" => {
+            let period = positive(
+                ctx,
+                "simulation",
+                "control_period",
+                s.control_period.unwrap_or(DEFAULT_CONTROL_PERIOD),
+            )?;
+            let ratio = output_step / period;
+            if period > output_step || (ratio - ratio.round()).abs() > 1e-9 * ratio {
+                return Err(ctx.err(
+                    "simulation",
+                    "control_period",
+                    format!(
+                        "expected a period that divides output_step = {} s (so every recorded sample is a control instant), got {}",
+                        Num(output_step),
+                        Num(period)
+                    ),
+                ));
+            }
+            agon_plant::sim::ControlMode::Sampled { period }
+        }
+        "continuous" => {
+            ctx.refuse(
+                "simulation",
+                &[("control_period", s.control_period.is_some())],
+                "control_period is for control = \"sampled\"; a continuous law has none",
+            )?;
+            agon_plant::sim::ControlMode::Continuous
+        }
+        other => {
+            return Err(ctx.err(
+                "simulation",
+                "control",
+                format!("unknown control \"{other}\": expected \"sampled\" or \"continuous\""),
+            ))
+        }
+    };
     Ok(SimulationDesign {
         duration,
         output_step,
         integrator,
+        control,
     })
 }
 

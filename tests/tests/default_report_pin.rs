@@ -25,8 +25,8 @@ fn fnv1a(bytes: &[u8]) -> u64 {
 
 /// (file, FNV-1a digest, length in bytes) of the default report's CSV tables.
 const PINNED_CSV: &[(&str, u64, usize)] = &[
-    ("samples.csv", 0xfa0c_97cc_82ce_d850, 517_037),
-    ("step-start-samples.csv", 0x2a89_e3a2_e47f_196b, 516_771),
+    ("samples.csv", 0x3665_4c5f_18be_043d, 514_581),
+    ("step-start-samples.csv", 0x618e_fc32_3033_5859, 514_474),
     ("workspace.csv", 0x236e_a408_10d7_aa23, 302_986),
 ];
 

@@ -94,7 +94,8 @@ pub fn run_closed_loop(setup: &Setup) -> Result<ClosedLoopRun> {
             Method::Dopri5(o)
         }
     };
-    let opts = SimOptions::new(0.0, s.duration, s.output_step, method);
+    let mut opts = SimOptions::new(0.0, s.duration, s.output_step, method);
+    opts.control = s.control;
     let x0: Vec<f64> = setup.q0.iter().chain(&setup.qd0).copied().collect();
     let traj = match simulate(&dynamics, &mut ctrl, &x0, &opts) {
         Ok(traj) => traj,

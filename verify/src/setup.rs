@@ -30,6 +30,10 @@ pub struct SimulationDesign {
     pub output_step: f64,
     /// Integrator.
     pub integrator: IntegratorKind,
+    /// How the controller reaches the plant: a digital controller with a zero-order
+    /// hold at a control period (the default, 1e-4 s), or continuously at every
+    /// integrator stage (for comparison).
+    pub control: agon_plant::sim::ControlMode,
 }
 
 /// One closed-loop run to simulate: everything [`crate::run_closed_loop`] needs.

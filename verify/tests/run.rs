@@ -42,6 +42,7 @@ fn setup(law: &str, fast: bool, target: [f64; 2], q0: [f64; 2]) -> Setup {
             duration: 0.3,
             output_step: 1e-3,
             integrator: IntegratorKind::Rk4 { step: 1e-4 },
+            control: agon_plant::sim::ControlMode::Continuous,
         },
     }
 }
@@ -135,4 +136,37 @@ fn a_reference_of_the_wrong_dimension_is_refused_before_simulating() {
         "{e}"
     );
     assert_eq!(agon_synth::Space::Task.dim(2, 3), 3);
+}
+
+#[test]
+fn a_sampled_controller_runs_once_per_period_and_converges_to_the_continuous_law() {
+    // The step above with the law run as a digital controller (zero-order hold on the
+    // torques) at Ts, the RK4 step equal to Ts. Held torques are not a held
+    // acceleration: W(q) and M(q) move within a period, and the 5.5 N pretension per
+    // tendon then pushes a little (a stiffness of the hold), so no closed form of the
+    // sampled loop is exact. What must hold: one law evaluation per control instant,
+    // and first-order convergence to the continuous closed form as Ts -> 0 (the error
+    // of a zero-order hold is O(Ts)): halving Ts halves the deviation.
+    let deviation = |ts: f64| {
+        let mut s = setup("computed-torque", true, [0.01, 0.005], [0.0, 0.0]);
+        s.simulation.integrator = IntegratorKind::Rk4 { step: ts };
+        s.simulation.control = agon_plant::sim::ControlMode::Sampled { period: ts };
+        let run = run_closed_loop(&s).unwrap();
+        assert!(run.end.completed, "{:?}", run.end);
+        // One allocation per control instant t = 0, Ts, ..., 0.3 s.
+        assert_eq!(run.allocation_calls, (0.3 / ts).round() as usize + 1);
+        let mut worst: f64 = 0.0;
+        for smp in &run.samples {
+            for k in 0..2 {
+                let exact = closed_form(2500.0, 50.0, [-0.01, -0.005][k], 0.0, smp.t);
+                worst = worst.max((smp.q[k] - [0.01, 0.005][k] - exact).abs());
+            }
+        }
+        worst
+    };
+    let (d1, d2) = (deviation(1e-4), deviation(5e-5));
+    // Observed 1.31e-5 m and 6.55e-6 m: 0.13 % of the 10 mm step at 10 kHz.
+    assert!(d1 > 1e-7 && d1 < 1e-4, "{d1:e}");
+    let ratio = d1 / d2;
+    assert!((ratio - 2.0).abs() < 0.1, "{d1:e} / {d2:e} = {ratio}");
 }

@@ -283,37 +283,52 @@ pub fn cases() -> Vec<Case> {
         report("sim-atol-zero", "method = \"rk4\"\nstep = 1e-4           # s\n", "method = \"dopri5\"\natol = 0.0\n")
             .says("d.toml:51:")
             .says("simulation.atol"),
+        report("sim-control-unknown", "control = \"sampled\"", "control = \"hold\"")
+            .says("d.toml:53:")
+            .says("simulation.control")
+            .says("\"sampled\" or \"continuous\""),
+        report("sim-control-period-not-dividing", "control_period = 1e-4", "control_period = 3e-4")
+            .says("d.toml:54:")
+            .says("simulation.control_period")
+            .says("divides output_step"),
+        report("sim-control-period-zero", "control_period = 1e-4", "control_period = 0.0")
+            .says("d.toml:54:")
+            .says("simulation.control_period"),
+        report("sim-control-period-when-continuous", "control = \"sampled\"", "control = \"continuous\"")
+            .says("d.toml:54:")
+            .says("simulation.control_period")
+            .says("does not apply"),
         // ---- [workspace]
         workspace("ws-disk-without-radius", box_wrench, "wrench = \"disk\"\ncenter = [0.0, 0.0]\n")
-            .says("d.toml:54:")
+            .says("d.toml:56:")
             .says("workspace.radius")
             .says("missing"),
         workspace("ws-disk-without-center", box_wrench, "wrench = \"disk\"\nradius = 1.0\n")
-            .says("d.toml:54:")
+            .says("d.toml:56:")
             .says("workspace.center")
             .says("missing"),
         workspace("ws-box-without-fy", "fy = [-5.0, 5.0]   # N\n", "")
             .says("workspace.fy")
             .says("missing"),
         workspace("ws-radius-on-box", "grid = 81", "radius = 1.0\ngrid = 81")
-            .says("d.toml:60:")
+            .says("d.toml:62:")
             .says("workspace.radius")
             .says("does not apply"),
         workspace("ws-fx-on-disk", "wrench = \"box\"", "wrench = \"disk\"\ncenter = [0.0, 0.0]\nradius = 1.0")
-            .says("d.toml:60:")
+            .says("d.toml:62:")
             .says("workspace.fx"),
         workspace("ws-fx-inverted", "fx = [-5.0, 5.0]", "fx = [5.0, -5.0]")
-            .says("d.toml:58:")
+            .says("d.toml:60:")
             .says("workspace.fx"),
         workspace("ws-fx-three-numbers", "fx = [-5.0, 5.0]", "fx = [-5.0, 5.0, 9.0]")
-            .says("d.toml:58:")
+            .says("d.toml:60:")
             .says("workspace.fx")
             .says("expected 2 numbers"),
         workspace("ws-grid-one", "grid = 81", "grid = 1")
-            .says("d.toml:60:")
+            .says("d.toml:62:")
             .says("workspace.grid"),
         workspace("ws-grid-negative", "grid = 81", "grid = -1")
-            .says("d.toml:60:")
+            .says("d.toml:62:")
             .says("workspace.grid"),
         // ---- other commands read the same file
         Case::new("observer-rotor-zero", "observer --method decentralized --design {dir}/d.toml", 2)
