@@ -33,6 +33,9 @@ enum Command {
     },
     /// Run a design (default: the built-in thesis rig) and write a report folder.
     Report(commands::report::ReportArgs),
+    /// Run a design's closed loop (default: the built-in thesis rig) and write its
+    /// samples (timeseries.csv), summary (summary.json) and figures.
+    Simulate(commands::simulate::SimulateArgs),
     /// Observer gain tables.
     Observer(commands::observer::ObserverArgs),
     /// Solve A^T X + X A - (X B + S) R^-1 (B^T X + S^T) + Q = 0 (or the G form).
@@ -199,6 +202,7 @@ fn main() -> ExitCode {
             command: PlantCommand::Eval(args),
         } => commands::plant_eval::run(&args),
         Command::Report(args) => commands::report::run(&args),
+        Command::Simulate(args) => commands::simulate::run(&args),
         Command::Gains { command } => commands::gains::run(&command),
         Command::Observer(args) => commands::observer::run(&args),
         Command::Allocate(args) => commands::allocate::run(&args),

@@ -480,3 +480,62 @@ fn verify_json_reports_the_thesis_designs_violations_with_time_and_state() {
     // The static voltage at rest holds: 1.13 N m at most is 24 V.
     assert_eq!(find("voltage", "static")["status"], "holds");
 }
+
+/// `agon simulate F --out DIR` (issue 10): the timeseries columns of a tendon design,
+/// the summary's keys, and the bias allocation's negative torque with what the Clarabel
+/// allocation does on the same design.
+#[test]
+fn simulate_writes_the_timeseries_summary_and_figures() {
+    let design = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../designs/y1-thesis-bias.toml"
+    );
+    let dir = tmp("simulate");
+    let out = dir.join("sim");
+    let o = agon(&["simulate", design, "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let csv = std::fs::read_to_string(out.join("timeseries.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(
+        header.starts_with("t,x,y,xd,yd,T1,T2,T3,T4,f1,f2,f3,f4,V1,V2,V3,V4"),
+        "{header}"
+    );
+    // 1.26 s at 1e-3 s: 1261 samples.
+    assert_eq!(csv.lines().count(), 1 + 1261);
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    for k in [
+        "radial_error_after_settling_m",
+        "settling_time_s",
+        "min_tension_n",
+        "torque_range_nm",
+        "max_abs_voltage_v",
+        "slack_events",
+        "constraint_drift",
+        "lyapunov",
+    ] {
+        assert!(s.get(k).is_some(), "summary.json has no {k}: {s}");
+    }
+    // Y1's claims on this run (docs/experiments.md Y1): settled within 60 ms to 0.1 mm,
+    // voltages under 24 V.
+    assert!(s["settling_time_s"].as_f64().unwrap() <= 0.06, "{s}");
+    assert!(s["radial_error_after_settling_m"].as_f64().unwrap() < 1e-4);
+    assert!(s["max_abs_voltage_v"].as_f64().unwrap() < 24.0);
+    // The bias method asks for a negative torque at the start (the 4 cm step); the
+    // Clarabel allocation of the same design never does.
+    let neg = &s["positivity"]["negative_torque"];
+    assert_eq!(neg["first_t"], 0.0);
+    assert!(neg["worst"].as_f64().unwrap() < 0.0);
+    let clarabel = &s["positivity"]["clarabel_same_design"];
+    assert!(clarabel["negative_torque"].is_null(), "{clarabel}");
+    for f in [
+        "path.png",
+        "radial-error.png",
+        "torques.png",
+        "tensions.png",
+        "voltages.png",
+        "index.html",
+    ] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+}

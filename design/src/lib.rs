@@ -21,6 +21,7 @@ mod design;
 pub mod error;
 pub mod models;
 mod plant;
+mod run;
 pub mod schema;
 mod setup;
 mod spans;
@@ -29,6 +30,7 @@ pub use design::{Design, THESIS_RIG_TOML};
 pub use error::{DesignError, Location};
 pub use models::{load_model, load_plant, LoadedModel, PRESETS};
 pub use plant::chain_preset;
+pub use run::simulate;
 pub use schema::{
     ControllerSpec, DesignFile, InitialSpec, LinkSpec, MotorSpec, PlantSpec, SimulationSpec,
     TrajectorySpec, VerifySpec, WorkspaceSpec,

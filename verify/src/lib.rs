@@ -9,6 +9,7 @@
 //!   each), the engine [`property::check`] and its [`PropertyReport`]; [`sampling`]:
 //!   the domains and point sequences.
 //! - [`testing`]: `check_natural_system` and proptest strategies for users' own models.
+//! - [`simulation`]: what `agon simulate` writes for a run (samples, summary, figures).
 //! - [`identity_residuals`]: the natural-system identities of docs/models.md 1 at one state.
 #![deny(missing_docs)]
 #![cfg_attr(
@@ -28,6 +29,7 @@ pub mod review;
 pub mod run;
 pub mod sampling;
 pub mod setup;
+pub mod simulation;
 pub mod suite;
 pub mod testing;
 
@@ -41,4 +43,5 @@ pub use review::{review, Review, Scenario};
 pub use run::{run_closed_loop, ClosedLoopRun, LoopSample, RunEnd};
 pub use sampling::{Block, Domain, Sampler};
 pub use setup::{IntegratorKind, Setup, SimulationDesign};
+pub use simulation::{simulate_stiff, FigureSpec, SeriesSpec, Simulation, Timeseries};
 pub use suite::{verify_model, verify_setup, SuiteOptions, PROPERTIES};

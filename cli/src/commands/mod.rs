@@ -7,6 +7,7 @@ pub mod linear;
 pub mod observer;
 pub mod plant_eval;
 pub mod report;
+pub mod simulate;
 pub mod verify;
 pub mod verify_certify;
 pub mod verify_maps;

@@ -1,0 +1,80 @@
+//! `agon simulate`'s folder: `timeseries.csv`, `summary.json`, one PNG per figure of
+//! the [`Simulation`], and an index (`index.md`, `index.html`) that shows them.
+
+use std::path::PathBuf;
+
+use agon_verify::{FigureSpec, Simulation};
+
+use crate::error::ReportError;
+use crate::index::{Index, Section};
+use crate::output::{Destination, ReportDir};
+use crate::plot::{LinePlot, Series};
+
+/// Draws one figure from the simulation's table.
+fn figure(sim: &Simulation, f: &FigureSpec) -> Result<LinePlot, ReportError> {
+    let mut plot = LinePlot::new(f.title.clone())
+        .x_label(f.x_label.clone())
+        .y_label(f.y_label.clone())
+        .equal_aspect(f.equal_aspect);
+    let col = |name: &str| {
+        sim.timeseries.column(name).ok_or_else(|| {
+            ReportError::invalid(
+                "simulation figure",
+                format!("{}: no column \"{name}\" in timeseries.csv", f.file),
+            )
+        })
+    };
+    for s in &f.series {
+        let (x, y) = (col(&s.x)?, col(&s.y)?);
+        let y = if f.log_abs {
+            // log10 |y|, with exact zeros left out (no finite logarithm).
+            y.iter()
+                .map(|v| if *v == 0.0 { f64::NAN } else { v.abs().log10() })
+                .collect()
+        } else {
+            y
+        };
+        plot = plot.series(Series::new(s.name.clone(), x, y));
+    }
+    for (y, label) in &f.hlines {
+        plot = plot.hline(*y, label.clone());
+    }
+    Ok(plot)
+}
+
+/// Writes the simulation of design `name` (read from `source`) into `out`, replaced
+/// whole on success; returns the final path.
+///
+/// # Errors
+/// [`ReportError`] for I/O or drawing failures, or a figure naming a missing column.
+pub fn write_simulation(
+    out: &Destination,
+    name: &str,
+    source: &str,
+    sim: &Simulation,
+) -> Result<PathBuf, ReportError> {
+    let dir = ReportDir::create(out)?;
+    dir.write("timeseries.csv", sim.timeseries.to_csv().as_bytes())?;
+    let mut summary = sim.summary.clone();
+    summary.insert("design".into(), name.into());
+    summary.insert("source".into(), source.into());
+    let text = serde_json::to_string_pretty(&summary)
+        .map_err(|e| ReportError::invalid("summary.json", e.to_string()))?;
+    dir.write("summary.json", text.as_bytes())?;
+    let mut section = Section::new("Run").paragraph(format!(
+        "{} plant, {} samples; timeseries.csv holds every sample ({}), summary.json the figures of merit.",
+        sim.kind,
+        sim.timeseries.rows().len(),
+        sim.timeseries.columns().join(", ")
+    ));
+    for f in &sim.figures {
+        let plot = figure(sim, f)?;
+        dir.write_png_with(&f.file, |p| plot.write_png(p))?;
+        section = section.figure(f.file.clone(), f.title.clone());
+    }
+    Index::new(format!("agon simulate: {name}"))
+        .section(Section::new("Design").paragraph(format!("Design file: {source}.")))
+        .section(section)
+        .write_to(&dir)?;
+    dir.commit()
+}
