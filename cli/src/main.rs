@@ -33,6 +33,8 @@ enum Command {
     },
     /// Run a design (default: the built-in thesis rig) and write a report folder.
     Report(commands::report::ReportArgs),
+    /// Write a commented design file to start from (a shipped design, by name).
+    Init(commands::init::InitArgs),
     /// Run a design's closed loop (default: the built-in thesis rig) and write its
     /// samples (timeseries.csv), summary (summary.json) and figures.
     Simulate(commands::simulate::SimulateArgs),
@@ -203,6 +205,7 @@ fn main() -> ExitCode {
         } => commands::plant_eval::run(&args),
         Command::Report(args) => commands::report::run(&args),
         Command::Simulate(args) => commands::simulate::run(&args),
+        Command::Init(args) => commands::init::run(&args),
         Command::Gains { command } => commands::gains::run(&command),
         Command::Observer(args) => commands::observer::run(&args),
         Command::Allocate(args) => commands::allocate::run(&args),

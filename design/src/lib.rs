@@ -21,6 +21,7 @@ mod design;
 pub mod error;
 pub mod models;
 mod plant;
+mod presets;
 mod run;
 pub mod schema;
 mod setup;
@@ -30,6 +31,7 @@ pub use design::{Design, THESIS_RIG_TOML};
 pub use error::{DesignError, Location};
 pub use models::{load_model, load_plant, LoadedModel, PRESETS};
 pub use plant::chain_preset;
+pub use presets::{design_preset, design_preset_names, DESIGN_PRESETS};
 pub use run::simulate;
 pub use schema::{
     ControllerSpec, DesignFile, InitialSpec, LinkSpec, MotorSpec, PlantSpec, SimulationSpec,

@@ -2,6 +2,7 @@
 
 pub mod allocate;
 pub mod gains;
+pub mod init;
 pub mod input;
 pub mod linear;
 pub mod observer;

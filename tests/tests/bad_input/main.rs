@@ -11,6 +11,7 @@ mod args;
 mod design;
 mod linear;
 mod output;
+mod run;
 mod verify;
 
 #[test]
@@ -31,6 +32,11 @@ fn design_cases() {
 #[test]
 fn linear_cases() {
     check_all("bad-linear", &linear::cases());
+}
+
+#[test]
+fn run_cases() {
+    check_all("bad-run", &run::cases());
 }
 
 #[test]

@@ -1,0 +1,58 @@
+//! The shipped design files, compiled in: `agon init --preset NAME` writes one to start
+//! from, and `agon reproduce` runs the experiment rows from them.
+
+/// `(name, file text)` of every shipped design under `designs/`, by preset name (the
+/// file name without `.toml`).
+pub const DESIGN_PRESETS: &[(&str, &str)] = &[
+    ("thesis-rig", crate::design::THESIS_RIG_TOML),
+    (
+        "y1-thesis-bias",
+        include_str!("../../designs/y1-thesis-bias.toml"),
+    ),
+];
+
+/// The text of the shipped design `name`, if there is one.
+pub fn design_preset(name: &str) -> Option<&'static str> {
+    DESIGN_PRESETS
+        .iter()
+        .find(|(n, _)| *n == name)
+        .map(|(_, t)| *t)
+}
+
+/// The preset names, for an error message.
+pub fn design_preset_names() -> String {
+    DESIGN_PRESETS
+        .iter()
+        .map(|(n, _)| *n)
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_shipped_design_is_valid_and_compiled_in() {
+        for (name, text) in DESIGN_PRESETS {
+            crate::Design::from_toml_str(text, name, std::path::Path::new("."))
+                .unwrap_or_else(|e| panic!("{name}: {e}"));
+        }
+        // Every file under designs/ is a preset (and so is checked here).
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/../designs");
+        for e in std::fs::read_dir(dir).unwrap() {
+            let p = e.unwrap().path();
+            if p.extension().is_some_and(|x| x == "toml") {
+                let stem = p.file_stem().unwrap().to_str().unwrap().to_string();
+                assert!(
+                    design_preset(&stem).is_some(),
+                    "designs/{stem}.toml is not in DESIGN_PRESETS"
+                );
+                assert_eq!(
+                    design_preset(&stem).unwrap(),
+                    std::fs::read_to_string(&p).unwrap()
+                );
+            }
+        }
+    }
+}
