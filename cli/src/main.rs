@@ -33,6 +33,9 @@ enum Command {
     },
     /// Run a design (default: the built-in thesis rig) and write a report folder.
     Report(commands::report::ReportArgs),
+    /// Every experiment row of the papers from the shipped designs: paper vs ours
+    /// (exit 1 when a row does not come out as expected).
+    Reproduce(commands::reproduce::ReproduceArgs),
     /// Write a commented design file to start from (a shipped design, by name).
     Init(commands::init::InitArgs),
     /// Run a design's closed loop (default: the built-in thesis rig) and write its
@@ -206,6 +209,7 @@ fn main() -> ExitCode {
         Command::Report(args) => commands::report::run(&args),
         Command::Simulate(args) => commands::simulate::run(&args),
         Command::Init(args) => commands::init::run(&args),
+        Command::Reproduce(args) => commands::reproduce::run(&args),
         Command::Gains { command } => commands::gains::run(&command),
         Command::Observer(args) => commands::observer::run(&args),
         Command::Allocate(args) => commands::allocate::run(&args),

@@ -539,3 +539,29 @@ fn simulate_writes_the_timeseries_summary_and_figures() {
         assert!(out.join(f).is_file(), "{f}");
     }
 }
+
+/// `agon reproduce --json --out DIR` (issue 10): the contract keys of every row, and the
+/// Markdown and JSON files in the folder.
+#[test]
+fn reproduce_json_has_the_contract_keys() {
+    let dir = tmp("reproduce");
+    let out = dir.join("r");
+    let o = agon(&["reproduce", "--json", "--out", out.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let rows = v["rows"].as_array().unwrap();
+    assert!(rows.len() >= 8, "{v}");
+    for r in rows {
+        for k in ["id", "claim", "paper", "ours", "holds"] {
+            assert!(r.get(k).is_some(), "row without {k}: {r}");
+        }
+        assert!(r["holds"].is_boolean());
+    }
+    let file: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("reproduce.json")).unwrap())
+            .unwrap();
+    assert_eq!(file, v);
+    assert!(std::fs::read_to_string(out.join("reproduce.md"))
+        .unwrap()
+        .contains("| Y1 |"));
+}

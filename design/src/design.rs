@@ -132,6 +132,23 @@ fn build(raw: DesignFile, ctx: &Ctx<'_>, base_dir: &Path) -> Result<Design, Desi
         }
         other => other,
     };
+    let truth = match (&plant, raw.plant.true_mass) {
+        (_, None) => None,
+        (PlantModel::TendonStiff(p), Some(m)) => {
+            let m = crate::check::positive(ctx, "plant", "true_mass", m)?;
+            let params = agon_plant::TendonParams { mass: m, ..p.params };
+            let truth = agon_plant::StiffTendonPositioner::new(p.geometry.clone(), params)
+                .map_err(|e| ctx.plant_at("plant", "true_mass", e))?;
+            Some(PlantModel::TendonStiff(truth))
+        }
+        (_, Some(_)) => {
+            return Err(ctx.err(
+                "plant",
+                "true_mass",
+                "does not apply here: a simulated mass apart from the model's is for kind = \"tendon-stiff\"",
+            ))
+        }
+    };
     let simulation = build_simulation(&raw.simulation, plant.n_actuators(), ctx)?;
     let workspace = build_workspace(&raw.workspace, &plant, &trajectory, ctx)?;
     let verify = build_verify(&raw.verify, &plant, ctx)?;
@@ -141,6 +158,7 @@ fn build(raw: DesignFile, ctx: &Ctx<'_>, base_dir: &Path) -> Result<Design, Desi
         description: raw.description.clone().unwrap_or_default(),
         setup: Setup {
             plant,
+            truth,
             motor,
             controller,
             reference: trajectory,

@@ -22,6 +22,7 @@ pub mod error;
 pub mod models;
 mod plant;
 mod presets;
+pub mod reproduce;
 mod run;
 pub mod schema;
 mod setup;

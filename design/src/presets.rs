@@ -9,6 +9,16 @@ pub const DESIGN_PRESETS: &[(&str, &str)] = &[
         "y1-thesis-bias",
         include_str!("../../designs/y1-thesis-bias.toml"),
     ),
+    (
+        "y1-computed-torque",
+        include_str!("../../designs/y1-computed-torque.toml"),
+    ),
+    (
+        "y2-mass-error",
+        include_str!("../../designs/y2-mass-error.toml"),
+    ),
+    ("y4-pd-plus", include_str!("../../designs/y4-pd-plus.toml")),
+    ("y13-step", include_str!("../../designs/y13-step.toml")),
 ];
 
 /// The text of the shipped design `name`, if there is one.

@@ -52,6 +52,9 @@ pub struct PlantSpec {
     pub rotor_inertia: Option<f64>,
     /// Coulomb friction at each pulley rim (N).
     pub coulomb_friction: Option<f64>,
+    /// Stiff tendon rigs: the workpiece mass of the simulated plant (kg) when it differs
+    /// from `mass`, the model the controller is designed with (docs/experiments.md Y2).
+    pub true_mass: Option<f64>,
     /// Elastic tendons: stiffness k (N/m).
     pub tendon_stiffness: Option<f64>,
     /// Elastic tendons: damping while taut (N s/m).

@@ -81,9 +81,20 @@ pub fn run_closed_loop(setup: &Setup) -> Result<ClosedLoopRun> {
             reason: "closed loops are simulated for stiff tendon rigs (kind = \"tendon-stiff\"); elastic rigs and chains are models only (agon plant eval) in this version".into(),
         }));
     };
+    let truth =
+        match &setup.truth {
+            None => model,
+            Some(PlantModel::TendonStiff(t)) if t.n_tendons() == model.n_tendons() => t,
+            Some(_) => return Err(VerifyError::Plant(PlantError::InvalidOptions {
+                what: "truth".into(),
+                reason:
+                    "the simulated plant must be a stiff tendon rig with the model's tendon count"
+                        .into(),
+            })),
+        };
     let c = &setup.controller;
     let mut ctrl = StiffTendonController::new(model, c, &setup.reference)?;
-    let dynamics = StiffTendonDynamics { model };
+    let dynamics = StiffTendonDynamics { model: truth };
     let s = &setup.simulation;
     let method = match s.integrator {
         IntegratorKind::Rk4 { step } => Method::Rk4 { h: step },
@@ -126,7 +137,7 @@ pub fn run_closed_loop(setup: &Setup) -> Result<ClosedLoopRun> {
     };
     let (calls, violations) = (ctrl.calls, ctrl.bound_violations);
     let samples = record(
-        model,
+        truth,
         &setup.motor,
         &setup.reference,
         &traj,

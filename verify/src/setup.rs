@@ -39,8 +39,12 @@ pub struct SimulationDesign {
 /// One closed-loop run to simulate: everything [`crate::run_closed_loop`] needs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Setup {
-    /// The plant.
+    /// The plant: the model the controller is designed with (and the simulated plant
+    /// unless [`Setup::truth`] is given).
     pub plant: PlantModel,
+    /// The simulated plant when it differs from the controller's model (a parameter
+    /// error, docs/experiments.md Y2); `None`: the model is exact.
+    pub truth: Option<PlantModel>,
     /// The motors (one per tendon).
     pub motor: DcMotor,
     /// The controller.

@@ -293,6 +293,10 @@ pub fn verify_setup(
             q.clone(),
             qd,
         );
+        let p = match &setup.truth {
+            Some(PlantModel::TendonStiff(t)) => p.with_truth(t),
+            _ => p,
+        };
         out.push(o.check(&p)?);
         let runs = Domain::new(vec![
             q.clone(),

@@ -24,6 +24,7 @@ fn setup(law: &str, fast: bool, target: [f64; 2], q0: [f64; 2]) -> Setup {
     let gains = PdGains::from_kp_kv(2500.0, 50.0);
     Setup {
         plant: PlantModel::TendonStiff(plant),
+        truth: None,
         motor: DcMotor::clifton_jdth_2250(),
         controller: ControllerDesign {
             law: LawKind::from_key(law).unwrap(),

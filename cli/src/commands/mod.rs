@@ -8,6 +8,7 @@ pub mod linear;
 pub mod observer;
 pub mod plant_eval;
 pub mod report;
+pub mod reproduce;
 pub mod simulate;
 pub mod verify;
 pub mod verify_certify;

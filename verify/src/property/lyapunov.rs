@@ -25,6 +25,8 @@ use crate::sampling::{Block, Domain};
 #[derive(Debug)]
 pub struct Lyapunov<'a> {
     plant: &'a StiffTendonPositioner,
+    /// The simulated plant (the controller's model unless a parameter error is given).
+    truth: &'a StiffTendonPositioner,
     controller: &'a ControllerDesign,
     reference: &'a Reference,
     domain: Domain,
@@ -43,10 +45,20 @@ impl<'a> Lyapunov<'a> {
     ) -> Self {
         Self {
             plant,
+            truth: plant,
             controller,
             reference,
             domain: Domain::new(vec![Block::new("t", vec![0.0], vec![duration]), q, qd]),
         }
+    }
+}
+
+impl<'a> Lyapunov<'a> {
+    /// The same property with the closed loop's plant `truth` apart from the
+    /// controller's model (a parameter error, docs/experiments.md Y2).
+    pub fn with_truth(mut self, truth: &'a StiffTendonPositioner) -> Self {
+        self.truth = truth;
+        self
     }
 }
 
@@ -84,7 +96,7 @@ impl<'a> Lyapunov<'a> {
             return Ok(());
         };
         ctrl.control(t, x, &mut ws.u)?;
-        StiffTendonDynamics { model: self.plant }.rhs(t, x, &ws.u, &mut ws.xd)?;
+        StiffTendonDynamics { model: self.truth }.rhs(t, x, &ws.u, &mut ws.xd)?;
         Ok(())
     }
 }
@@ -98,7 +110,7 @@ impl<'a> Property for Lyapunov<'a> {
 
     fn statement(&self) -> String {
         format!(
-            "the {} law's Lyapunov function V does not increase along the true closed loop (allocation within the torque bounds, plant as modelled): dV/dt <= 1e-4 (|Vdot_analytic| + k_v V) at every sampled (t, q, qd)",
+            "the {} law's Lyapunov function V does not increase along the true closed loop (allocation within the torque bounds, the plant as simulated, with its parameter error when the design gives one): dV/dt <= 1e-4 (|Vdot_analytic| + k_v V) at every sampled (t, q, qd)",
             self.controller.law.key()
         )
     }
