@@ -81,7 +81,12 @@ pub fn review(setup: &Setup) -> Result<Review> {
             });
         }
     }
-    let comparisons = y1_comparison(&main.check, extra.first().map(|s| &s.check));
+    // Y1 is a circle experiment: a set point or another reference has no row of it.
+    let comparisons = if matches!(setup.reference, Reference::Circle { .. }) {
+        y1_comparison(&main.check, extra.first().map(|s| &s.check))
+    } else {
+        Vec::new()
+    };
     Ok(Review {
         main,
         extra,

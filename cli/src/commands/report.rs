@@ -53,12 +53,16 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<Outcome> {
         let s = &sc.check.summary;
         line!("{}: {}", sc.title, sc.run.end.reason);
         line!(
-            "  radial error inside {:.2} mm from {}; mean radius {:.4} cm; max |V| {:.2} V; torques [{:.4}, {:.4}] N m; min tension {:.3} N",
+            "  radial error inside {:.2} mm from {}; mean radius {}; max |V| {:.2} V; torques [{:.4}, {:.4}] N m; min tension {:.3} N",
             1e3 * s.settle_band,
             s.radial_settle_time
                 .map(|t| format!("{:.1} ms", 1e3 * t))
                 .unwrap_or_else(|| "never".into()),
-            1e2 * s.steady_radius,
+            if s.steady_radius.is_finite() {
+                format!("{:.4} cm", 1e2 * s.steady_radius)
+            } else {
+                "none (not a circle)".into()
+            },
             s.max_abs_voltage,
             s.torque_range[0],
             s.torque_range[1],

@@ -51,7 +51,12 @@ pub(super) fn summary_table(sc: &Scenario) -> Result<Table, ReportError> {
         ],
         vec![
             Cell::from("mean radius, second half"),
-            Cell::Number(s.steady_radius),
+            // A reference that is not a circle has no radius.
+            if s.steady_radius.is_finite() {
+                Cell::Number(s.steady_radius)
+            } else {
+                Cell::from("not a circle")
+            },
             Cell::from("m"),
         ],
         vec![
