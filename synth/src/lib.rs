@@ -12,7 +12,10 @@
 //!   typed configuration.
 //! - [`structure`]: `ctrb`, `obsv`, controllability rank, PBH stabilizability/detectability.
 //! - [`place`]: pole placement (Hessenberg-Ackermann, KNV0) and its observer dual.
-//! - [`observer`]: the decentralized disturbance observer [Y97 (3.37)-(3.39)].
+//! - [`observer`]: the decentralized disturbance observer [Y97 (3.37)-(3.39)] and the
+//!   velocity filter [Y97 (4.9)-(4.13)] ([`VelocityFilter`]).
+//! - [`decentralized`]: decentralized control of the stiff rig [Y97 3.2], each motor alone
+//!   with its disturbance observer ([`DecentralizedController`]).
 //! - [`care`], [`dare`]: algebraic Riccati equations ([`riccati`]).
 //! - [`lyap`], [`dlyap`], [`sylvester`]: Lyapunov, Stein and Sylvester equations ([`lyapunov`]).
 //! - [`lqr`], [`dlqr`], [`lqe`] / [`kalman`], [`dlqe`]: optimal regulators and estimators.
@@ -26,6 +29,7 @@ pub mod allocation;
 pub mod bias_allocation;
 pub use linalg::convert as dense;
 pub mod controller;
+pub mod decentralized;
 pub mod error;
 pub mod gains;
 pub mod laws;
@@ -53,7 +57,12 @@ pub use laws::{
 };
 pub use lqr::{dlqe, dlqr, kalman, lqe, lqr, LqeSolution, LqrSolution};
 pub use lyapunov::{dlyap, dlyap_t, lyap, lyap_t, sylvester, LyapunovSolution, LyapunovStatus};
+pub use decentralized::{
+    motor_certificate, DecentralizedCommand, DecentralizedController, DecentralizedDesign,
+    MotorCertificate, VelocitySource,
+};
 pub use observer::decentralized::{disturbance_observer_gains, DecentralizedObserverGains};
+pub use observer::velocity_filter::VelocityFilter;
 pub use place::{acker, place, place_observer, PlaceObserverSolution, PlaceSolution, PlaceStatus};
 pub use reference::{Reference, ReferencePoint, Space};
 pub use riccati::{

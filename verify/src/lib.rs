@@ -2,6 +2,8 @@
 //!
 //! - [`Setup`]: what one closed-loop run needs, as typed values.
 //! - [`run_closed_loop`]: simulates a setup and records every output sample.
+//! - [`run_decentralized`]: the decentralized controller [Y97 3.2] on the stiff rig
+//!   ([`DecentralizedSetup`]), with its observers in the loop.
 //! - [`review`]: the scenarios of a setup (its own run, the start at the circle's
 //!   centre), their checks and the paper-vs-ours rows.
 //! - [`check_run`]: torques, tensions and voltages of a closed-loop run, with counterexamples.
@@ -18,8 +20,10 @@
 
 pub mod certify;
 pub mod closed_loop;
+pub mod decentralized_run;
 pub mod error;
 pub mod experiments;
+mod filtered;
 pub mod identities;
 pub mod interval;
 pub mod merge;
@@ -32,13 +36,17 @@ pub mod suite;
 pub mod testing;
 
 pub use closed_loop::{check_run, LoopCheck, PropertyCheck, TrackingSummary};
+pub use decentralized_run::{
+    run_decentralized, DecentralizedRun, DecentralizedSample, DecentralizedSetup,
+    DecentralizedSummary, DEFAULT_CONTROL_PERIOD,
+};
 pub use error::{Result, VerifyError};
 pub use experiments::{y1_comparison, PaperComparison};
 pub use identities::{identity_residuals, IdentityResiduals, IdentityWorkspace};
 pub use merge::merge;
 pub use property::{check, Property, PropertyReport, SampleOptions, Status};
 pub use review::{review, Review, Scenario};
-pub use run::{run_closed_loop, ClosedLoopRun, LoopSample, RunEnd};
+pub use run::{run_closed_loop, run_closed_loop_filtered, ClosedLoopRun, LoopSample, RunEnd};
 pub use sampling::{Block, Domain, Sampler};
 pub use setup::{IntegratorKind, Setup, SimulationDesign};
 pub use suite::{verify_model, verify_setup, SuiteOptions, PROPERTIES};

@@ -4,10 +4,11 @@
 use agon_plant::sim::{simulate, Method, SimOptions, SimStatus};
 use agon_plant::tendon::{StiffTendonDynamics, LEFT_WORKSPACE};
 use agon_plant::{DcMotor, NaturalSystem, PlantError, PlantModel, StiffTendonPositioner};
-use agon_synth::{Reference, StiffTendonController};
+use agon_synth::{Reference, StiffTendonController, VelocityFilter};
 use serde::Serialize;
 
 use crate::error::{Result, VerifyError};
+use crate::filtered::{FilteredController, FilteredDynamics};
 use crate::setup::{IntegratorKind, Setup};
 
 /// One output sample of a closed-loop run.
@@ -75,6 +76,21 @@ pub struct ClosedLoopRun {
 /// law's, the allocation's, the model's and the simulator's errors for malformed
 /// input, each as its own type.
 pub fn run_closed_loop(setup: &Setup) -> Result<ClosedLoopRun> {
+    run_with(setup, None)
+}
+
+/// [`run_closed_loop`] with the law fed the filtered velocities
+/// `vhat = b s / (s + a) q` of [`VelocityFilter`] [Y97 (4.9)-(4.13)] instead of the
+/// true `qd` (docs/models.md 4.6): the filter's states are integrated with the plant
+/// from `vhat(0) = qd0`, and the record shows the true motion (docs/experiments.md Y3).
+///
+/// # Errors
+/// As [`run_closed_loop`].
+pub fn run_closed_loop_filtered(setup: &Setup, filter: &VelocityFilter) -> Result<ClosedLoopRun> {
+    run_with(setup, Some(filter))
+}
+
+fn run_with(setup: &Setup, filter: Option<&VelocityFilter>) -> Result<ClosedLoopRun> {
     let PlantModel::TendonStiff(model) = &setup.plant else {
         return Err(VerifyError::Plant(PlantError::InvalidOptions {
             what: "plant.kind".into(),
@@ -95,8 +111,29 @@ pub fn run_closed_loop(setup: &Setup) -> Result<ClosedLoopRun> {
         }
     };
     let opts = SimOptions::new(0.0, s.duration, s.output_step, method);
-    let x0: Vec<f64> = setup.q0.iter().chain(&setup.qd0).copied().collect();
-    let traj = match simulate(&dynamics, &mut ctrl, &x0, &opts) {
+    let mut x0: Vec<f64> = setup.q0.iter().chain(&setup.qd0).copied().collect();
+    let simulated = match filter {
+        None => simulate(&dynamics, &mut ctrl, &x0, &opts),
+        Some(&filter) => {
+            let nq = model.nq();
+            for k in 0..nq {
+                x0.push(filter.initial_state(setup.q0[k], setup.qd0[k]));
+            }
+            let fd = FilteredDynamics {
+                inner: &dynamics,
+                nq,
+                filter,
+            };
+            let mut fc = FilteredController {
+                inner: &mut ctrl,
+                nq,
+                filter,
+                seen: vec![0.0; 2 * nq],
+            };
+            simulate(&fd, &mut fc, &x0, &opts)
+        }
+    };
+    let traj = match simulated {
         Ok(traj) => traj,
         // The law's or allocation's own error, not the simulator's word for it.
         Err(e) => {
@@ -190,9 +227,9 @@ fn sample(
     let (Some(x), Some(u)) = (traj.x_at(i), traj.u_at(i)) else {
         return Ok(None);
     };
-    // x = (q, qd) with nq = 2 entries each: the rig is planar, and a sample's
+    // x = (q, qd[, xi]) with nq = 2 entries each: the rig is planar, and a sample's
     // position fields are planar points.
-    let (q, qd) = x.split_at(model.nq());
+    let (q, qd) = (&x[..2], &x[2..4]);
     if x.iter().chain(u).any(|v| !v.is_finite()) || model.check_configuration(q).is_err() {
         return Ok(None);
     }
