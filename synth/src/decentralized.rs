@@ -273,8 +273,7 @@ impl<'a> DecentralizedController<'a> {
         for (i, td) in g.tendons(Vector2::new(pt.q[0], pt.q[1])).enumerate() {
             c.theta_d[i] = (self.l0[i] - td.length) / r;
             c.thetad_d[i] = td.direction.dot(&qd_d) / r;
-            c.thetadd_d[i] =
-                (td.direction.dot(&qdd_d) + td.direction_rate(qd_d).dot(&qd_d)) / r;
+            c.thetadd_d[i] = (td.direction.dot(&qdd_d) + td.direction_rate(qd_d).dot(&qd_d)) / r;
         }
         g.kinematics_into(q, qd, LengthFormula::SqrtSum, &mut self.kin)?;
         for i in 0..n {

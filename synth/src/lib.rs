@@ -49,6 +49,10 @@ pub use allocation::{
 };
 pub use bias_allocation::{bias_allocation, bias_allocation_into, BiasAllocation, BoundViolation};
 pub use controller::{AllocationKind, ControllerDesign, StiffTendonController};
+pub use decentralized::{
+    motor_certificate, DecentralizedCommand, DecentralizedController, DecentralizedDesign,
+    MotorCertificate, VelocitySource,
+};
 pub use error::{Bound, BoundsError, Result, SynthError};
 pub use gains::{pd_gains, scale_gains, PdGains, ScaledGains};
 pub use laws::{
@@ -57,10 +61,6 @@ pub use laws::{
 };
 pub use lqr::{dlqe, dlqr, kalman, lqe, lqr, LqeSolution, LqrSolution};
 pub use lyapunov::{dlyap, dlyap_t, lyap, lyap_t, sylvester, LyapunovSolution, LyapunovStatus};
-pub use decentralized::{
-    motor_certificate, DecentralizedCommand, DecentralizedController, DecentralizedDesign,
-    MotorCertificate, VelocitySource,
-};
 pub use observer::decentralized::{disturbance_observer_gains, DecentralizedObserverGains};
 pub use observer::velocity_filter::VelocityFilter;
 pub use place::{acker, place, place_observer, PlaceObserverSolution, PlaceSolution, PlaceStatus};

@@ -72,7 +72,8 @@ fn y10_certificates_exist_for_both_estimated_velocities() {
     let obs = motor_certificate(&design(50.0, 15.0, VelocitySource::Observer), 0.01, 1e-6).unwrap();
     assert!(obs.hurwitz && obs.p.is_some());
     let f = VelocityFilter::unit_gain(1000.0).unwrap();
-    let fil = motor_certificate(&design(50.0, 15.0, VelocitySource::Filter(f)), 0.01, 1e-6).unwrap();
+    let fil =
+        motor_certificate(&design(50.0, 15.0, VelocitySource::Filter(f)), 0.01, 1e-6).unwrap();
     assert!(fil.hurwitz && fil.p.is_some());
     assert_eq!(fil.f.nrows(), 6);
     // An observer with the wrong sign of k_3 is not refused: the certificate says no.
@@ -104,14 +105,17 @@ fn the_base_torque_lies_in_the_null_space() {
         let cmd = c.command();
         assert!(cmd.correction.iter().all(|d| d.abs() < 1e-18), "{cmd:?}");
         assert_eq!(cmd.torques, cmd.base);
-        let w = rig.generalized_force(&q0, &[0.0, 0.0], &cmd.torques).unwrap();
+        let w = rig
+            .generalized_force(&q0, &[0.0, 0.0], &cmd.torques)
+            .unwrap();
         assert!(w.norm() < 1e-15, "{w}");
         if q0 == [0.0, 0.0] {
             assert!(cmd.base.iter().all(|t| (t - 0.05).abs() < 1e-15));
         }
         // The observer rests too: zero innovation, zero input.
         let mut rates = vec![1.0; xc.len()];
-        c.state_rates_into(&q0, &xc, &cmd.correction, &mut rates).unwrap();
+        c.state_rates_into(&q0, &xc, &cmd.correction, &mut rates)
+            .unwrap();
         assert!(rates.iter().all(|r| *r == 0.0));
     }
 }
@@ -134,10 +138,15 @@ fn the_motor_reference_follows_the_tendon_lengths() {
     )
     .unwrap();
     let xc = c.initial_states();
-    c.command_into(0.0, &[0.03, 0.0], &[0.0, 0.15], &xc).unwrap();
+    c.command_into(0.0, &[0.03, 0.0], &[0.0, 0.15], &xc)
+        .unwrap();
     let cmd = c.command();
     assert!(cmd.theta_d[2].abs() < 1e-15 && cmd.thetad_d[2].abs() < 1e-12);
-    assert!((cmd.thetadd_d[2] + 120.0).abs() < 1e-9, "{}", cmd.thetadd_d[2]);
+    assert!(
+        (cmd.thetadd_d[2] + 120.0).abs() < 1e-9,
+        "{}",
+        cmd.thetadd_d[2]
+    );
     // Started on the reference with its velocity: the correction is J thetadd_d.
     assert!((cmd.correction[2] + 1e-6 * 120.0).abs() < 1e-15);
 }
@@ -189,7 +198,14 @@ fn the_filter_lyapunov_function_decreases_along_a_set_point_loop() {
         }
         Ok(())
     });
-    let x0 = [0.0, 0.0, 0.0, 0.0, f.initial_state(0.0, 0.0), f.initial_state(0.0, 0.0)];
+    let x0 = [
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        f.initial_state(0.0, 0.0),
+        f.initial_state(0.0, 0.0),
+    ];
     let dt = 1e-3;
     let opts = SimOptions::new(0.0, 1.0, dt, Method::Rk4 { h: 1e-5 });
     let traj = simulate(&dyn_, &mut ZeroController::new(0), &x0, &opts).unwrap();
@@ -205,7 +221,11 @@ fn the_filter_lyapunov_function_decreases_along_a_set_point_loop() {
     for k in 1..vals.len() - 1 {
         assert!(vals[k].v <= vals[k - 1].v + 1e-9 * v0, "rise at {k}");
         let fd = (vals[k + 1].v - vals[k - 1].v) / (2.0 * dt);
-        assert!((fd - vals[k].vdot).abs() < 1e-2 * max_vdot, "{k}: {fd} vs {}", vals[k].vdot);
+        assert!(
+            (fd - vals[k].vdot).abs() < 1e-2 * max_vdot,
+            "{k}: {fd} vs {}",
+            vals[k].vdot
+        );
     }
     assert!(vals.last().unwrap().v < 1e-2 * v0);
 }

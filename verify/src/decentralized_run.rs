@@ -60,7 +60,11 @@ impl DecentralizedSetup {
     ///
     /// # Errors
     /// As [`agon_synth::Reference::circle`].
-    pub fn thesis_circle(radius: f64, start: [f64; 2], design: DecentralizedDesign) -> Result<Self> {
+    pub fn thesis_circle(
+        radius: f64,
+        start: [f64; 2],
+        design: DecentralizedDesign,
+    ) -> Result<Self> {
         Ok(Self {
             plant: StiffTendonPositioner::thesis_rig(),
             motor: DcMotor::clifton_jdth_2250(),
@@ -185,9 +189,9 @@ impl Dynamics for LoopDynamics<'_> {
         let (xd_qd, xd_c) = rest.split_at_mut(2);
         xd_q.copy_from_slice(qd);
         let plant = self.model.acceleration_into(q, qd, &u[..n], xd_qd);
-        let ctrl = plant.map_err(SynthError::Plant).and_then(|()| {
-            self.ctrl.state_rates_into(q, xc, &u[n..], xd_c)
-        });
+        let ctrl = plant
+            .map_err(SynthError::Plant)
+            .and_then(|()| self.ctrl.state_rates_into(q, xc, &u[n..], xd_c));
         match ctrl {
             Ok(()) => Ok(()),
             // Leaving the workspace is an outcome: a NaN derivative stops the run,
@@ -403,12 +407,17 @@ fn summarize(
     end: String,
     stopped_at: Option<f64>,
 ) -> DecentralizedSummary {
-    let settled: Vec<&DecentralizedSample> =
-        samples.iter().filter(|s| s.t >= setup.settle_time).collect();
+    let settled: Vec<&DecentralizedSample> = samples
+        .iter()
+        .filter(|s| s.t >= setup.settle_time)
+        .collect();
     let (orbit_error, orbit_error_rms, tracking_error) = if settled.is_empty() {
         (f64::NAN, f64::NAN, f64::NAN)
     } else {
-        let max_r = settled.iter().map(|s| s.radial_error.abs()).fold(0.0, f64::max);
+        let max_r = settled
+            .iter()
+            .map(|s| s.radial_error.abs())
+            .fold(0.0, f64::max);
         let rms = (settled.iter().map(|s| s.radial_error.powi(2)).sum::<f64>()
             / settled.len() as f64)
             .sqrt();

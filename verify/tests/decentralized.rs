@@ -11,8 +11,8 @@ use agon_synth::{
     VelocityFilter, VelocitySource,
 };
 use agon_verify::{
-    run_closed_loop, run_closed_loop_filtered, run_decentralized, ClosedLoopRun,
-    DecentralizedRun, DecentralizedSetup, IntegratorKind, Setup, SimulationDesign,
+    run_closed_loop, run_closed_loop_filtered, run_decentralized, ClosedLoopRun, DecentralizedRun,
+    DecentralizedSetup, IntegratorKind, Setup, SimulationDesign,
 };
 
 /// The thesis's decentralized gains with its observer k = (100, 3100, -3) (Y11) and
@@ -51,7 +51,10 @@ fn y8_decentralized_control_tracks_the_3_cm_circle_with_positive_tensions() {
     let s = &r.summary;
     assert!(s.orbit_error < 5e-5, "{s:?}");
     assert!(s.min_tension.0 > 1.0, "{s:?}");
-    assert!(s.max_abs_voltage < 24.0 && s.voltage_violations == 0, "{s:?}");
+    assert!(
+        s.max_abs_voltage < 24.0 && s.voltage_violations == 0,
+        "{s:?}"
+    );
     assert!(s.orbit_growth < 1.0, "{s:?}");
     assert_eq!(s.lost_at, None);
     assert_eq!(r.samples.len(), 3001);
