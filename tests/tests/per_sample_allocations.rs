@@ -276,3 +276,49 @@ fn elastic_rig_rhs_and_events_allocate_nothing() {
     });
     assert_eq!(info.count_total, 0);
 }
+
+/// The decentralized controller's per-sample path (docs/models.md 4.5): the command
+/// (motor references through the tendon lengths, the base torque by the bias
+/// allocation of `w = 0`, the corrections) and the observers' rates allocate nothing
+/// on the thesis rig, over 1000 states near the Y8 circle after a warm-up.
+#[test]
+fn the_decentralized_command_and_observer_rates_allocate_nothing() {
+    use agon_synth::{
+        DecentralizedController, DecentralizedDesign, VelocityFilter, VelocitySource,
+    };
+    let model = StiffTendonPositioner::thesis_rig();
+    let reference = Reference::circle([0.0, 0.0], 0.04, 5.0, 0.0).expect("circle");
+    let filter = VelocityFilter::unit_gain(1000.0).expect("filter");
+    for velocity in [VelocitySource::Measured, VelocitySource::Filter(filter)] {
+        let design = DecentralizedDesign {
+            kp: 15775.36,
+            kv: 177.6,
+            bias_torque: 0.05,
+            observer: [100.0, 3100.0, -3.0],
+            velocity,
+        };
+        let mut c =
+            DecentralizedController::new(&model, design, &reference, &[0.04, 0.0]).expect("ctrl");
+        let mut xc = c.initial_states();
+        xc.iter_mut()
+            .enumerate()
+            .for_each(|(i, v)| *v = 1e-3 * i as f64);
+        let mut rates = vec![0.0; xc.len()];
+        let mut correction = [0.0; 4];
+        let mut step = |c: &mut DecentralizedController<'_>, k: usize| {
+            let (t, x) = state(k);
+            c.command_into(t, &x[..2], &x[2..], &xc).expect("command");
+            correction.copy_from_slice(&c.command().correction);
+            c.state_rates_into(&x[..2], &xc, &correction, &mut rates)
+                .expect("rates");
+            assert!(rates.iter().all(|v| v.is_finite()));
+        };
+        step(&mut c, 0);
+        let info = measure(|| {
+            for k in 1..1001 {
+                step(&mut c, k);
+            }
+        });
+        assert_eq!(info.count_total, 0, "{velocity:?}");
+    }
+}
