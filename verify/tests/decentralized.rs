@@ -210,3 +210,28 @@ fn y3_friction_opens_an_orbit_error_and_the_filter_widens_it() {
     assert!(y3f > 1.005 * y3, "{y3f} vs {y3}");
     assert!(nof > 1e-6 && nof < y3, "{nof}");
 }
+
+/// Malformed input is an error, a run that cannot go on is an outcome with its time:
+/// a start outside the workspace (|x| + |y| < 0.08 m) and k_p = 0 are refused; the
+/// 6 cm circle reaches |x| + |y| = 0.085 m, and the run stops where the reference
+/// leaves the workspace (observed t = 0.0881 s, band 0.08-0.1 s), which the summary
+/// reports as the time the loop was lost.
+#[test]
+fn bad_setups_are_errors_and_a_lost_run_says_when() {
+    let mut bad = DecentralizedSetup::thesis_circle(0.03, [0.07, 0.02], y8_design()).unwrap();
+    assert!(matches!(
+        run_decentralized(&bad),
+        Err(agon_verify::VerifyError::Synth(_))
+    ));
+    bad.q0 = [0.01, 0.01];
+    bad.design.kp = 0.0;
+    assert!(run_decentralized(&bad).is_err());
+    let wide = DecentralizedSetup::thesis_circle(0.06, [0.01, 0.01], y8_design()).unwrap();
+    let r = run_decentralized(&wide).unwrap();
+    let s = &r.summary;
+    assert!(!s.completed, "{s:?}");
+    let t = s.stopped_at.unwrap();
+    assert!(t > 0.08 && t < 0.1, "{s:?}");
+    assert_eq!(s.lost_at, Some(t));
+    assert!(r.samples.last().unwrap().t <= t);
+}
