@@ -251,12 +251,58 @@ impl<'a> DecentralizedController<'a> {
     }
 
     /// The command at time `t`, workpiece state `(q, qd)` and controller state `xc`,
-    /// into [`DecentralizedController::command`] (module docs for the equations).
+    /// into [`DecentralizedController::command`] (module docs for the equations), with
+    /// the pulley angles and rates of the stiff rig, `theta_i = (l_i0 - l_i(q)) / r`,
+    /// `thetad_i = b_i^T qd / r`.
     ///
     /// # Errors
     /// The model's errors for a state or reference point outside the workspace;
     /// wrong lengths.
     pub fn command_into(&mut self, t: f64, q: &[f64], qd: &[f64], xc: &[f64]) -> Result<()> {
+        let n = self.n_motors();
+        let r = self.model.params.pulley_radius;
+        self.model
+            .geometry
+            .kinematics_into(q, qd, LengthFormula::SqrtSum, &mut self.kin)?;
+        let c = &mut self.command;
+        for i in 0..n {
+            c.theta[i] = (self.l0[i] - self.kin.lengths[i]) / r;
+            c.thetad[i] = (self.kin.w[(0, i)] * qd[0] + self.kin.w[(1, i)] * qd[1]) / r;
+        }
+        self.finish_command(t, xc)
+    }
+
+    /// As [`DecentralizedController::command_into`] with measured pulley angles
+    /// `theta` and rates `thetad` (an elastic rig's own coordinates, zero at the
+    /// start); `q` (the workpiece position) gives only `B = r W(q)` of the base torque.
+    ///
+    /// # Errors
+    /// As [`DecentralizedController::command_into`].
+    pub fn command_with_angles_into(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        theta: &[f64],
+        thetad: &[f64],
+        xc: &[f64],
+    ) -> Result<()> {
+        let n = self.n_motors();
+        check_len("theta (pulley angles)", theta, n)?;
+        check_len("thetad (pulley rates)", thetad, n)?;
+        self.model.geometry.kinematics_into(
+            q,
+            &[0.0, 0.0],
+            LengthFormula::SqrtSum,
+            &mut self.kin,
+        )?;
+        self.command.theta.copy_from_slice(theta);
+        self.command.thetad.copy_from_slice(thetad);
+        self.finish_command(t, xc)
+    }
+
+    /// The command from the angles and rates in `self.command` and `W(q)` in
+    /// `self.kin`.
+    fn finish_command(&mut self, t: f64, xc: &[f64]) -> Result<()> {
         self.check_states(xc)?;
         let n = self.n_motors();
         let p = &self.model.params;
@@ -275,10 +321,7 @@ impl<'a> DecentralizedController<'a> {
             c.thetad_d[i] = td.direction.dot(&qd_d) / r;
             c.thetadd_d[i] = (td.direction.dot(&qdd_d) + td.direction_rate(qd_d).dot(&qd_d)) / r;
         }
-        g.kinematics_into(q, qd, LengthFormula::SqrtSum, &mut self.kin)?;
         for i in 0..n {
-            c.theta[i] = (self.l0[i] - self.kin.lengths[i]) / r;
-            c.thetad[i] = (self.kin.w[(0, i)] * qd[0] + self.kin.w[(1, i)] * qd[1]) / r;
             c.thetad_used[i] = match self.design.velocity {
                 VelocitySource::Measured => c.thetad[i],
                 VelocitySource::Observer => xc[n + i],
@@ -318,6 +361,41 @@ impl<'a> DecentralizedController<'a> {
         correction: &[f64],
         out: &mut [f64],
     ) -> Result<()> {
+        self.model.check_configuration(q)?;
+        let r = self.model.params.pulley_radius;
+        let tendons = self.model.geometry.tendons(Vector2::new(q[0], q[1]));
+        let l0 = &self.l0;
+        self.rates(
+            tendons.enumerate().map(|(i, t)| (l0[i] - t.length) / r),
+            xc,
+            correction,
+            out,
+        )
+    }
+
+    /// As [`DecentralizedController::state_rates_into`] with measured pulley angles
+    /// `theta`.
+    ///
+    /// # Errors
+    /// Wrong lengths.
+    pub fn state_rates_with_angles_into(
+        &self,
+        theta: &[f64],
+        xc: &[f64],
+        correction: &[f64],
+        out: &mut [f64],
+    ) -> Result<()> {
+        check_len("theta (pulley angles)", theta, self.n_motors())?;
+        self.rates(theta.iter().copied(), xc, correction, out)
+    }
+
+    fn rates(
+        &self,
+        angles: impl Iterator<Item = f64>,
+        xc: &[f64],
+        correction: &[f64],
+        out: &mut [f64],
+    ) -> Result<()> {
         self.check_states(xc)?;
         let n = self.n_motors();
         if correction.len() != n || out.len() != xc.len() {
@@ -327,13 +405,10 @@ impl<'a> DecentralizedController<'a> {
                 got: format!("{} and {}", correction.len(), out.len()),
             });
         }
-        self.model.check_configuration(q)?;
         let p = &self.model.params;
         let (r, j) = (p.pulley_radius, p.rotor_inertia);
         let [k1, k2, k3] = self.design.observer;
-        let tendons = self.model.geometry.tendons(Vector2::new(q[0], q[1]));
-        for (i, t) in tendons.enumerate() {
-            let theta = (self.l0[i] - t.length) / r;
+        for (i, theta) in angles.enumerate().take(n) {
             let innov = theta - xc[i];
             out[i] = xc[n + i] + k1 * innov;
             out[n + i] = (correction[i] - r * xc[2 * n + i]) / j + k2 * innov;

@@ -229,3 +229,44 @@ fn the_filter_lyapunov_function_decreases_along_a_set_point_loop() {
     }
     assert!(vals.last().unwrap().v < 1e-2 * v0);
 }
+
+/// The measured-angle entry points (an elastic rig's own pulley coordinates) give the
+/// stiff rig's command and rates when fed the stiff angles
+/// `theta_i = (l_i(q0) - l_i(q)) / r`, `thetad_i = b_i^T qd / r`: equal to 1e-15
+/// relative (the same arithmetic on equal inputs, up to the angles' rounding).
+#[test]
+fn the_measured_angle_entry_points_agree_with_the_stiff_angles() {
+    let rig = StiffTendonPositioner::thesis_rig();
+    let reference = Reference::circle([0.0, 0.0], 0.03, 5.0, 0.4).unwrap();
+    let f = VelocityFilter::unit_gain(500.0).unwrap();
+    let q0 = [0.01, 0.01];
+    let mut c = DecentralizedController::new(
+        &rig,
+        design(15775.36, 177.6, VelocitySource::Filter(f)),
+        &reference,
+        &q0,
+    )
+    .unwrap();
+    let xc: Vec<f64> = (0..c.n_states()).map(|i| 1e-3 * (i as f64).sin()).collect();
+    let (q, qd) = ([0.012, 0.004], [0.05, -0.1]);
+    c.command_into(0.3, &q, &qd, &xc).unwrap();
+    let stiff = c.command().clone();
+    let mut r1 = vec![0.0; xc.len()];
+    c.state_rates_into(&q, &xc, &stiff.correction, &mut r1)
+        .unwrap();
+    c.command_with_angles_into(0.3, &q, &stiff.theta, &stiff.thetad, &xc)
+        .unwrap();
+    let meas = c.command().clone();
+    let mut r2 = vec![0.0; xc.len()];
+    c.state_rates_with_angles_into(&stiff.theta, &xc, &stiff.correction, &mut r2)
+        .unwrap();
+    for (a, b) in stiff.torques.iter().zip(&meas.torques) {
+        assert!((a - b).abs() <= 1e-15 * a.abs().max(1e-3), "{a} vs {b}");
+    }
+    for (a, b) in r1.iter().zip(&r2) {
+        assert!((a - b).abs() <= 1e-12 * a.abs().max(1.0), "{a} vs {b}");
+    }
+    assert!(c
+        .command_with_angles_into(0.3, &q, &[0.0; 3], &stiff.thetad, &xc)
+        .is_err());
+}
