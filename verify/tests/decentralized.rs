@@ -98,6 +98,14 @@ fn y9_at_4_cm_keeps_tracking_with_a_smaller_tension_margin() {
     let s8 = run(0.03, y8_design()).summary;
     assert!(s9.orbit_error > s8.orbit_error, "{s9:?} vs {s8:?}");
     assert!(s9.min_tension.0 < s8.min_tension.0 - 0.5);
+    // Where the model does break: the smallest tension falls with the radius (in the
+    // pull-in transient from (0.01, 0.01), at about 0.13 s) and crosses zero between
+    // 5.5 cm (observed 0.086 N) and 5.6 cm (-0.022 N at 0.129 s): a real tendon would
+    // go slack there, which the stiff model cannot show.
+    let at = |radius: f64| run(radius, y8_design()).summary.min_tension;
+    let (f55, f56) = (at(0.055), at(0.056));
+    assert!(f55.0 > 0.0 && f56.0 < 0.0, "{f55:?} {f56:?}");
+    assert!(f56.1 > 0.1 && f56.1 < 0.2, "{f56:?}");
 }
 
 /// docs/experiments.md Y10: with estimated velocities and the thesis's low gains
