@@ -217,6 +217,34 @@ impl<'a> StiffTendonController<'a> {
     /// The model's errors for a bad state.
     pub fn torques_into(&mut self, t: f64, q: &[f64], qd: &[f64], out: &mut [f64]) -> Result<bool> {
         self.law_wrench(t, q, qd)?;
+        self.allocate_wrench(q, out)
+    }
+
+    /// As [`StiffTendonController::torques_into`] for the law's wrench plus `extra`
+    /// (`nq` entries, in the law's units): `T` allocates `w(t, q, qd) + extra`. A
+    /// composite law uses it to add a robustness term before the allocation
+    /// (docs/models.md 4.4); `extra = 0` gives `torques_into`.
+    ///
+    /// # Errors
+    /// As [`StiffTendonController::torques_into`], or an `extra` of the wrong length.
+    pub fn torques_with_into(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        extra: &[f64],
+        out: &mut [f64],
+    ) -> Result<bool> {
+        self.law_wrench(t, q, qd)?;
+        crate::error::check_len("extra wrench", extra, self.w.len())?;
+        for (w, e) in self.w.iter_mut().zip(extra) {
+            *w += e;
+        }
+        self.allocate_wrench(q, out)
+    }
+
+    /// Allocates the wrench last computed (`self.w`) at `q` into `out`.
+    fn allocate_wrench(&mut self, q: &[f64], out: &mut [f64]) -> Result<bool> {
         if !self.w.iter().all(|v| v.is_finite()) {
             // The law's wrench overflowed (a diverging run): no torques exist.
             out.fill(f64::NAN);

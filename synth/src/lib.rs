@@ -10,6 +10,8 @@
 //! - [`Reference`]: the reference `q_d(t)` a law tracks.
 //! - [`controller`]: the stiff-tendon controller (a law, then the allocation) and its
 //!   typed configuration.
+//! - [`elastic`]: the elastic rig's composite law (slow + fast, sliding-mode term), its LPV
+//!   model and the nominal-point LQG observer [Y97 3.1.2, 4.3].
 //! - [`structure`]: `ctrb`, `obsv`, controllability rank, PBH stabilizability/detectability.
 //! - [`place`]: pole placement (Hessenberg-Ackermann, KNV0) and its observer dual.
 //! - [`observer`]: the decentralized disturbance observer [Y97 (3.37)-(3.39)].
@@ -26,6 +28,7 @@ pub mod allocation;
 pub mod bias_allocation;
 pub use linalg::convert as dense;
 pub mod controller;
+pub mod elastic;
 pub mod error;
 pub mod gains;
 pub mod laws;
@@ -45,6 +48,10 @@ pub use allocation::{
 };
 pub use bias_allocation::{bias_allocation, bias_allocation_into, BiasAllocation, BoundViolation};
 pub use controller::{AllocationKind, ControllerDesign, StiffTendonController};
+pub use elastic::{
+    rest_pretension, CompositeController, CompositeDesign, CompositeLyapunov, ElasticLpv,
+    ElasticObserver, EtaRate, FastGains, ObserverDesign, ObserverWeights, SlidingMode,
+};
 pub use error::{Bound, BoundsError, Result, SynthError};
 pub use gains::{pd_gains, scale_gains, PdGains, ScaledGains};
 pub use laws::{

@@ -2,6 +2,8 @@
 //!
 //! - [`Setup`]: what one closed-loop run needs, as typed values.
 //! - [`run_closed_loop`]: simulates a setup and records every output sample.
+//! - [`run_elastic`]: the elastic rig under the composite law (and its observer), with
+//!   its record and summary ([`ElasticSetup`], [`ElasticRun`]).
 //! - [`review`]: the scenarios of a setup (its own run, the start at the circle's
 //!   centre), their checks and the paper-vs-ours rows.
 //! - [`check_run`]: torques, tensions and voltages of a closed-loop run, with counterexamples.
@@ -18,6 +20,7 @@
 
 pub mod certify;
 pub mod closed_loop;
+pub mod elastic_run;
 pub mod error;
 pub mod experiments;
 pub mod identities;
@@ -32,6 +35,10 @@ pub mod suite;
 pub mod testing;
 
 pub use closed_loop::{check_run, LoopCheck, PropertyCheck, TrackingSummary};
+pub use elastic_run::{
+    run_elastic, ElasticRow, ElasticRun, ElasticSample, ElasticSetup, ElasticSummary, Pretension,
+    SlackEvent, DEFAULT_CONTROL_PERIOD,
+};
 pub use error::{Result, VerifyError};
 pub use experiments::{y1_comparison, PaperComparison};
 pub use identities::{identity_residuals, IdentityResiduals, IdentityWorkspace};

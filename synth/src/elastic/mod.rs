@@ -1,0 +1,18 @@
+//! Control of the elastic-tendon rig [Y97 3.1.2, 4.3]: the composite (slow + fast) law
+//! with the optional sliding-mode term, the LPV model of docs/models.md 2.3 and the
+//! nominal-point LQG observer that feeds the law with estimates.
+//!
+//! - [`lpv`]: `xd = F(q) x + G T`, `y = H x` with `x = (q, qd, v, z)`, for any tendon count.
+//! - [`composite`]: `T = T_s + T_f` [Y97 (3.26)-(3.29)], docs/models.md 4.4.
+//! - [`observer`]: `xhat' = F(q) xhat + L (y - H xhat) + G T` with an LQE gain at `q = 0`.
+
+pub mod composite;
+pub mod lpv;
+pub mod observer;
+
+pub use composite::{
+    rest_pretension, CompositeController, CompositeDesign, CompositeLyapunov, EtaRate, FastGains,
+    SlidingMode,
+};
+pub use lpv::ElasticLpv;
+pub use observer::{ElasticObserver, ObserverDesign, ObserverWeights};
