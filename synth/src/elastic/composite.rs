@@ -148,6 +148,20 @@ impl CompositeDesign {
 /// `q0` outside the workspace; the allocator's errors; [`SynthError::OutOfRange`]
 /// when the zero wrench cannot be allocated within the bounds (the QP) or a
 /// tension is not positive.
+///
+/// # Examples
+/// ```
+/// use agon_plant::ElasticTendonPositioner;
+/// use agon_synth::{rest_pretension, CompositeDesign};
+/// let stiff = ElasticTendonPositioner::thesis_rig().stiff_limit();
+/// let slow = CompositeDesign::thesis(false).unwrap().slow;
+/// // At the origin the bias N = 0.05 N m lies in the null space: f = N / r = 5 N each.
+/// let f = rest_pretension(&stiff, &slow, &[0.0, 0.0]).unwrap();
+/// assert!(f.iter().all(|fi| (fi - 5.0).abs() < 1e-12));
+/// ```
+///
+/// # References
+/// [Y97] eq. (3.6); docs/models.md 2.2, 6.4.
 pub fn rest_pretension(
     stiff: &StiffTendonPositioner,
     slow: &ControllerDesign,
@@ -182,7 +196,7 @@ pub fn rest_pretension(
         });
     }
     let f: Vec<f64> = a.torques.iter().map(|t| t / r).collect();
-    if let Some(&bad) = f.iter().find(|v| !(**v > 0.0)) {
+    if let Some(&bad) = f.iter().find(|v| !v.is_finite() || **v <= 0.0) {
         return Err(SynthError::OutOfRange {
             what: "pretension (allocation of the zero wrench at q0)".into(),
             expected: "positive tensions".into(),

@@ -25,6 +25,19 @@ use crate::error::{Result, SynthError};
 /// This is the one place the code builds `F(q)`, `G` and `H` (the robust observer of
 /// docs/models.md 4.6 reuses it).
 ///
+/// # Examples
+/// ```
+/// use agon_plant::ElasticTendonPositioner;
+/// use agon_synth::ElasticLpv;
+/// let lpv = ElasticLpv::new(&ElasticTendonPositioner::thesis_rig());
+/// let f = lpv.f(&[0.0, 0.0]).unwrap();
+/// // Thesis rig at the origin: tendon 3 pulls along +x, so xdd = z_3 / m = 100 z_3,
+/// // and its tension rises at k (v_3 - xd): F = 1000 there; r^2 / J = 100.
+/// assert_eq!((f[(2, 10)], f[(10, 2)], f[(10, 6)]), (100.0, -1000.0, 1000.0));
+/// assert!((f[(6, 10)] + 100.0).abs() < 1e-12);
+/// assert_eq!(lpv.g()[(6, 2)], 1e4); // D = r / J
+/// ```
+///
 /// # References
 /// [Y97] 4.3, Theorem 2; docs/models.md 2.3.
 #[derive(Debug, Clone, PartialEq)]
@@ -181,9 +194,10 @@ mod tests {
         let model = ElasticTendonPositioner::thesis_rig();
         let lpv = ElasticLpv::new(&model);
         let n = 4;
-        // q = (0.01, -0.005), small pulley angles keep every tendon taut.
+        // q = (2, -1) mm and pulley angles of a few hundredths of a radian keep every
+        // tendon taut (the preset's extension at rest is 5 mm).
         let xp = [
-            0.01, -0.005, 0.3, -0.2, 0.1, 0.4, 0.05, -0.02, 0.5, -1.0, 2.0, 0.7,
+            0.002, -0.001, 0.05, -0.02, 0.01, 0.04, 0.05, -0.02, 0.5, -1.0, 2.0, 0.7,
         ];
         let torques = [0.05, 0.06, 0.04, 0.07];
         let nq = 2 + n;

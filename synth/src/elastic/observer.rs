@@ -26,15 +26,15 @@ impl ObserverWeights {
     /// own): positions measured to 1e-5 m and tensions to 1e-2 N (an encoder count and
     /// a load cell's resolution); process noise 1e-4 m/s on `q`, 1 m/s^2 on `qd`
     /// (a tenth of the circle's 1 m/s^2 centripetal acceleration, per sqrt(s)), 1 m/s
-    /// on `v` and 10 N/s on `z`. They give estimator poles between about
-    /// -50 and -3000 rad/s (see the tests), fast against the 20 Hz slow loop and
-    /// sampled well at 1e-4 s.
+    /// on `v` and 10 N/s on `z`. On the thesis rig they give estimator poles between
+    /// -124 and -880 rad/s at `q = 0` (docs/experiments.md Y7), fast against the 20 Hz
+    /// slow loop and sampled well at 1e-4 s.
     pub fn thesis(n_tendons: usize) -> Self {
         let mut process = vec![1e-4, 1e-4, 1.0, 1.0];
-        process.extend(std::iter::repeat(1.0).take(n_tendons));
-        process.extend(std::iter::repeat(10.0).take(n_tendons));
+        process.extend(std::iter::repeat_n(1.0, n_tendons));
+        process.extend(std::iter::repeat_n(10.0, n_tendons));
         let mut measurement = vec![1e-5, 1e-5];
-        measurement.extend(std::iter::repeat(1e-2).take(n_tendons));
+        measurement.extend(std::iter::repeat_n(1e-2, n_tendons));
         Self {
             process,
             measurement,
@@ -116,6 +116,7 @@ impl ElasticObserver {
     ) -> Result<Self> {
         let lpv = ElasticLpv::new(model);
         let (nx, ny, n) = (lpv.nx(), lpv.ny(), lpv.n_tendons());
+        debug_assert_eq!(nx, 4 + 2 * n);
         let w = &design.weights;
         for (what, v, len) in [
             ("observer process noise", &w.process, nx),
@@ -124,7 +125,7 @@ impl ElasticObserver {
         ] {
             crate::error::check_len(what, v, len)?;
         }
-        if let Some(&bad) = w.measurement.iter().find(|v| !(**v > 0.0)) {
+        if let Some(&bad) = w.measurement.iter().find(|v| **v <= 0.0) {
             return Err(SynthError::OutOfRange {
                 what: "observer measurement noise".into(),
                 expected: "positive standard deviations".into(),
@@ -171,7 +172,6 @@ impl ElasticObserver {
         let norm = (0..nx)
             .map(|i| closed.row(i).iter().map(|v| v.abs()).sum::<f64>())
             .fold(0.0, f64::max);
-        let _ = n;
         Ok(Self {
             stiffness: model.stiffness,
             g: lpv.g(),
@@ -254,7 +254,7 @@ impl ElasticObserver {
             return Ok(());
         };
         let dt = t - t0;
-        if !(dt >= 0.0) {
+        if dt.is_nan() || dt < 0.0 {
             return Err(SynthError::OutOfRange {
                 what: "observer time (calls must move forward: sampled control)".into(),
                 expected: format!("t >= {t0}"),
