@@ -5,8 +5,8 @@ use agon_plant::sim::{simulate, ControlMode, Method, SimOptions, SimStatus};
 use agon_plant::tendon::ElasticTendonDynamics;
 use agon_plant::{DcMotor, ElasticTendonPositioner, NaturalSystem, PlantError};
 use agon_synth::{
-    rest_pretension, CompositeController, CompositeDesign, ElasticLpv, ElasticObserver,
-    ObserverDesign, Reference,
+    rest_pretension, CompositeController, CompositeDesign, CompositeLyapunov, ElasticLpv,
+    ElasticObserver, ObserverDesign, Reference,
 };
 use serde::Serialize;
 
@@ -124,6 +124,9 @@ pub struct ElasticSample {
     pub eta: Vec<f64>,
     /// `|q - c| - R` for a circle, else `|q - q_ref|` (m).
     pub radial_error: f64,
+    /// The composite law's Lyapunov function and its certified derivative at the true
+    /// state ([`CompositeController::lyapunov`]).
+    pub lyapunov: CompositeLyapunov,
 }
 
 /// A tendon going slack or taut during a run.
@@ -180,6 +183,14 @@ pub struct ElasticSummary {
     pub pretension: Vec<f64>,
     /// Estimator poles `(re, im)` at the nominal point, with an observer.
     pub observer_poles: Option<Vec<(f64, f64)>>,
+    /// `[min, max]` of the composite Lyapunov function `V = V_s + V_f` over the run.
+    pub lyapunov_range: [f64; 2],
+    /// Largest certified derivative `Vdot_s + Vdot_f` over the samples where the slow
+    /// part is certified (never positive: the sum of two analytic decreases).
+    pub lyapunov_vdot_max: f64,
+    /// Fraction of the samples at which `Vdot_s <= 0` is certified (inside the
+    /// sliding term's boundary layer; all of them without a sliding term).
+    pub lyapunov_certified_fraction: f64,
 }
 
 /// A simulated elastic closed loop.
@@ -293,7 +304,6 @@ pub fn run_elastic(setup: &ElasticSetup) -> Result<ElasticRun> {
     // The record: eta from the true state with a full-state copy of the law.
     let mut probe = CompositeController::new(&plant, &stiff, &setup.design, &setup.reference)?;
     let mut samples = Vec::with_capacity(traj.len());
-    let mut tbuf = vec![0.0; n];
     for i in 0..traj.len() {
         let (Some(x), Some(u)) = (traj.x_at(i), traj.u_at(i)) else {
             break;
@@ -303,7 +313,7 @@ pub fn run_elastic(setup: &ElasticSetup) -> Result<ElasticRun> {
         }
         let t = traj.t[i];
         let (q, qd) = x.split_at(nq);
-        probe.torques_of_state(t, x, &mut tbuf)?;
+        let lyapunov = probe.lyapunov(t, x)?;
         let tensions = plant.tensions(q, qd)?;
         let voltages = u
             .iter()
@@ -325,6 +335,7 @@ pub fn run_elastic(setup: &ElasticSetup) -> Result<ElasticRun> {
             voltages,
             eta: probe.fast_variable().to_vec(),
             radial_error,
+            lyapunov,
         });
     }
     let slack_events = traj
@@ -428,6 +439,16 @@ fn summarize(samples: &[ElasticSample], reference: &Reference, i: SummaryInputs)
         }
         eta_peak = eta_peak.max(max_abs(&s.eta));
     }
+    let mut lyapunov_range = [f64::INFINITY, f64::NEG_INFINITY];
+    let (mut vdot_max, mut certified) = (f64::NEG_INFINITY, 0usize);
+    for s in samples {
+        let l = &s.lyapunov;
+        lyapunov_range = [lyapunov_range[0].min(l.v), lyapunov_range[1].max(l.v)];
+        if l.slow_certified {
+            certified += 1;
+            vdot_max = vdot_max.max(l.vdot);
+        }
+    }
     let eta_settled = settled.iter().fold(0.0, |m: f64, s| m.max(max_abs(&s.eta)));
     let level = eta_settled + 0.1 * (eta_peak - eta_settled);
     let eta_decay_time = samples
@@ -455,5 +476,8 @@ fn summarize(samples: &[ElasticSample], reference: &Reference, i: SummaryInputs)
         bound_violations: i.bound_violations,
         pretension: i.pretension,
         observer_poles: i.observer_poles,
+        lyapunov_range,
+        lyapunov_vdot_max: vdot_max,
+        lyapunov_certified_fraction: certified as f64 / samples.len().max(1) as f64,
     }
 }

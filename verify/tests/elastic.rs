@@ -27,6 +27,10 @@ fn healthy(r: &ElasticRun) {
     assert!(s.max_voltage.0 < s.voltage_limit, "{:?}", s.max_voltage);
     assert!(s.torque_range[0] > 0.0, "{:?}", s.torque_range);
     assert_eq!(s.bound_violations, 0);
+    // The certified part of the composite law's Vdot never rises above zero, and V stays
+    // finite and non-negative along the run.
+    assert!(s.lyapunov_vdot_max <= 0.0, "{}", s.lyapunov_vdot_max);
+    assert!(s.lyapunov_range[0] >= 0.0 && s.lyapunov_range[1].is_finite());
 }
 
 /// Y5: the thesis reports the radius settling at 3.86 cm. With `zbar` solved exactly
@@ -101,6 +105,8 @@ fn y7_observer_in_the_loop() {
     healthy(&r7);
     let (e6, e7) = (r6.summary.radial_error_max, r7.summary.radial_error_max);
     assert!(e7 > e6 && e7 < 3.0 * e6, "Y7 {e7} vs Y6 {e6}");
+    // After the start transient the loop runs inside the sliding term's boundary layer.
+    assert!(r7.summary.lyapunov_certified_fraction > 0.9);
     let poles = r7.summary.observer_poles.as_ref().unwrap();
     assert_eq!(poles.len(), 12);
     assert!(poles.iter().all(|p| p.0 < 0.0), "{poles:?}");
