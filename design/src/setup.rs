@@ -29,11 +29,6 @@ pub struct WorkspaceDesign {
 /// couple of minutes per run.
 pub const MAX_SIM_STEPS: f64 = 1e6;
 
-/// Control period of a design's digital controller when it names none (s): 10 kHz,
-/// the RK4 step of the shipped designs, so a sampled run evaluates the law once per
-/// step where a continuous one evaluates it at each of RK4's four stages.
-pub const DEFAULT_CONTROL_PERIOD: f64 = 1e-4;
-
 /// Most output samples a design's simulation may record (each is kept in memory).
 pub const MAX_SIM_SAMPLES: f64 = 1e6;
 
@@ -335,7 +330,8 @@ pub(crate) fn build_simulation(
                 ctx,
                 "simulation",
                 "control_period",
-                s.control_period.unwrap_or(DEFAULT_CONTROL_PERIOD),
+                s.control_period
+                    .unwrap_or(agon_verify::DEFAULT_CONTROL_PERIOD),
             )?;
             let ratio = output_step / period;
             if period > output_step || (ratio - ratio.round()).abs() > 1e-9 * ratio {

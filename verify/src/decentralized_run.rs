@@ -48,8 +48,7 @@ pub struct DecentralizedSetup {
     pub divergence_threshold: f64,
 }
 
-/// The default control period of a digital controller (s).
-pub const DEFAULT_CONTROL_PERIOD: f64 = 1e-4;
+use crate::setup::DEFAULT_CONTROL_PERIOD;
 
 impl DecentralizedSetup {
     /// The thesis rig with the Clifton motors, tracking the circle of `radius` about

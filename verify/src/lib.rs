@@ -4,6 +4,8 @@
 //! - [`run_closed_loop`]: simulates a setup and records every output sample.
 //! - [`run_decentralized`]: the decentralized controller [Y97 3.2] on the stiff rig
 //!   ([`DecentralizedSetup`]), with its observers in the loop.
+//! - [`run_elastic`]: the elastic rig under the composite law (and its observer), with
+//!   its record and summary ([`ElasticSetup`], [`ElasticRun`]).
 //! - [`review`]: the scenarios of a setup (its own run, the start at the circle's
 //!   centre), their checks and the paper-vs-ours rows.
 //! - [`check_run`]: torques, tensions and voltages of a closed-loop run, with counterexamples.
@@ -22,6 +24,7 @@
 pub mod certify;
 pub mod closed_loop;
 pub mod decentralized_run;
+pub mod elastic_run;
 pub mod error;
 pub mod experiments;
 mod filtered;
@@ -41,7 +44,11 @@ pub mod testing;
 pub use closed_loop::{check_run, LoopCheck, PropertyCheck, TrackingSummary};
 pub use decentralized_run::{
     run_decentralized, DecentralizedRun, DecentralizedSample, DecentralizedSetup,
-    DecentralizedSummary, DEFAULT_CONTROL_PERIOD,
+    DecentralizedSummary,
+};
+pub use elastic_run::{
+    run_elastic, ElasticRow, ElasticRun, ElasticSample, ElasticSetup, ElasticSummary, Pretension,
+    SlackEvent,
 };
 pub use error::{Result, VerifyError};
 pub use experiments::{y1_comparison, PaperComparison};
@@ -52,6 +59,6 @@ pub use reproduce::{rows_markdown, ReproRow};
 pub use review::{review, Review, Scenario};
 pub use run::{run_closed_loop, run_closed_loop_filtered, ClosedLoopRun, LoopSample, RunEnd};
 pub use sampling::{Block, Domain, Sampler};
-pub use setup::{IntegratorKind, Setup, SimulationDesign};
+pub use setup::{IntegratorKind, Setup, SimulationDesign, DEFAULT_CONTROL_PERIOD};
 pub use simulation::{simulate_stiff, FigureSpec, SeriesSpec, Simulation, Timeseries};
 pub use suite::{verify_model, verify_setup, SuiteOptions, PROPERTIES};

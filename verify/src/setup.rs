@@ -21,6 +21,10 @@ pub enum IntegratorKind {
     },
 }
 
+/// The control period of a digital controller when a design names none (s): 10 kHz,
+/// the RK4 step of the shipped designs.
+pub const DEFAULT_CONTROL_PERIOD: f64 = 1e-4;
+
 /// A checked simulation setup.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SimulationDesign {
