@@ -29,6 +29,9 @@ pub struct Design {
     /// The closed loop it describes: plant, motors, controller, reference, initial
     /// state and simulation.
     pub setup: Setup,
+    /// Which closed loop it runs (the stiff rig's law and allocation as in `setup`,
+    /// decentralized control, or the elastic rig's composite law).
+    pub plan: crate::plan::Plan,
     /// The wrench-feasible workspace request.
     pub workspace: WorkspaceDesign,
     /// What `agon verify` checks.
@@ -92,7 +95,7 @@ impl Design {
 fn build(raw: DesignFile, ctx: &Ctx<'_>, base_dir: &Path) -> Result<Design, DesignError> {
     let plant = build_plant(&raw, ctx, base_dir)?;
     let motor = build_motor(&raw.motor, ctx)?;
-    let controller = build_controller(&raw.controller, ctx)?;
+    let controller = build_controller(&crate::plan::stiff_spec(&raw.controller, ctx)?, ctx)?;
     let trajectory = build_trajectory(&raw.trajectory, ctx)?;
     let is_chain = matches!(plant, PlantModel::Chain { .. });
     let nq = if is_chain { plant.system().nq() } else { 2 };
@@ -152,20 +155,24 @@ fn build(raw: DesignFile, ctx: &Ctx<'_>, base_dir: &Path) -> Result<Design, Desi
     let simulation = build_simulation(&raw.simulation, plant.n_actuators(), ctx)?;
     let workspace = build_workspace(&raw.workspace, &plant, &trajectory, ctx)?;
     let verify = build_verify(&raw.verify, &plant, ctx)?;
+    let setup = Setup {
+        plant,
+        truth,
+        motor,
+        controller,
+        reference: trajectory,
+        q0,
+        qd0,
+        simulation,
+    };
+    let plan =
+        crate::plan::build_plan(&raw.controller, &setup, raw.plant.pretension.is_some(), ctx)?;
     Ok(Design {
+        plan,
         source: ctx.file.to_string(),
         name: raw.name.clone().unwrap_or_else(|| "design".into()),
         description: raw.description.clone().unwrap_or_default(),
-        setup: Setup {
-            plant,
-            truth,
-            motor,
-            controller,
-            reference: trajectory,
-            q0,
-            qd0,
-            simulation,
-        },
+        setup,
         workspace,
         verify,
         raw,

@@ -106,6 +106,30 @@ pub struct ControllerSpec {
     pub torque_min: Option<f64>,
     /// Largest torque a motor may give (N m).
     pub torque_max: Option<f64>,
+    /// `law = "composite"` (elastic rigs, docs/models.md 4.4): the slow (stiff-case) law,
+    /// default `computed-torque`.
+    pub slow_law: Option<String>,
+    /// `law = "composite"`: the fast gains `[K1, K2]` of `T_f = -D^-1 (K1 eta + K2 eps etad)`
+    /// (default the thesis's `[50, 15]`).
+    pub fast_gains: Option<Vec<f64>>,
+    /// `law = "composite"`: the sliding-mode term `-alpha sat(s / delta)` on
+    /// `s = edot + lambda e` as `[lambda, alpha, delta]` [Y97 (3.26)-(3.29)]; absent: none.
+    pub sliding: Option<Vec<f64>>,
+    /// `law = "composite"`: how the fast variable's rate is obtained: `total` (the full
+    /// rate of `eta = z - zbar`, the default) or `frozen` (`etad = zd`, `zbar` held).
+    pub eta_rate: Option<String>,
+    /// `law = "composite"`: `lqe-nominal` puts the thesis's fallback observer (a Kalman
+    /// gain at q = 0 for the LPV model, docs/models.md 2.3) in the loop.
+    pub observer: Option<String>,
+    /// `law = "decentralized"` (docs/models.md 4.5): the per-motor disturbance observer's
+    /// gains `[k1, k2, k3]` (default the thesis's `[100, 3100, -3]`, [Y97 (3.37)-(3.39)]).
+    pub observer_gains: Option<Vec<f64>>,
+    /// `law = "decentralized"`: the motor velocity the law uses: `measured` (default),
+    /// `filter` (the filter `b s / (s + a)` of `filter`) or `observer` (the disturbance
+    /// observer's own estimate).
+    pub velocity: Option<String>,
+    /// `velocity = "filter"`: `[a, b]` (rad/s) of `b s / (s + a)` [Y97 (4.9)-(4.13)].
+    pub filter: Option<Vec<f64>>,
 }
 
 /// `[trajectory]`.

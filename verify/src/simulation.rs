@@ -243,23 +243,24 @@ pub fn excursion_json(e: Option<Excursion>, component: &str) -> Value {
     }
 }
 
-/// The samples of a stiff-rig run: `t, x, y, xd, yd, T1..Tn, f1..fn, V1..Vn`, then
-/// `x_ref, y_ref, radial_error, tracking_error` and the bias baseline `Tb1..Tbn`.
+/// The samples of a stiff-rig run: `t, x, y, xd, yd` (the workpiece and the reference
+/// `(x_d, y_d)`, m), `T1..Tn, f1..fn, V1..Vn`, then the velocity `vx, vy` (m/s),
+/// `radial_error, tracking_error` (m) and the bias baseline `Tb1..Tbn` (N m).
 pub fn stiff_timeseries(run: &ClosedLoopRun) -> Result<Timeseries> {
     let n = run.samples.first().map_or(0, |s| s.torques.len());
     let mut cols: Vec<String> = ["t", "x", "y", "xd", "yd"].map(String::from).to_vec();
     for p in ["T", "f", "V"] {
         cols.extend((1..=n).map(|i| format!("{p}{i}")));
     }
-    cols.extend(["x_ref", "y_ref", "radial_error", "tracking_error"].map(String::from));
+    cols.extend(["vx", "vy", "radial_error", "tracking_error"].map(String::from));
     cols.extend((1..=n).map(|i| format!("Tb{i}")));
     let mut ts = Timeseries::new(cols);
     for s in &run.samples {
-        let mut row = vec![s.t, s.q[0], s.q[1], s.qd[0], s.qd[1]];
+        let mut row = vec![s.t, s.q[0], s.q[1], s.q_ref[0], s.q_ref[1]];
         row.extend(&s.torques);
         row.extend(&s.tensions);
         row.extend(&s.voltages);
-        row.extend([s.q_ref[0], s.q_ref[1], s.radial_error, s.tracking_error]);
+        row.extend([s.qd[0], s.qd[1], s.radial_error, s.tracking_error]);
         if s.bias_torques.len() == n {
             row.extend(&s.bias_torques);
         } else {
@@ -287,8 +288,8 @@ pub fn tendon_figures(n: usize, torque_bounds: [f64; 2], voltage_limit: f64) -> 
             name: "workpiece".into(),
         },
         SeriesSpec {
-            x: "x_ref".into(),
-            y: "y_ref".into(),
+            x: "xd".into(),
+            y: "yd".into(),
             name: "reference".into(),
         },
     ];
