@@ -74,6 +74,29 @@ pub enum SynthError {
         /// The given value.
         got: f64,
     },
+    /// A task-space law asked for a configuration where the task Jacobian `J` is
+    /// not onto (or nearly not): the law refuses rather than return huge torques
+    /// [K87 Theorem LEL]. Carries the configuration and the smallest singular value.
+    #[error(
+        "{law}: the task Jacobian J(q) is singular at q = ({}): smallest singular value {sigma_min:.3e} is below the guard {guard:.3e}; a linearizing, decoupling feedback exists only where J is onto [K87 Theorem LEL]",
+        fmt_q(q)
+    )]
+    SingularJacobian {
+        /// Which law refused.
+        law: String,
+        /// The configuration.
+        q: Vec<f64>,
+        /// The smallest singular value of `J(q)` (from an SVD).
+        sigma_min: f64,
+        /// The guard it fell below.
+        guard: f64,
+    },
+    /// A task-space law was asked for without an output map `y = h(q)`.
+    #[error("{law}: needs a chain plant with an output map y = h(q): the law tracks y_d(t) in task space")]
+    MissingOutputMap {
+        /// Which law.
+        law: String,
+    },
     /// A dense decomposition (SVD, eigenvalues) failed to converge on finite input.
     #[error("{what}: {routine} did not converge")]
     Decomposition {
@@ -82,6 +105,12 @@ pub enum SynthError {
         /// Which decomposition.
         routine: String,
     },
+}
+
+/// `q` as `0.1000, -0.3000, ...` for an error message.
+fn fmt_q(q: &[f64]) -> String {
+    let parts: Vec<String> = q.iter().map(|v| format!("{v:.4}")).collect();
+    parts.join(", ")
 }
 
 /// Which of a motor's two torque bounds.

@@ -2,7 +2,9 @@
 //!
 //! - [`pd_gains`], [`scale_gains`]: PD gains from `(wn, zeta)` and `M(q0)` scaling [Y97 (3.17)].
 //! - [`ControlLaw`] ([`laws`]): the control laws of [Y97] 3.1.1 / [K87], one file each
-//!   ([`ComputedTorque`], [`PdPlus`]) with their Lyapunov functions.
+//!   ([`ComputedTorque`], [`PdPlus`]; for chains [`JointPdGravity`] [TA81 (22)],
+//!   [`TaskPd`] [TA81 (32), (38)], [`ExactLinearization`] [K87 (23)] and the crank task
+//!   [`crank_pd`] [TA81 4]) with their Lyapunov functions.
 //! - [`bias_allocation`]: the thesis's closed-form allocation [Y97 (3.6)].
 //! - [`allocation`]: bounded minimum-norm torque allocation (Clarabel QP, 4-tendon fast path),
 //!   behind one bounds type, [`TorqueBounds`].
@@ -48,8 +50,9 @@ pub use controller::{AllocationKind, ControllerDesign, StiffTendonController};
 pub use error::{Bound, BoundsError, Result, SynthError};
 pub use gains::{pd_gains, scale_gains, PdGains, ScaledGains};
 pub use laws::{
-    computed_torque, mass_matrix_at, pd_plus, ComputedTorque, ControlLaw, LawInput, LawKind,
-    LawWorkspace, LyapunovValue, PdPlus,
+    computed_torque, crank_pd, mass_matrix_at, operational_space_torque, pd_plus, ComputedTorque,
+    ControlLaw, CrankFeedback, CrankTaskMap, ExactLinearization, JointPdGravity, LawInput,
+    LawKind, LawWorkspace, LyapunovValue, PdPlus, Resolution, TaskDamping, TaskPd,
 };
 pub use lqr::{dlqe, dlqr, kalman, lqe, lqr, LqeSolution, LqrSolution};
 pub use lyapunov::{dlyap, dlyap_t, lyap, lyap_t, sylvester, LyapunovSolution, LyapunovStatus};

@@ -16,7 +16,7 @@
 //! "Globally asymptotically stable 'PD+' controller for robot manipulators",
 //! *Int. J. Control* 47(6), 1697-1712, 1988.
 
-use agon_plant::{Data, NaturalSystem, Terms};
+use agon_plant::{ChainOutput, Data, NaturalSystem, Terms};
 use nalgebra::{DMatrix, DVector};
 
 use crate::error::{check_len, Result, SynthError};
@@ -24,14 +24,31 @@ use crate::gains::PdGains;
 use crate::reference::{Reference, ReferencePoint};
 
 pub mod computed_torque;
+pub mod crank;
+pub mod exact_linearization;
+pub mod joint_pd_gravity;
 pub mod pd_plus;
+pub(crate) mod task;
+pub mod task_pd;
 
 pub use computed_torque::{computed_torque, ComputedTorque};
+pub use crank::{crank_pd, CrankFeedback, CrankTaskMap};
+pub use exact_linearization::{operational_space_torque, ExactLinearization, Resolution};
+pub use joint_pd_gravity::JointPdGravity;
 pub use pd_plus::{pd_plus, PdPlus};
+pub use task_pd::{TaskDamping, TaskPd};
 
 /// The laws a design can name, by their design-file value. The one registration
 /// point: a new law is a new file and one line here.
-pub(crate) const REGISTRY: &[LawEntry] = &[computed_torque::ENTRY, pd_plus::ENTRY];
+pub(crate) const REGISTRY: &[LawEntry] = &[
+    computed_torque::ENTRY,
+    pd_plus::ENTRY,
+    joint_pd_gravity::ENTRY,
+    task_pd::ENTRY,
+    task_pd::ENTRY_JOINT_DAMPING,
+    exact_linearization::ENTRY,
+    exact_linearization::ENTRY_MASS_WEIGHTED,
+];
 
 /// What a law is built from: the model it controls, the design's scalar gains and
 /// the reference it will track (a law may read `q_d(0)`, as PD+ does for its
@@ -44,6 +61,9 @@ pub struct LawSetup<'a> {
     pub gains: &'a PdGains,
     /// The reference.
     pub reference: &'a Reference,
+    /// The output map `y = h(q)` of a chain plant, for the task-space laws of
+    /// [TA81] and [K87] (`None` for a plant without one; those laws then refuse).
+    pub output: Option<&'a ChainOutput>,
 }
 
 /// One registered law: its design-file value and how to build it.
@@ -104,6 +124,27 @@ impl LawKind {
             sys,
             gains,
             reference,
+            output: None,
+        })
+    }
+
+    /// As [`LawKind::build`] for a chain plant with the output map `output`, which
+    /// the task-space laws ([`TaskPd`], [`ExactLinearization`]) track `y_d(t)` in.
+    ///
+    /// # Errors
+    /// As [`LawKind::build`].
+    pub fn build_for_output(
+        &self,
+        sys: &dyn NaturalSystem,
+        output: &ChainOutput,
+        gains: &PdGains,
+        reference: &Reference,
+    ) -> Result<Box<dyn ControlLaw>> {
+        (self.0.build)(&LawSetup {
+            sys,
+            gains,
+            reference,
+            output: Some(output),
         })
     }
 }
@@ -234,6 +275,9 @@ pub struct LawWorkspace {
     pub(crate) u: DVector<f64>,
     /// Products, kept apart so that sums are formed in the order of the equation.
     pub(crate) p: [DVector<f64>; 4],
+    /// The task-space laws' buffers (`J`, `y`, the factorizations), made on their
+    /// first call for the law's `(ny, nq)` and reused after.
+    pub(crate) task: Option<task::TaskBuffers>,
 }
 
 impl LawWorkspace {
@@ -257,6 +301,7 @@ impl LawWorkspace {
             v: DVector::zeros(nq),
             u: DVector::zeros(nq),
             p: std::array::from_fn(|_| DVector::zeros(nq)),
+            task: None,
         }
     }
 
