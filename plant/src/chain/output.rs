@@ -64,6 +64,11 @@ impl FramePointMap {
         self.point
     }
 
+    /// The world components it reports (0 = x, 1 = y, 2 = z), in order.
+    pub fn rows(&self) -> &[usize] {
+        &self.rows
+    }
+
     fn check_q(&self, q: &[f64]) -> Result<()> {
         check_vec("q", q, self.chain.nq_internal())
     }
