@@ -178,7 +178,10 @@ fn the_registry_names_each_law_once_and_the_report_labels_are_unchanged() {
     let sys = rig();
     let g = gains(15775.36, 177.5984);
     let r = Reference::SetPoint { q: vec![0.0, 0.0] };
-    assert_eq!(LawKind::expected(), "\"computed-torque\" or \"pd-plus\"");
+    assert_eq!(
+        LawKind::expected(),
+        "\"computed-torque\", \"pd-plus\", \"joint-pd-gravity\", \"task-pd\", \"task-pd-joint-damping\", \"exact-linearization\" or \"exact-linearization-m-weighted\""
+    );
     assert!(LawKind::from_key("sliding-mode").is_none());
     // The design table's rows before the trait existed (reports/src/design_report.rs).
     let gains_row =
