@@ -491,6 +491,12 @@ struct DynScratch {
     j: DMatrix<f64>,
     jdqd: DVector<f64>,
     y: DVector<f64>,
+    /// `C qd + g` and the right-hand side `tau - C qd - g`.
+    bias: DVector<f64>,
+    /// Zero joint accelerations, for the bias by the RNEA.
+    zeros: Vec<f64>,
+    /// The Cholesky factor's storage (taken out and put back every call).
+    factor: DMatrix<f64>,
 }
 
 /// The chain's dynamics `x = (q, qd)`, `u = tau`, free or under the crank constraint.
@@ -515,6 +521,9 @@ impl<'a> ArmDynamics<'a> {
                 j: DMatrix::zeros(4, n),
                 jdqd: DVector::zeros(4),
                 y: DVector::zeros(4),
+                bias: DVector::zeros(n),
+                zeros: vec![0.0; n],
+                factor: DMatrix::zeros(n, n),
             }),
         }
     }
@@ -553,8 +562,26 @@ impl Dynamics for ArmDynamics<'_> {
         let s = &mut *s;
         match &self.crank {
             None => {
-                self.chain
-                    .forward_dynamics_with(&mut s.data, q, qd, u, &mut s.qdd)?;
+                // qdd = M^-1 (tau - b), b = C qd + g by the RNEA at qdd = 0 (cheaper
+                // than forming C), M by the CRBA, Cholesky in reused storage.
+                self.chain.mass_matrix_with(&mut s.data, q, &mut s.m)?;
+                self.chain.inverse_dynamics(q, qd, &s.zeros, &mut s.bias)?;
+                for i in 0..n {
+                    s.bias[i] = u[i] - s.bias[i];
+                }
+                let mut factor = std::mem::replace(&mut s.factor, DMatrix::zeros(0, 0));
+                if factor.shape() != (n, n) {
+                    // Only after a failed factorization dropped the storage.
+                    factor = DMatrix::zeros(n, n);
+                }
+                factor.copy_from(&s.m);
+                let chol = nalgebra::Cholesky::new(factor).ok_or_else(|| PlantError::Numerical {
+                    what: "forward dynamics".into(),
+                    reason: "mass matrix is not positive definite".into(),
+                })?;
+                chol.solve_mut(&mut s.bias);
+                s.factor = chol.unpack_dirty();
+                s.qdd.copy_from(&s.bias);
             }
             Some((map, k)) => {
                 self.chain.mass_matrix_with(&mut s.data, q, &mut s.m)?;
