@@ -20,7 +20,10 @@ fn diag(v: &[f64]) -> DMatrix<f64> {
 struct Lcg(u64);
 impl Lcg {
     fn next(&mut self, lo: f64, hi: f64) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         lo + (hi - lo) * ((self.0 >> 11) as f64 / (1u64 << 53) as f64)
     }
 }
@@ -57,7 +60,13 @@ fn sigma_min(map: &dyn OutputMap, q: &[f64]) -> f64 {
 }
 
 /// `ydd = J qdd + Jdot qd` under `tau` (forward dynamics of the chain).
-fn task_acceleration(sys: &SerialChain, map: &dyn OutputMap, q: &[f64], qd: &[f64], tau: &[f64]) -> DVector<f64> {
+fn task_acceleration(
+    sys: &SerialChain,
+    map: &dyn OutputMap,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+) -> DVector<f64> {
     let n = q.len();
     let mut qdd = DVector::zeros(n);
     sys.forward_dynamics(q, qd, tau, &mut qdd).unwrap();
@@ -90,14 +99,21 @@ fn k1_exact_linearization_equals_the_operational_space_form() {
     let (mut checked, mut worst) = (0, 0.0f64);
     let r = ReferencePoint::zeros(4);
     while checked < 200 {
-        let q: Vec<f64> = (0..4).map(|_| rng.next(-3.14159, 3.14159)).collect();
+        let q: Vec<f64> = (0..4)
+            .map(|_| rng.next(-std::f64::consts::PI, std::f64::consts::PI))
+            .collect();
         let qd: Vec<f64> = (0..4).map(|_| rng.next(-2.0, 2.0)).collect();
         let u: Vec<f64> = (0..4).map(|_| rng.next(-5.0, 5.0)).collect();
         if sigma_min(&*map, &q) < 0.05 {
             continue;
         }
         let mut tau = [0.0; 4];
-        let at = LawInput { sys: &arm, q: &q, qd: &qd, r: &r };
+        let at = LawInput {
+            sys: &arm,
+            q: &q,
+            qd: &qd,
+            r: &r,
+        };
         law.torque_for(&at, &u, &mut ws, &mut tau).unwrap();
         let os = operational_space_torque(&arm, &*map, &q, &qd, &u).unwrap();
         let tau = DVector::from_column_slice(&tau);
@@ -107,7 +123,10 @@ fn k1_exact_linearization_equals_the_operational_space_form() {
         // And it linearizes: ydd = u (same band, same reason).
         let ydd = task_acceleration(&arm, &*map, &q, &qd, tau.as_slice());
         let ud = DVector::from_column_slice(&u);
-        assert!((&ydd - &ud).norm() <= 1e-9 * (1.0 + ud.norm()), "ydd = {ydd}, u = {ud}");
+        assert!(
+            (&ydd - &ud).norm() <= 1e-9 * (1.0 + ud.norm()),
+            "ydd = {ydd}, u = {ud}"
+        );
         checked += 1;
     }
     println!("K1: worst relative difference over {checked} states {worst:e}");
@@ -134,17 +153,28 @@ fn k1_redundant_m_weighted_is_operational_space_and_both_resolutions_linearize()
         if sigma_min(&*map, &q) < 0.05 {
             continue;
         }
-        let at = LawInput { sys: &chain, q: &q, qd: &qd, r: &r };
+        let at = LawInput {
+            sys: &chain,
+            q: &q,
+            qd: &qd,
+            r: &r,
+        };
         let (mut t_mw, mut t_mn) = ([0.0; 3], [0.0; 3]);
         mw.torque_for(&at, &u, &mut ws, &mut t_mw).unwrap();
         mn.torque_for(&at, &u, &mut ws, &mut t_mn).unwrap();
         let os = operational_space_torque(&chain, &*map, &q, &qd, &u).unwrap();
         let t_mw = DVector::from_column_slice(&t_mw);
-        assert!((&t_mw - &os).norm() <= 1e-9 * t_mw.norm(), "M-weighted vs OS at {q:?}");
+        assert!(
+            (&t_mw - &os).norm() <= 1e-9 * t_mw.norm(),
+            "M-weighted vs OS at {q:?}"
+        );
         let ud = DVector::from_column_slice(&u);
         for t in [t_mw.as_slice(), &t_mn[..]] {
             let ydd = task_acceleration(&chain, &*map, &q, &qd, t);
-            assert!((&ydd - &ud).norm() <= 1e-9 * (1.0 + ud.norm()), "ydd = {ydd} u = {ud}");
+            assert!(
+                (&ydd - &ud).norm() <= 1e-9 * (1.0 + ud.norm()),
+                "ydd = {ydd} u = {ud}"
+            );
         }
         if (&t_mw - DVector::from_column_slice(&t_mn)).norm() > 1e-6 * t_mw.norm() {
             differ += 1;
@@ -152,7 +182,10 @@ fn k1_redundant_m_weighted_is_operational_space_and_both_resolutions_linearize()
         n += 1;
     }
     // The two resolutions are different torques (not the same formula twice).
-    assert!(differ > 90, "minimum-norm and M-weighted torques differ at only {differ} of 100 states");
+    assert!(
+        differ > 90,
+        "minimum-norm and M-weighted torques differ at only {differ} of 100 states"
+    );
 }
 
 /// docs/experiments.md K2: at the upright arm q = 0 ([TA81] arm: the hand on the yaw
@@ -166,12 +199,26 @@ fn k2_exact_linearization_refuses_at_a_singular_configuration() {
     let map: Arc<dyn OutputMap> = Arc::new(Ta81TaskMap::default());
     let law = el(map.clone(), Resolution::MinimumNorm);
     let mut ws = LawWorkspace::for_system(&arm);
-    let r = ReferencePoint { q: vec![0.5, 0.1, 1.0, 1.57], qd: vec![0.0; 4], qdd: vec![0.0; 4] };
+    let r = ReferencePoint {
+        q: vec![0.5, 0.1, 1.0, 1.57],
+        qd: vec![0.0; 4],
+        qdd: vec![0.0; 4],
+    };
     let mut tau = [0.0; 4];
     for q in [[0.0, 0.0, 0.0, 0.0], [0.3, 0.0, 1e-5, 0.0]] {
-        let at = LawInput { sys: &arm, q: &q, qd: &[0.0; 4], r: &r };
+        let at = LawInput {
+            sys: &arm,
+            q: &q,
+            qd: &[0.0; 4],
+            r: &r,
+        };
         match law.wrench(&at, &mut ws, &mut tau) {
-            Err(SynthError::SingularJacobian { q: at_q, sigma_min, guard, .. }) => {
+            Err(SynthError::SingularJacobian {
+                q: at_q,
+                sigma_min,
+                guard,
+                ..
+            }) => {
                 assert_eq!(at_q, q.to_vec());
                 assert!(sigma_min < 1e-3, "sigma_min = {sigma_min}");
                 assert_eq!(guard, 1e-3);
@@ -187,9 +234,17 @@ fn k2_exact_linearization_refuses_at_a_singular_configuration() {
     }
     // The T1 start (relative angles of the absolute (0, -0.3, 1.2, 1.57)) is regular.
     let q = [0.0, -0.3, 1.5, 0.37];
-    let at = LawInput { sys: &arm, q: &q, qd: &[0.0; 4], r: &r };
+    let at = LawInput {
+        sys: &arm,
+        q: &q,
+        qd: &[0.0; 4],
+        r: &r,
+    };
     law.wrench(&at, &mut ws, &mut tau).unwrap();
-    assert!(tau.iter().all(|t| t.is_finite() && t.abs() < 100.0), "{tau:?}");
+    assert!(
+        tau.iter().all(|t| t.is_finite() && t.abs() < 100.0),
+        "{tau:?}"
+    );
 }
 
 /// [TA81 (32)] and (38) by hand at the T1 start, from the map's J and the chain's g:
@@ -213,16 +268,39 @@ fn energy_shaping_laws_match_their_equations() {
     let kp = diag(&[30.0, 30.0, 30.0, 5.0]);
     let kd = diag(&[15.0, 20.0, 15.0, 5.0]);
     let kj = diag(&[1.0, 2.0, 3.0, 4.0]);
-    let r = ReferencePoint { q: yd.clone(), qd: vec![0.0; 4], qdd: vec![0.0; 4] };
-    let at = LawInput { sys: &arm, q: &q, qd: &qd, r: &r };
+    let r = ReferencePoint {
+        q: yd.clone(),
+        qd: vec![0.0; 4],
+        qdd: vec![0.0; 4],
+    };
+    let at = LawInput {
+        sys: &arm,
+        q: &q,
+        qd: &qd,
+        r: &r,
+    };
     let mut ws = LawWorkspace::for_system(&arm);
     let cases: Vec<(Box<dyn ControlLaw>, DVector<f64>)> = vec![
         (
-            Box::new(TaskPd::new(Arc::new(map.clone()), kp.clone(), TaskDamping::Task(kd.clone())).unwrap()),
+            Box::new(
+                TaskPd::new(
+                    Arc::new(map.clone()),
+                    kp.clone(),
+                    TaskDamping::Task(kd.clone()),
+                )
+                .unwrap(),
+            ),
             &g - j.transpose() * (&kp * &e + &kd * (&j * &qdv)),
         ),
         (
-            Box::new(TaskPd::new(Arc::new(map.clone()), kp.clone(), TaskDamping::Joint(kj.clone())).unwrap()),
+            Box::new(
+                TaskPd::new(
+                    Arc::new(map.clone()),
+                    kp.clone(),
+                    TaskDamping::Joint(kj.clone()),
+                )
+                .unwrap(),
+            ),
             &g - j.transpose() * (&kp * &e) - &kj * &qdv,
         ),
     ];
@@ -230,14 +308,34 @@ fn energy_shaping_laws_match_their_equations() {
         let mut w = [0.0; 4];
         law.wrench(&at, &mut ws, &mut w).unwrap();
         let got = DVector::from_column_slice(&w);
-        assert!((&got - &want).norm() < 1e-12 * want.norm(), "{}: {got} vs {want}", law.label());
+        assert!(
+            (&got - &want).norm() < 1e-12 * want.norm(),
+            "{}: {got} vs {want}",
+            law.label()
+        );
     }
     let qdes = [0.0, 0.2, 0.8, 0.5];
-    let rq = ReferencePoint { q: qdes.to_vec(), qd: vec![0.0; 4], qdd: vec![0.0; 4] };
+    let rq = ReferencePoint {
+        q: qdes.to_vec(),
+        qd: vec![0.0; 4],
+        qdd: vec![0.0; 4],
+    };
     let jp = JointPdGravity::new(kp.clone(), kd.clone()).unwrap();
     let mut w = [0.0; 4];
-    jp.wrench(&LawInput { sys: &arm, q: &q, qd: &qd, r: &rq }, &mut ws, &mut w).unwrap();
-    let want = &g - &kp * (DVector::from_column_slice(&q) - DVector::from_column_slice(&qdes)) - &kd * &qdv;
+    jp.wrench(
+        &LawInput {
+            sys: &arm,
+            q: &q,
+            qd: &qd,
+            r: &rq,
+        },
+        &mut ws,
+        &mut w,
+    )
+    .unwrap();
+    let want = &g
+        - &kp * (DVector::from_column_slice(&q) - DVector::from_column_slice(&qdes))
+        - &kd * &qdv;
     assert!((DVector::from_column_slice(&w) - &want).norm() < 1e-12 * want.norm());
 }
 
@@ -248,7 +346,9 @@ fn the_registry_builds_the_arm_laws_for_a_chain_output() {
     let arm = ta81_arm().unwrap();
     let out = ChainOutput::Ta81(Ta81TaskMap::default());
     let gains = PdGains::from_kp_kv(30.0, 15.0);
-    let reference = Reference::SetPoint { q: vec![0.8, 0.1, 0.9, 1.57] };
+    let reference = Reference::SetPoint {
+        q: vec![0.8, 0.1, 0.9, 1.57],
+    };
     for (key, eq) in [
         ("joint-pd-gravity", "[TA81 (22)]"),
         ("task-pd", "[TA81 (32)]"),
@@ -257,7 +357,9 @@ fn the_registry_builds_the_arm_laws_for_a_chain_output() {
         ("exact-linearization-m-weighted", "[K87 (23)]"),
     ] {
         let kind = LawKind::from_key(key).unwrap();
-        let law = kind.build_for_output(&arm, &out, &gains, &reference).unwrap();
+        let law = kind
+            .build_for_output(&arm, &out, &gains, &reference)
+            .unwrap();
         assert_eq!(law.equation(), eq);
         assert_eq!(law.nq(), 4);
         if key != "joint-pd-gravity" {

@@ -6,9 +6,13 @@
 use std::cell::RefCell;
 use std::sync::Arc;
 
-use agon_plant::sim::{simulate, Controller, Dopri5Options, Dynamics, Method, SimOptions, SimStatus};
+use agon_plant::sim::{
+    simulate, Controller, Dopri5Options, Dynamics, Method, SimOptions, SimStatus,
+};
 use agon_plant::{ChainOutput, Data, NaturalSystem, OutputMap, PlantError, SerialChain};
-use agon_synth::{ControlLaw, CrankTaskMap, LawInput, LawWorkspace, ReferencePoint, Space, SynthError};
+use agon_synth::{
+    ControlLaw, CrankTaskMap, LawInput, LawWorkspace, ReferencePoint, Space, SynthError,
+};
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
@@ -169,7 +173,8 @@ impl ArmReference {
                 phi4,
             } => {
                 let w = 2.0 * std::f64::consts::PI / period;
-                out.q.copy_from_slice(&[*radius, phi0 + w * t, *height, *phi4]);
+                out.q
+                    .copy_from_slice(&[*radius, phi0 + w * t, *height, *phi4]);
                 out.qd.copy_from_slice(&[0.0, w, 0.0, 0.0]);
                 out.qdd.fill(0.0);
             }
@@ -205,16 +210,23 @@ impl ArmReference {
                 if start.len() != target.len() {
                     return bad(
                         "reference.start",
-                        format!("expected {} values like target, got {}", target.len(), start.len()),
+                        format!(
+                            "expected {} values like target, got {}",
+                            target.len(),
+                            start.len()
+                        ),
                     );
                 }
                 if !(duration.is_finite() && *duration > 0.0) {
-                    return bad("reference.duration", format!("expected a finite number > 0, got {duration}"));
+                    return bad(
+                        "reference.duration",
+                        format!("expected a finite number > 0, got {duration}"),
+                    );
                 }
                 Ok(())
             }
             Self::Crank { period, radius, .. } => {
-                if !(period.is_finite() && *period > 0.0) || !(radius.is_finite() && *radius > 0.0) {
+                if !(period.is_finite() && *period > 0.0 && radius.is_finite() && *radius > 0.0) {
                     return bad(
                         "reference.crank",
                         format!("expected a finite period > 0 and radius > 0, got period {period}, radius {radius}"),
@@ -566,8 +578,8 @@ impl Dynamics for ArmDynamics<'_> {
                 // than forming C), M by the CRBA, Cholesky in reused storage.
                 self.chain.mass_matrix_with(&mut s.data, q, &mut s.m)?;
                 self.chain.inverse_dynamics(q, qd, &s.zeros, &mut s.bias)?;
-                for i in 0..n {
-                    s.bias[i] = u[i] - s.bias[i];
+                for (b, t) in s.bias.iter_mut().zip(u) {
+                    *b = t - *b;
                 }
                 let mut factor = std::mem::replace(&mut s.factor, DMatrix::zeros(0, 0));
                 if factor.shape() != (n, n) {
@@ -575,10 +587,11 @@ impl Dynamics for ArmDynamics<'_> {
                     factor = DMatrix::zeros(n, n);
                 }
                 factor.copy_from(&s.m);
-                let chol = nalgebra::Cholesky::new(factor).ok_or_else(|| PlantError::Numerical {
-                    what: "forward dynamics".into(),
-                    reason: "mass matrix is not positive definite".into(),
-                })?;
+                let chol =
+                    nalgebra::Cholesky::new(factor).ok_or_else(|| PlantError::Numerical {
+                        what: "forward dynamics".into(),
+                        reason: "mass matrix is not positive definite".into(),
+                    })?;
                 chol.solve_mut(&mut s.bias);
                 s.factor = chol.unpack_dirty();
                 s.qdd.copy_from(&s.bias);
@@ -697,7 +710,12 @@ pub fn run_arm(setup: &ArmSetup) -> Result<ArmRun> {
     let x0: Vec<f64> = setup.q0.iter().chain(&setup.qd0).copied().collect();
     let traj = match simulate(&dynamics, &mut ctrl, &x0, &opts) {
         Ok(t) => t,
-        Err(e) => return Err(ctrl.failure.take().map_or(VerifyError::Plant(e), VerifyError::Synth)),
+        Err(e) => {
+            return Err(ctrl
+                .failure
+                .take()
+                .map_or(VerifyError::Plant(e), VerifyError::Synth))
+        }
     };
     let end = match &traj.status {
         SimStatus::Completed => RunEnd {

@@ -82,7 +82,7 @@ pub struct Reachability {
 impl Reachability {
     /// Whether the target is reachable by every test made.
     pub fn is_reachable(&self) -> bool {
-        self.position.is_reachable() && self.pose.map_or(true, |p| p.is_reachable())
+        self.position.is_reachable() && self.pose.is_none_or(|p| p.is_reachable())
     }
 
     /// The largest distance to a reachable set among the tests (0 if reachable).
@@ -154,8 +154,7 @@ fn point(chain: &SerialChain, map: &FramePointMap, t: &[f64]) -> Result<Reachabi
     if joints.iter().any(|j| j.kind == JointKind::Prismatic) {
         return Err(VerifyError::InvalidOption {
             what: "reachability".into(),
-            reason: "a chain with a prismatic joint has no reach bound without joint limits"
-                .into(),
+            reason: "a chain with a prismatic joint has no reach bound without joint limits".into(),
         });
     }
     let shoulder = joints.first().map_or([0.0; 3], |j| {

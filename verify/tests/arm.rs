@@ -63,14 +63,21 @@ fn t1_setup(law: Arc<dyn ControlLaw>, reference: ArmReference, q0: &[f64]) -> Ar
 
 fn continuous(mut s: ArmSetup, duration: f64) -> ArmSetup {
     s.control = ArmControl::Continuous;
-    s.integrator = IntegratorKind::Dopri5 { rtol: 1e-10, atol: 1e-12 };
+    s.integrator = IntegratorKind::Dopri5 {
+        rtol: 1e-10,
+        atol: 1e-12,
+    };
     s.duration = duration;
     s.output_step = 2.5e-4;
     s
 }
 
 fn err(s: &agon_verify::ArmSample) -> f64 {
-    s.y.iter().zip(&s.y_d).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt()
+    s.y.iter()
+        .zip(&s.y_d)
+        .map(|(a, b)| (a - b).powi(2))
+        .sum::<f64>()
+        .sqrt()
 }
 
 /// docs/experiments.md T1 as stated: the target y(0) + (0.4, 0.3, 0.2, 0) is out of
@@ -91,7 +98,10 @@ fn t1_target_is_unreachable_and_the_loop_settles_short_of_it() {
     let sm = &run.summary;
     let reach = sm.reach.as_ref().unwrap();
     assert!(!reach.is_reachable());
-    assert!((reach.distance_from_shoulder - 1.40671).abs() < 1e-4, "{reach:?}");
+    assert!(
+        (reach.distance_from_shoulder - 1.40671).abs() < 1e-4,
+        "{reach:?}"
+    );
     match reach.position {
         ReachVerdict::Unreachable { distance } => assert!((distance - 0.00671).abs() < 1e-4),
         other => panic!("{other:?}"),
@@ -102,9 +112,17 @@ fn t1_target_is_unreachable_and_the_loop_settles_short_of_it() {
     }
     assert!(sm.end.completed);
     let floor = 0.5 * 30.0 * 0.00671f64.powi(2);
-    assert!(sm.v_range[0] >= floor, "V fell to {} below the unreachable floor {floor}", sm.v_range[0]);
+    assert!(
+        sm.v_range[0] >= floor,
+        "V fell to {} below the unreachable floor {floor}",
+        sm.v_range[0]
+    );
     assert!(sm.v_non_increasing, "V rose by {}", sm.v_max_increase);
-    assert!(sm.settling_time.is_none(), "settled at {:?}", sm.settling_time);
+    assert!(
+        sm.settling_time.is_none(),
+        "settled at {:?}",
+        sm.settling_time
+    );
     let f = &sm.final_y;
     let dist = (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt();
     println!(
@@ -127,7 +145,13 @@ fn t1_target_is_unreachable_and_the_loop_settles_short_of_it() {
 /// value over the run ("large initial u": a step, not a ramp; T2 compares it).
 #[test]
 fn t1_on_a_reachable_target_converges_in_about_two_seconds() {
-    let mut s = t1_setup(task_pd(), ArmReference::SetPoint { y: offset_target(0.5) }, &T1_Q0);
+    let mut s = t1_setup(
+        task_pd(),
+        ArmReference::SetPoint {
+            y: offset_target(0.5),
+        },
+        &T1_Q0,
+    );
     s.settle_band = 0.01;
     let run = run_arm(&s).unwrap();
     let sm = &run.summary;
@@ -145,7 +169,12 @@ fn t1_on_a_reachable_target_converges_in_about_two_seconds() {
     assert!(worst_rise < 1e-3, "the error rose by {worst_rise}");
     assert!(sm.final_task_error < 5e-3, "{}", sm.final_task_error);
     assert!((max_feedback(&run, 0.0, 0.0) - sm.u_start).abs() < 1e-12);
-    assert!(sm.u_start >= 0.5 * sm.u_max, "u(0) = {} vs max {}", sm.u_start, sm.u_max);
+    assert!(
+        sm.u_start >= 0.5 * sm.u_max,
+        "u(0) = {} vs max {}",
+        sm.u_start,
+        sm.u_max
+    );
 }
 
 /// `max_i |tau_i - g_i|` over `t0 <= t <= t1`.
@@ -187,7 +216,12 @@ fn overshoot(run: &ArmRun, start: &[f64], target: &[f64], t0: f64) -> f64 {
 fn t2_a_path_avoids_the_large_initial_u_and_overshoots_where_its_velocity_jumps() {
     let start = y_of(&T1_Q0);
     let target = offset_target(0.5);
-    let t1 = run_arm(&t1_setup(task_pd(), ArmReference::SetPoint { y: target.clone() }, &T1_Q0)).unwrap();
+    let t1 = run_arm(&t1_setup(
+        task_pd(),
+        ArmReference::SetPoint { y: target.clone() },
+        &T1_Q0,
+    ))
+    .unwrap();
     let path = |profile| ArmReference::Path {
         start: start.clone(),
         target: target.clone(),
@@ -207,8 +241,15 @@ fn t2_a_path_avoids_the_large_initial_u_and_overshoots_where_its_velocity_jumps(
         smooth.summary.u_start, ramp.summary.final_task_error, smooth.summary.final_task_error
     );
     assert!(u2 < 0.5 * u1, "T2 initial |u| {u2} vs T1 {u1}");
-    assert!(smooth.summary.u_start < 1e-9, "a minimum-jerk path starts at rest: {}", smooth.summary.u_start);
-    assert!(o_ramp > 1e-3, "no overshoot after the velocity jump: {o_ramp}");
+    assert!(
+        smooth.summary.u_start < 1e-9,
+        "a minimum-jerk path starts at rest: {}",
+        smooth.summary.u_start
+    );
+    assert!(
+        o_ramp > 1e-3,
+        "no overshoot after the velocity jump: {o_ramp}"
+    );
 }
 
 /// The T3 setup: [TA81]'s absolute angles (0, -0.7, 1.5, 1.57) as relative angles
@@ -226,10 +267,21 @@ fn t3_setup(feedback: CrankFeedback, duration: f64) -> ArmSetup {
         ta81_arm().unwrap(),
         ArmOutput::Crank(crank),
         Arc::new(law),
-        ArmReference::Crank { radius: y[0], height: y[2], phi0: y[1], period: 10.0, phi4: y[3] },
+        ArmReference::Crank {
+            radius: y[0],
+            height: y[2],
+            phi0: y[1],
+            period: 10.0,
+            phi4: y[3],
+        },
         q0.to_vec(),
     );
-    s.constraint = Some(CrankConstraint { radius: y[0], height: y[2], alpha: 20.0, beta: 20.0 });
+    s.constraint = Some(CrankConstraint {
+        radius: y[0],
+        height: y[2],
+        alpha: 20.0,
+        beta: 20.0,
+    });
     s.duration = duration;
     s.output_step = 1e-2;
     s
@@ -244,13 +296,25 @@ fn t3_setup(feedback: CrankFeedback, duration: f64) -> ArmSetup {
 #[test]
 fn t3_the_hand_traces_the_crank_and_feeding_back_phi_alone_is_worse() {
     let mut rows = Vec::new();
-    for fb in [CrankFeedback::All, CrankFeedback::Free, CrankFeedback::CrankAngleOnly] {
+    for fb in [
+        CrankFeedback::All,
+        CrankFeedback::Free,
+        CrankFeedback::CrankAngleOnly,
+    ] {
         let run = run_arm(&t3_setup(fb, 10.0)).unwrap();
         let sm = &run.summary;
         assert!(sm.end.completed, "{fb:?}: {:?}", sm.end);
         let drift = sm.constraint_drift.unwrap();
-        let phi_err = run.samples.iter().map(|s| (s.y[1] - s.y_d[1]).abs()).fold(0.0, f64::max);
-        let phi4_err = run.samples.iter().map(|s| (s.y[3] - s.y_d[3]).abs()).fold(0.0, f64::max);
+        let phi_err = run
+            .samples
+            .iter()
+            .map(|s| (s.y[1] - s.y_d[1]).abs())
+            .fold(0.0, f64::max);
+        let phi4_err = run
+            .samples
+            .iter()
+            .map(|s| (s.y[3] - s.y_d[3]).abs())
+            .fold(0.0, f64::max);
         println!(
             "T3 {fb:?}: drift {drift:.3e} m, rate drift {:.3e} m/s, max |phi - phi_d| {phi_err:.4} rad, max |phi4 - phi4_d| {phi4_err:.4} rad, tau_max {:.3}",
             sm.constraint_rate_drift.unwrap(), sm.tau_max
@@ -259,7 +323,12 @@ fn t3_the_hand_traces_the_crank_and_feeding_back_phi_alone_is_worse() {
         rows.push((fb, phi_err, phi4_err));
     }
     assert!(rows[0].1 < 0.1, "all coordinates: phi error {}", rows[0].1);
-    assert!(rows[2].2 > rows[1].2, "phi alone: wrist error {} vs free pair {}", rows[2].2, rows[1].2);
+    assert!(
+        rows[2].2 > rows[1].2,
+        "phi alone: wrist error {} vs free pair {}",
+        rows[2].2,
+        rows[1].2
+    );
 }
 
 /// A planar 3-link arm with its tip (x, y): a redundant map for the M-weighted law.
@@ -293,7 +362,11 @@ fn planar_3link() -> (SerialChain, FramePointMap) {
 fn check_lyapunov(name: &str, run: &ArmRun) {
     let sm = &run.summary;
     assert!(sm.end.completed, "{name}: {:?}", sm.end);
-    assert!(sm.v_non_increasing, "{name}: V rose by {}", sm.v_max_increase);
+    assert!(
+        sm.v_non_increasing,
+        "{name}: V rose by {}",
+        sm.v_max_increase
+    );
     let s = &run.samples;
     let vmax = s.iter().map(|x| x.vdot.abs()).fold(0.0, f64::max);
     assert!(vmax > 0.0, "{name}: V never moved");
@@ -301,10 +374,18 @@ fn check_lyapunov(name: &str, run: &ArmRun) {
     for k in 1..s.len() - 1 {
         let fd = (s[k + 1].v - s[k - 1].v) / (s[k + 1].t - s[k - 1].t);
         worst = worst.max((fd - s[k].vdot).abs());
-        assert!(s[k].vdot <= 1e-12 * vmax, "{name}: Vdot = {} > 0 at t = {}", s[k].vdot, s[k].t);
+        assert!(
+            s[k].vdot <= 1e-12 * vmax,
+            "{name}: Vdot = {} > 0 at t = {}",
+            s[k].vdot,
+            s[k].t
+        );
     }
     println!("{name}: V from {:.4e} to {:.4e}, worst |dV/dt - Vdot| = {worst:.2e} of max |Vdot| {vmax:.3e}", s[0].v, s[s.len() - 1].v);
-    assert!(worst <= 1e-3 * vmax, "{name}: finite difference off by {worst} (max |Vdot| {vmax})");
+    assert!(
+        worst <= 1e-3 * vmax,
+        "{name}: finite difference off by {worst} (max |Vdot| {vmax})"
+    );
 }
 
 /// Every arm law's Lyapunov function along a continuous run (docs/models.md 4.1, 4.2):
@@ -313,11 +394,27 @@ fn check_lyapunov(name: &str, run: &ArmRun) {
 /// to it, and the M-weighted exact linearization on a redundant planar arm.
 #[test]
 fn every_arm_law_has_a_decreasing_lyapunov_function_that_matches_its_derivative() {
-    let y = ArmReference::SetPoint { y: offset_target(0.5) };
-    let joint = JointPdGravity::new(diag(&[20.0, 20.0, 10.0, 5.0]), diag(&[5.0, 5.0, 2.0, 1.0])).unwrap();
-    let joint_ref = ArmReference::SetPoint { y: vec![0.3, 0.2, 1.0, 0.6] };
-    let el = ExactLinearization::new(Arc::new(map()), diag(&[25.0; 4]), diag(&[10.0; 4]), Resolution::MinimumNorm).unwrap();
-    let task_joint = TaskPd::new(Arc::new(map()), diag(&W), TaskDamping::Joint(diag(&[3.0, 3.0, 2.0, 1.0]))).unwrap();
+    let y = ArmReference::SetPoint {
+        y: offset_target(0.5),
+    };
+    let joint =
+        JointPdGravity::new(diag(&[20.0, 20.0, 10.0, 5.0]), diag(&[5.0, 5.0, 2.0, 1.0])).unwrap();
+    let joint_ref = ArmReference::SetPoint {
+        y: vec![0.3, 0.2, 1.0, 0.6],
+    };
+    let el = ExactLinearization::new(
+        Arc::new(map()),
+        diag(&[25.0; 4]),
+        diag(&[10.0; 4]),
+        Resolution::MinimumNorm,
+    )
+    .unwrap();
+    let task_joint = TaskPd::new(
+        Arc::new(map()),
+        diag(&W),
+        TaskDamping::Joint(diag(&[3.0, 3.0, 2.0, 1.0])),
+    )
+    .unwrap();
     let cases: Vec<(&str, Arc<dyn ControlLaw>, ArmReference)> = vec![
         ("joint PD + gravity", Arc::new(joint), joint_ref),
         ("task PD", task_pd(), y.clone()),
@@ -330,18 +427,45 @@ fn every_arm_law_has_a_decreasing_lyapunov_function_that_matches_its_derivative(
     }
     let (chain, tip) = planar_3link();
     let out = ChainOutput::Point(tip.clone());
-    let law = ExactLinearization::new(Arc::new(tip), diag(&[25.0; 2]), diag(&[10.0; 2]), Resolution::MassWeighted).unwrap();
+    let law = ExactLinearization::new(
+        Arc::new(tip),
+        diag(&[25.0; 2]),
+        diag(&[10.0; 2]),
+        Resolution::MassWeighted,
+    )
+    .unwrap();
     let q0 = vec![0.3, 0.8, 0.6];
-    let s = ArmSetup::new(chain, ArmOutput::Chain(out), Arc::new(law), ArmReference::SetPoint { y: vec![0.4, 0.6] }, q0);
-    check_lyapunov("exact linearization, M-weighted, redundant", &run_arm(&continuous(s, 1.0)).unwrap());
+    let s = ArmSetup::new(
+        chain,
+        ArmOutput::Chain(out),
+        Arc::new(law),
+        ArmReference::SetPoint { y: vec![0.4, 0.6] },
+        q0,
+    );
+    check_lyapunov(
+        "exact linearization, M-weighted, redundant",
+        &run_arm(&continuous(s, 1.0)).unwrap(),
+    );
 }
 
 /// K2 in a run: exact linearization started at the upright arm refuses with the
 /// configuration and the smallest singular value, as an error of the run (no torques).
 #[test]
 fn a_run_started_at_a_singular_configuration_is_refused() {
-    let el = ExactLinearization::new(Arc::new(map()), diag(&[25.0; 4]), diag(&[10.0; 4]), Resolution::MinimumNorm).unwrap();
-    let s = t1_setup(Arc::new(el), ArmReference::SetPoint { y: offset_target(0.5) }, &[0.0; 4]);
+    let el = ExactLinearization::new(
+        Arc::new(map()),
+        diag(&[25.0; 4]),
+        diag(&[10.0; 4]),
+        Resolution::MinimumNorm,
+    )
+    .unwrap();
+    let s = t1_setup(
+        Arc::new(el),
+        ArmReference::SetPoint {
+            y: offset_target(0.5),
+        },
+        &[0.0; 4],
+    );
     match run_arm(&s) {
         Err(VerifyError::Synth(SynthError::SingularJacobian { q, sigma_min, .. })) => {
             assert_eq!(q, vec![0.0; 4]);
@@ -355,11 +479,20 @@ fn a_run_started_at_a_singular_configuration_is_refused() {
 /// tau1..tau4, one row per output sample.
 #[test]
 fn the_arm_time_series_has_the_documented_columns() {
-    let mut s = t1_setup(task_pd(), ArmReference::SetPoint { y: offset_target(0.5) }, &T1_Q0);
+    let mut s = t1_setup(
+        task_pd(),
+        ArmReference::SetPoint {
+            y: offset_target(0.5),
+        },
+        &T1_Q0,
+    );
     s.duration = 0.01;
     let run = run_arm(&s).unwrap();
     let h = run.csv_header().join(",");
-    assert_eq!(h, "t,q1,q2,q3,q4,qd1,qd2,qd3,qd4,y1,y2,y3,y4,yd1,yd2,yd3,yd4,tau1,tau2,tau3,tau4");
+    assert_eq!(
+        h,
+        "t,q1,q2,q3,q4,qd1,qd2,qd3,qd4,y1,y2,y3,y4,yd1,yd2,yd3,yd4,tau1,tau2,tau3,tau4"
+    );
     let csv = run.to_csv();
     assert_eq!(csv.lines().count(), 1 + run.samples.len());
     assert_eq!(run.samples.len(), 11);
@@ -369,7 +502,11 @@ fn the_arm_time_series_has_the_documented_columns() {
 /// A reference of the wrong dimension for the law's space is refused before simulating.
 #[test]
 fn a_reference_of_the_wrong_dimension_is_refused() {
-    let s = t1_setup(task_pd(), ArmReference::SetPoint { y: vec![0.5, 0.1] }, &T1_Q0);
+    let s = t1_setup(
+        task_pd(),
+        ArmReference::SetPoint { y: vec![0.5, 0.1] },
+        &T1_Q0,
+    );
     let e = run_arm(&s).unwrap_err();
     assert!(e.to_string().contains("reference"), "{e}");
 }

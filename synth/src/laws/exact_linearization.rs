@@ -181,7 +181,8 @@ impl ExactLinearization {
     ) -> Result<()> {
         let (ny, nq) = (tb.ny, tb.nq);
         at.sys.mass_matrix_with(data, at.q, &mut terms.m)?;
-        at.sys.coriolis_matrix_with(data, at.q, at.qd, &mut terms.c)?;
+        at.sys
+            .coriolis_matrix_with(data, at.q, at.qd, &mut terms.c)?;
         at.sys.gravity_with(data, at.q, &mut terms.g)?;
         for i in 0..ny {
             tb.b[i] = tb.u[i] - tb.jdqd[i];
@@ -245,8 +246,9 @@ impl ExactLinearization {
         terms.m.mul_to(&tb.xi, &mut tb.tq);
         tb.col.copy_from_slice(at.qd);
         terms.c.mul_to(&tb.col, &mut tb.xi);
-        for i in 0..nq {
-            w[i] = tb.tq[i] + tb.xi[i] + terms.g[i];
+        // Summed in the order of the equation: M xi + C qd + g.
+        for (((w, mxi), cqd), g) in w.iter_mut().zip(&tb.tq).zip(&tb.xi).zip(&terms.g) {
+            *w = mxi + cqd + g;
         }
         Ok(())
     }

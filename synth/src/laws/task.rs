@@ -271,7 +271,7 @@ pub(crate) fn cholesky_in_place(a: &mut DMatrix<f64>) -> bool {
         for k in 0..j {
             d -= a[(j, k)] * a[(j, k)];
         }
-        if !(d > 0.0) {
+        if d.is_nan() || d <= 0.0 {
             return false;
         }
         let d = d.sqrt();
@@ -339,7 +339,12 @@ pub(crate) fn lu_in_place(a: &mut DMatrix<f64>, perm: &mut [usize]) -> bool {
 }
 
 /// Solves `A x = b` from the factors of [`lu_in_place`]; `x` into `out`.
-pub(crate) fn lu_solve(lu: &DMatrix<f64>, perm: &[usize], b: &DVector<f64>, out: &mut DVector<f64>) {
+pub(crate) fn lu_solve(
+    lu: &DMatrix<f64>,
+    perm: &[usize],
+    b: &DVector<f64>,
+    out: &mut DVector<f64>,
+) {
     let n = lu.nrows();
     for i in 0..n {
         let mut s = b[perm[i]];

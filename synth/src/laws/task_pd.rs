@@ -122,8 +122,15 @@ impl TaskPd {
 
 fn diag_row(name: &str, k: &DMatrix<f64>) -> (String, String) {
     let d: Vec<String> = k.diagonal().iter().map(|v| format!("{v}")).collect();
-    let off = k.iter().enumerate().any(|(i, v)| i % (k.nrows() + 1) != 0 && *v != 0.0);
-    let shape = if off { " (full matrix; diagonal shown)" } else { "" };
+    let off = k
+        .iter()
+        .enumerate()
+        .any(|(i, v)| i % (k.nrows() + 1) != 0 && *v != 0.0);
+    let shape = if off {
+        " (full matrix; diagonal shown)"
+    } else {
+        ""
+    };
     (name.into(), format!("diag({}){shape}", d.join(", ")))
 }
 
@@ -171,14 +178,14 @@ impl ControlLaw for TaskPd {
             tb.u += &tb.b;
         }
         tb.j.tr_mul_to(&tb.u, &mut tb.tq);
-        for i in 0..nq {
-            w[i] = p.terms.g[i] - tb.tq[i];
+        for ((w, g), jf) in w.iter_mut().zip(&p.terms.g).zip(&tb.tq) {
+            *w = g - jf;
         }
         if let TaskDamping::Joint(kd) = &self.damping {
             tb.xi.copy_from_slice(at.qd);
             kd.mul_to(&tb.xi, &mut tb.tq);
-            for i in 0..nq {
-                w[i] -= tb.tq[i];
+            for (w, kq) in w.iter_mut().zip(&tb.tq) {
+                *w -= kq;
             }
         }
         Ok(())
