@@ -276,3 +276,56 @@ fn elastic_rig_rhs_and_events_allocate_nothing() {
     });
     assert_eq!(info.count_total, 0);
 }
+
+/// The arm laws of [TA81] and [K87] (docs/models.md 4.1, 4.2): `wrench` and `lyapunov`
+/// of joint PD + gravity, task PD with task and joint damping, and exact linearization
+/// (square, on the [TA81] arm's task map) allocate nothing once their workspace has
+/// made its task buffers (the first call).
+#[test]
+fn arm_laws_allocate_nothing_per_call() {
+    use agon_plant::chain::Ta81TaskMap;
+    use agon_plant::ChainOutput;
+    let arm = ta81_arm().expect("arm");
+    let out = ChainOutput::Ta81(Ta81TaskMap::default());
+    let gains = agon_synth::PdGains::from_kp_kv(30.0, 15.0);
+    let reference = Reference::SetPoint {
+        q: vec![0.8, 0.1, 0.9, 1.57],
+    };
+    let (q, qd) = ([0.1, -0.3, 1.5, 0.37], [0.2, -0.1, 0.3, 0.05]);
+    let r = ReferencePoint {
+        q: vec![0.8, 0.1, 0.9, 1.57],
+        qd: vec![0.1, 0.0, -0.1, 0.0],
+        qdd: vec![0.0, 0.2, 0.0, 0.0],
+    };
+    for key in [
+        "joint-pd-gravity",
+        "task-pd",
+        "task-pd-joint-damping",
+        "exact-linearization",
+        "exact-linearization-m-weighted",
+    ] {
+        let law = LawKind::from_key(key)
+            .expect("registered")
+            .build_for_output(&arm, &out, &gains, &reference)
+            .expect("law");
+        let mut ws = LawWorkspace::for_system(&arm);
+        let mut w = [0.0; 4];
+        let at = LawInput {
+            sys: &arm,
+            q: &q,
+            qd: &qd,
+            r: &r,
+        };
+        let mut run = || {
+            law.wrench(&at, &mut ws, &mut w).expect("wrench");
+            law.lyapunov(&at, &mut ws).expect("lyapunov");
+        };
+        run();
+        let info = measure(|| {
+            for _ in 0..100 {
+                run();
+            }
+        });
+        assert_eq!(info.count_total, 0, "{key}");
+    }
+}
