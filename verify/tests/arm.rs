@@ -510,3 +510,30 @@ fn a_reference_of_the_wrong_dimension_is_refused() {
     let e = run_arm(&s).unwrap_err();
     assert!(e.to_string().contains("reference"), "{e}");
 }
+
+/// The crank law's Lyapunov function along the constrained run (continuous, DOPRI5):
+/// the constraint force `A^T lambda` does no work on the crank (`A qd = 0`), so the
+/// analytic `Hdot = -ydot^T K_d edot - e^T K_p yd_d` of [`TaskPd`] holds along it and
+/// matches the central difference of `H` (band as in `check_lyapunov`). `H` is not
+/// monotone here: `phi_d` moves, and the `-e^T K_p yd_d` term is positive while `phi`
+/// lags.
+#[test]
+fn the_crank_laws_lyapunov_derivative_holds_under_the_constraint() {
+    let s = continuous(t3_setup(CrankFeedback::All, 2.0), 2.0);
+    let run = run_arm(&s).unwrap();
+    assert!(run.summary.end.completed);
+    assert!(run.summary.constraint_drift.unwrap() < 1e-6);
+    let x = &run.samples;
+    let vmax = x.iter().map(|p| p.vdot.abs()).fold(0.0, f64::max);
+    let mut worst = 0.0f64;
+    for k in 1..x.len() - 1 {
+        let fd = (x[k + 1].v - x[k - 1].v) / (x[k + 1].t - x[k - 1].t);
+        worst = worst.max((fd - x[k].vdot).abs());
+    }
+    println!("crank: worst |dH/dt - Hdot| = {worst:.2e} of max |Hdot| {vmax:.3e}");
+    assert!(vmax > 0.0);
+    assert!(
+        worst <= 1e-3 * vmax,
+        "finite difference off by {worst} (max |Hdot| {vmax})"
+    );
+}
