@@ -100,6 +100,20 @@ impl Reachability {
 /// [`VerifyError::InvalidOption`] for a target of the wrong length or non-finite, or a
 /// point map on a chain with a prismatic joint (its reach has no bound without limits).
 ///
+/// # Examples
+/// ```
+/// use agon_plant::chain::{ta81_arm, Ta81TaskMap};
+/// use agon_plant::ChainOutput;
+/// // T1's target, y(0) + (0.4, 0.3, 0.2, 0) (docs/experiments.md T1): 6.71 mm beyond
+/// // the 1.4 m reach, 0.1035 m out with phi_4 = 1.57.
+/// let arm = ta81_arm().unwrap();
+/// let out = ChainOutput::Ta81(Ta81TaskMap::default());
+/// let r = agon_verify::reachability(&arm, &out, &[0.98871, 0.3, 0.95462, 1.57]).unwrap();
+/// assert!(!r.is_reachable());
+/// assert!((r.position.distance() - 0.00671).abs() < 1e-5);
+/// assert!((r.distance() - 0.1035).abs() < 1e-4);
+/// ```
+///
 /// # References
 /// docs/experiments.md T1; docs/models.md 3 (the [TA81] kinematics).
 pub fn reachability(

@@ -81,6 +81,35 @@ pub enum Resolution {
 /// certifies the task error only: the self-motion in the null space of `J` is not
 /// controlled by this law.
 ///
+/// # Examples
+/// ```
+/// use std::sync::Arc;
+/// use agon_plant::chain::{ta81_arm, Ta81TaskMap};
+/// use agon_synth::{ControlLaw, ExactLinearization, LawInput, LawWorkspace, ReferencePoint};
+/// use agon_synth::{Resolution, SynthError};
+/// use nalgebra::DMatrix;
+/// let arm = ta81_arm().unwrap();
+/// let law = ExactLinearization::new(
+///     Arc::new(Ta81TaskMap::default()),
+///     DMatrix::from_diagonal_element(4, 4, 25.0),
+///     DMatrix::from_diagonal_element(4, 4, 10.0),
+///     Resolution::MinimumNorm,
+/// )
+/// .unwrap();
+/// let r = ReferencePoint { q: vec![0.8, 0.1, 0.9, 1.57], qd: vec![0.0; 4], qdd: vec![0.0; 4] };
+/// let mut ws = LawWorkspace::for_system(&arm);
+/// let mut tau = [0.0; 4];
+/// // The upright arm: J is not onto, the law refuses (docs/experiments.md K2).
+/// let at = LawInput { sys: &arm, q: &[0.0; 4], qd: &[0.0; 4], r: &r };
+/// let Err(SynthError::SingularJacobian { sigma_min, .. }) = law.wrench(&at, &mut ws, &mut tau)
+/// else { panic!("expected a refusal") };
+/// assert!(sigma_min < 1e-12);
+/// // At the T1 start J is regular and the law answers with finite torques.
+/// let at = LawInput { sys: &arm, q: &[0.0, -0.3, 1.5, 0.37], qd: &[0.0; 4], r: &r };
+/// law.wrench(&at, &mut ws, &mut tau).unwrap();
+/// assert!(tau.iter().all(|t| t.is_finite()));
+/// ```
+///
 /// # References
 /// [K87] eq. (23), Theorem LEL, sec. 6; docs/models.md 4.2.
 #[derive(Debug, Clone)]
