@@ -95,7 +95,8 @@ impl Design {
 fn build(raw: DesignFile, ctx: &Ctx<'_>, base_dir: &Path) -> Result<Design, DesignError> {
     let plant = build_plant(&raw, ctx, base_dir)?;
     let motor = build_motor(&raw.motor, ctx)?;
-    let controller = build_controller(&crate::plan::stiff_spec(&raw.controller, ctx)?, ctx)?;
+    let controller =
+        build_controller(&crate::plan::stiff_spec(&raw.controller, &plant, ctx)?, ctx)?;
     let trajectory = build_trajectory(&raw.trajectory, ctx)?;
     let is_chain = matches!(plant, PlantModel::Chain { .. });
     let nq = if is_chain { plant.system().nq() } else { 2 };

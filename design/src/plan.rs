@@ -66,9 +66,10 @@ fn present(c: &ControllerSpec, key: &str) -> bool {
 /// torque's gains for decentralized control); keys of another plan are refused.
 pub(crate) fn stiff_spec(
     spec: &ControllerSpec,
+    plant: &PlantModel,
     ctx: &Ctx<'_>,
 ) -> Result<ControllerSpec, DesignError> {
-    let law = spec.law.as_deref().unwrap_or("computed-torque");
+    let law = law_of(spec, plant);
     for (key, plan) in PLAN_KEYS {
         if present(spec, key) && law != *plan {
             return Err(ctx.err(
@@ -85,6 +86,15 @@ pub(crate) fn stiff_spec(
         _ => {}
     }
     Ok(s)
+}
+
+/// The law a `[controller]` table names, by default `composite` on an elastic rig and
+/// `computed-torque` otherwise.
+fn law_of<'a>(spec: &'a ControllerSpec, plant: &PlantModel) -> &'a str {
+    spec.law.as_deref().unwrap_or(match plant {
+        PlantModel::TendonElastic(_) => "composite",
+        _ => "computed-torque",
+    })
 }
 
 fn arr<const N: usize>(
@@ -107,7 +117,7 @@ pub(crate) fn build_plan(
     pretension_given: bool,
     ctx: &Ctx<'_>,
 ) -> Result<Plan, DesignError> {
-    let law = spec.law.as_deref().unwrap_or("computed-torque");
+    let law = law_of(spec, &setup.plant);
     let kind_err = |need: &str| {
         ctx.err(
             "controller",

@@ -6,6 +6,8 @@
 //!   ([`DecentralizedSetup`]), with its observers in the loop.
 //! - [`run_elastic`]: the elastic rig under the composite law (and its observer), with
 //!   its record and summary ([`ElasticSetup`], [`ElasticRun`]).
+//! - [`run_arm`] ([`ArmSetup`] -> [`ArmRun`]): a law of [TA81] or [K87] on a serial chain,
+//!   digital or continuous, with the crank's constraint; [`reachability`] of a set point.
 //! - [`review`]: the scenarios of a setup (its own run, the start at the circle's
 //!   centre), their checks and the paper-vs-ours rows.
 //! - [`check_run`]: torques, tensions and voltages of a closed-loop run, with counterexamples.
@@ -21,6 +23,7 @@
     deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
 )]
 
+pub mod arm_run;
 pub mod certify;
 pub mod closed_loop;
 pub mod decentralized_run;
@@ -32,6 +35,7 @@ pub mod identities;
 pub mod interval;
 pub mod merge;
 pub mod property;
+pub mod reach;
 pub mod reproduce;
 pub mod review;
 pub mod run;
@@ -41,6 +45,10 @@ pub mod simulation;
 pub mod suite;
 pub mod testing;
 
+pub use arm_run::{
+    run_arm, ArmControl, ArmOutput, ArmReference, ArmRun, ArmSample, ArmSetup, ArmSummary,
+    CrankConstraint, PathProfile,
+};
 pub use closed_loop::{check_run, LoopCheck, PropertyCheck, TrackingSummary};
 pub use decentralized_run::{
     run_decentralized, DecentralizedRun, DecentralizedSample, DecentralizedSetup,
@@ -55,6 +63,7 @@ pub use experiments::{y1_comparison, PaperComparison};
 pub use identities::{identity_residuals, IdentityResiduals, IdentityWorkspace};
 pub use merge::merge;
 pub use property::{check, Property, PropertyReport, SampleOptions, Status};
+pub use reach::{reachability, ReachVerdict, Reachability};
 pub use reproduce::{rows_markdown, ReproRow};
 pub use review::{review, Review, Scenario};
 pub use run::{run_closed_loop, run_closed_loop_filtered, ClosedLoopRun, LoopSample, RunEnd};
