@@ -126,7 +126,15 @@ pub(crate) fn build_plan(
         )
     };
     let s = &setup.simulation;
-    let (q0, qd0) = ([setup.q0[0], setup.q0[1]], [setup.qd0[0], setup.qd0[1]]);
+    // A tendon rig's start is planar (checked when the setup was built); a chain's is
+    // not read here.
+    let planar = |v: &[f64]| {
+        [
+            v.first().copied().unwrap_or(0.0),
+            v.get(1).copied().unwrap_or(0.0),
+        ]
+    };
+    let (q0, qd0) = (planar(&setup.q0), planar(&setup.qd0));
     match (law, &setup.plant) {
         ("decentralized", PlantModel::TendonStiff(p)) => {
             let c = &setup.controller;
