@@ -166,8 +166,12 @@ fn build(raw: DesignFile, ctx: &Ctx<'_>, base_dir: &Path) -> Result<Design, Desi
         qd0,
         simulation,
     };
-    let plan =
-        crate::plan::build_plan(&raw.controller, &setup, raw.plant.pretension.is_some(), ctx)?;
+    let plan = match crate::plan::build_arm_plan(&raw, &setup, ctx)? {
+        Some(arm) => crate::plan::Plan::Arm(Box::new(arm)),
+        None => {
+            crate::plan::build_plan(&raw.controller, &setup, raw.plant.pretension.is_some(), ctx)?
+        }
+    };
     Ok(Design {
         plan,
         source: ctx.file.to_string(),

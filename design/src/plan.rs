@@ -22,6 +22,8 @@ pub enum Plan {
     Decentralized(Box<DecentralizedSetup>),
     /// The composite (slow + fast) law on an elastic rig.
     Elastic(Box<ElasticSetup>),
+    /// A law of [TA81] or [K87] on a serial chain, tracking a task-space reference.
+    Arm(Box<ArmPlan>),
 }
 
 impl Plan {
@@ -31,6 +33,7 @@ impl Plan {
             Plan::Stiff => "stiff tendon rig",
             Plan::Decentralized(_) => "decentralized control",
             Plan::Elastic(_) => "composite control of the elastic rig",
+            Plan::Arm(_) => "serial chain",
         }
     }
 }
@@ -46,6 +49,207 @@ const PLAN_KEYS: &[(&str, &str)] = &[
     ("velocity", "decentralized"),
     ("filter", "decentralized"),
 ];
+
+/// A chain's closed loop: what [`ArmPlan::setup`] builds an [`agon_verify::ArmSetup`] from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ArmPlan {
+    /// The chain.
+    pub chain: agon_plant::SerialChain,
+    /// Its output map (the task coordinates).
+    pub output: agon_plant::ChainOutput,
+    /// The law.
+    pub law: agon_synth::LawKind,
+    /// Its scalar gains.
+    pub gains: agon_synth::PdGains,
+    /// Its diagonal matrix gains, when given.
+    pub diagonal: Option<agon_synth::DiagonalGains>,
+    /// The task-space reference.
+    pub reference: agon_verify::ArmReference,
+    /// Start (joint angles, rad or m) and rates.
+    pub q0: Vec<f64>,
+    /// Start rates.
+    pub qd0: Vec<f64>,
+    /// Simulated time (s).
+    pub duration: f64,
+    /// Output step (s).
+    pub output_step: f64,
+    /// Digital (zero-order hold) or continuous.
+    pub control: agon_plant::sim::ControlMode,
+    /// Integrator.
+    pub integrator: agon_verify::IntegratorKind,
+    /// Settling band of the task error.
+    pub settle_band: f64,
+}
+
+impl ArmPlan {
+    /// The runner's setup, with the law built for the chain's output map.
+    ///
+    /// # Errors
+    /// The law's refusal (e.g. a gain diagonal of the wrong length).
+    pub fn setup(&self) -> Result<agon_verify::ArmSetup, agon_synth::SynthError> {
+        let target = match &self.reference {
+            agon_verify::ArmReference::SetPoint { y } => y.clone(),
+            agon_verify::ArmReference::Path { target, .. } => target.clone(),
+            agon_verify::ArmReference::Crank { .. } => Vec::new(),
+        };
+        let r = agon_synth::Reference::SetPoint { q: target };
+        let law = match &self.diagonal {
+            Some(d) => {
+                self.law
+                    .build_for_output_diagonal(&self.chain, &self.output, &self.gains, d, &r)?
+            }
+            None => self
+                .law
+                .build_for_output(&self.chain, &self.output, &self.gains, &r)?,
+        };
+        let mut s = agon_verify::ArmSetup::new(
+            self.chain.clone(),
+            agon_verify::ArmOutput::Chain(self.output.clone()),
+            std::sync::Arc::from(law),
+            self.reference.clone(),
+            self.q0.clone(),
+        );
+        s.qd0 = self.qd0.clone();
+        s.duration = self.duration;
+        s.output_step = self.output_step;
+        s.control = match self.control {
+            agon_plant::sim::ControlMode::Sampled { period } => {
+                agon_verify::ArmControl::Sampled { period }
+            }
+            agon_plant::sim::ControlMode::Continuous => agon_verify::ArmControl::Continuous,
+        };
+        s.integrator = self.integrator;
+        s.settle_band = self.settle_band;
+        Ok(s)
+    }
+}
+
+/// The arm plan of a chain design with a `[task]` table (or a joint-space law).
+pub(crate) fn build_arm_plan(
+    raw: &crate::schema::DesignFile,
+    setup: &Setup,
+    ctx: &Ctx<'_>,
+) -> Result<Option<ArmPlan>, DesignError> {
+    let PlantModel::Chain { chain, output } = &setup.plant else {
+        if raw.task.is_some() {
+            return Err(ctx.err(
+                "task",
+                "kind",
+                "does not apply here: [task] is for chain plants",
+            ));
+        }
+        return Ok(None);
+    };
+    let c = &raw.controller;
+    let Some(task) = &raw.task else {
+        return Ok(None);
+    };
+    let law = setup.controller.law;
+    let ny = agon_plant::OutputMap::ny(output);
+    let diag = |key: &str, v: &Option<Vec<f64>>| -> Result<Option<Vec<f64>>, DesignError> {
+        match v {
+            None => Ok(None),
+            Some(v) => {
+                if v.is_empty() || v.iter().any(|x| !x.is_finite() || *x <= 0.0) {
+                    return Err(ctx.err(
+                        "controller",
+                        key,
+                        "expected positive finite numbers, one per fed-back coordinate",
+                    ));
+                }
+                Ok(Some(v.clone()))
+            }
+        }
+    };
+    let diagonal = match (diag("kp_diag", &c.kp_diag)?, diag("kd_diag", &c.kd_diag)?) {
+        (Some(kp), Some(kd)) => Some(agon_synth::DiagonalGains { kp, kd }),
+        (None, None) => None,
+        _ => {
+            return Err(ctx.err(
+                "controller",
+                if c.kp_diag.is_some() {
+                    "kd_diag"
+                } else {
+                    "kp_diag"
+                },
+                "expected both kp_diag and kd_diag",
+            ))
+        }
+    };
+    let mut y0v = nalgebra::DVector::zeros(ny);
+    agon_plant::OutputMap::output(output, &setup.q0, &mut y0v)
+        .map_err(|e| ctx.plant_at("initial", "q", e))?;
+    let y0: Vec<f64> = y0v.iter().copied().collect();
+    let target = match (&task.target, &task.offset) {
+        (Some(t), None) => crate::check::checked_vec(ctx, "task", "target", t, ny)?,
+        (None, Some(o)) => {
+            let o = crate::check::checked_vec(ctx, "task", "offset", o, ny)?;
+            y0.iter().zip(&o).map(|(a, b)| a + b).collect()
+        }
+        (Some(_), Some(_)) => return Err(ctx.err("task", "offset", "expected target or offset, not both")),
+        (None, None) => return Err(ctx.err("task", "target", format!("missing: expected target = [{ny} numbers] or offset = [{ny} numbers] from the start's y"))),
+    };
+    let reference = match task.kind.as_deref().unwrap_or("set-point") {
+        "set-point" => {
+            ctx.refuse(
+                "task",
+                &[
+                    ("duration", task.duration.is_some()),
+                    ("profile", task.profile.is_some()),
+                ],
+                "duration and profile are for kind = \"path\"",
+            )?;
+            agon_verify::ArmReference::SetPoint { y: target }
+        }
+        "path" => {
+            let duration = positive(ctx, "task", "duration", task.duration.unwrap_or(2.0))?;
+            let profile = match task.profile.as_deref().unwrap_or("ramp") {
+                "ramp" => agon_verify::PathProfile::Ramp,
+                "quintic" => agon_verify::PathProfile::Quintic,
+                other => {
+                    return Err(ctx.err(
+                        "task",
+                        "profile",
+                        format!("unknown profile \"{other}\": expected \"ramp\" or \"quintic\""),
+                    ))
+                }
+            };
+            agon_verify::ArmReference::Path {
+                start: y0,
+                target,
+                duration,
+                profile,
+            }
+        }
+        other => {
+            return Err(ctx.err(
+                "task",
+                "kind",
+                format!("unknown kind \"{other}\": expected \"set-point\" or \"path\""),
+            ))
+        }
+    };
+    let s = &setup.simulation;
+    let plan = ArmPlan {
+        chain: chain.clone(),
+        output: output.clone(),
+        law,
+        gains: setup.controller.gains,
+        diagonal,
+        reference,
+        q0: setup.q0.clone(),
+        qd0: setup.qd0.clone(),
+        duration: s.duration,
+        output_step: s.output_step,
+        control: s.control,
+        integrator: s.integrator,
+        settle_band: positive(ctx, "task", "settle_band", task.settle_band.unwrap_or(1e-3))?,
+    };
+    // Build the law once here, so that a refusal names the key now, not at run time.
+    plan.setup()
+        .map_err(|e| ctx.synth_at("controller", "law", e))?;
+    Ok(Some(plan))
+}
 
 fn present(c: &ControllerSpec, key: &str) -> bool {
     match key {

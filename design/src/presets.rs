@@ -19,6 +19,43 @@ pub const DESIGN_PRESETS: &[(&str, &str)] = &[
     ),
     ("y4-pd-plus", include_str!("../../designs/y4-pd-plus.toml")),
     ("y13-step", include_str!("../../designs/y13-step.toml")),
+    (
+        "y3-friction",
+        include_str!("../../designs/y3-friction.toml"),
+    ),
+    (
+        "y5-composite",
+        include_str!("../../designs/y5-composite.toml"),
+    ),
+    (
+        "y6-sliding-mode",
+        include_str!("../../designs/y6-sliding-mode.toml"),
+    ),
+    (
+        "y7-observer",
+        include_str!("../../designs/y7-observer.toml"),
+    ),
+    (
+        "y8-decentralized",
+        include_str!("../../designs/y8-decentralized.toml"),
+    ),
+    (
+        "y9-decentralized-4cm",
+        include_str!("../../designs/y9-decentralized-4cm.toml"),
+    ),
+    (
+        "y10-observer-velocity",
+        include_str!("../../designs/y10-observer-velocity.toml"),
+    ),
+    ("t1-task-pd", include_str!("../../designs/t1-task-pd.toml")),
+    (
+        "t1-task-pd-reachable",
+        include_str!("../../designs/t1-task-pd-reachable.toml"),
+    ),
+    (
+        "t2-task-path",
+        include_str!("../../designs/t2-task-path.toml"),
+    ),
 ];
 
 /// The text of the shipped design `name`, if there is one.

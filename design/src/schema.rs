@@ -130,6 +130,30 @@ pub struct ControllerSpec {
     pub velocity: Option<String>,
     /// `velocity = "filter"`: `[a, b]` (rad/s) of `b s / (s + a)` [Y97 (4.9)-(4.13)].
     pub filter: Option<Vec<f64>>,
+    /// Chains: the stiffness diagonal `K_p = diag(kp_diag)` of a law with matrix gains
+    /// (task coordinates for the task-space laws; [TA81]'s `W`), in place of `kp`.
+    pub kp_diag: Option<Vec<f64>>,
+    /// Chains: the damping diagonal `K_d = diag(kd_diag)` ([TA81]'s `Q`), in place of `kv`.
+    pub kd_diag: Option<Vec<f64>>,
+}
+
+/// `[task]`: a chain's task-space reference `y_d(t)` for the laws of docs/models.md
+/// 4.1-4.2 (`y` in the coordinates of the chain's output map).
+#[derive(Debug, Clone, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct TaskSpec {
+    /// `set-point` (default) or `path` (from the start's `y` to the target).
+    pub kind: Option<String>,
+    /// The target `y`.
+    pub target: Option<Vec<f64>>,
+    /// Instead of `target`: the target as the start's `y(q0)` plus this offset.
+    pub offset: Option<Vec<f64>>,
+    /// `path`: its duration (s).
+    pub duration: Option<f64>,
+    /// `path`: `ramp` (constant speed, [TA81] 5) or `quintic` (rest to rest).
+    pub profile: Option<String>,
+    /// Settling band of the task error (default 1e-3, in `y`'s units).
+    pub settle_band: Option<f64>,
 }
 
 /// `[trajectory]`.
@@ -234,6 +258,8 @@ pub struct DesignFile {
     /// `[verify]`.
     #[serde(default)]
     pub verify: VerifySpec,
+    /// `[task]` (chains).
+    pub task: Option<TaskSpec>,
 }
 
 /// `[verify]`: what `agon verify DESIGN` checks and how (command-line flags override).

@@ -66,8 +66,8 @@ pub use error::{Bound, BoundsError, Result, SynthError};
 pub use gains::{pd_gains, scale_gains, PdGains, ScaledGains};
 pub use laws::{
     computed_torque, crank_pd, mass_matrix_at, operational_space_torque, pd_plus, ComputedTorque,
-    ControlLaw, CrankFeedback, CrankTaskMap, ExactLinearization, JointPdGravity, LawInput, LawKind,
-    LawWorkspace, LyapunovValue, PdPlus, Resolution, TaskDamping, TaskPd,
+    ControlLaw, CrankFeedback, CrankTaskMap, DiagonalGains, ExactLinearization, JointPdGravity,
+    LawInput, LawKind, LawWorkspace, LyapunovValue, PdPlus, Resolution, TaskDamping, TaskPd,
 };
 pub use lqr::{dlqe, dlqr, kalman, lqe, lqr, LqeSolution, LqrSolution};
 pub use lyapunov::{dlyap, dlyap_t, lyap, lyap_t, sylvester, LyapunovSolution, LyapunovStatus};

@@ -69,5 +69,8 @@ pub use review::{review, Review, Scenario};
 pub use run::{run_closed_loop, run_closed_loop_filtered, ClosedLoopRun, LoopSample, RunEnd};
 pub use sampling::{Block, Domain, Sampler};
 pub use setup::{IntegratorKind, Setup, SimulationDesign, DEFAULT_CONTROL_PERIOD};
-pub use simulation::{simulate_stiff, FigureSpec, SeriesSpec, Simulation, Timeseries};
+pub use simulation::{
+    simulate_arm, simulate_decentralized, simulate_elastic, simulate_stiff, FigureSpec, SeriesSpec,
+    Simulation, Timeseries,
+};
 pub use suite::{verify_model, verify_setup, SuiteOptions, PROPERTIES};

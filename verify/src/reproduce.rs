@@ -279,3 +279,413 @@ pub fn rows_markdown(rows: &[ReproRow]) -> String {
     }
     s
 }
+
+/// Y3: the largest radial error after 0.5 s of the Y1 law with Coulomb friction on the
+/// pulleys (`friction`), against the same law without it (`clean`) and with the velocity
+/// filter in the loop (`filtered`). "The orbit discrepancy grows; worse with the
+/// observer": friction leaves more than 1e-4 m where the clean run leaves rounding, and
+/// the filtered run is worse than the friction run.
+pub fn y3_row(
+    clean: &ClosedLoopRun,
+    friction: &ClosedLoopRun,
+    filtered: &ClosedLoopRun,
+) -> ReproRow {
+    let (c, f, o) = (
+        radial_error_after(clean, 0.5),
+        radial_error_after(friction, 0.5),
+        radial_error_after(filtered, 0.5),
+    );
+    ReproRow::new(
+        "Y3",
+        "orbit error after 0.5 s with Coulomb friction 0.2 N, and with the velocity filter",
+        "orbit discrepancy grows (slip-stick); worse with the velocity observer",
+        format!("{f:.2e} m with friction ({c:.1e} m without), {o:.2e} m with the filter"),
+        c < 1e-9 && f > 1e-4 && o > f,
+        "y3-friction",
+    )
+    .note("slip-stick itself is not asserted; the filter is b s / (s + a), a = b = 1000 rad/s (the thesis gives none)")
+}
+
+/// Y5 and Y6: the circle's mean radius over the last revolution, and how much of Y5's
+/// orbit error the sliding-mode term removes (the thesis: 3.86 cm -> 3.99 cm, most of
+/// it).
+pub fn y5_y6_rows(y5: &crate::ElasticRun, y6: &crate::ElasticRun) -> Vec<ReproRow> {
+    let r = |x: &crate::ElasticRun| x.summary.radius_mean.unwrap_or(f64::NAN);
+    let (e5, e6) = (y5.summary.radial_error_max, y6.summary.radial_error_max);
+    let why = "with zbar solved exactly and etad the full rate of eta (docs/models.md 4.4) the composite law leaves micrometres of orbit error, not the thesis's 1.4 mm; inside its boundary layer the sliding term adds only 1600 1/s^2 to kp = 15775, so a slow error keeps kp / (kp + 1600) = 91 % of itself (docs/experiments.md Y5-Y7)";
+    vec![
+        ReproRow::new(
+            "Y5",
+            "circle radius, composite law without the sliding term",
+            "radius settles at 3.86 cm",
+            format!("{:.4} cm (max radial error {e5:.2e} m)", 1e2 * r(y5)),
+            (r(y5) - 0.0386).abs() < 5e-4,
+            "y5-composite",
+        )
+        .differs(why),
+        ReproRow::new(
+            "Y6",
+            "circle radius with the sliding-mode term; the fast variable decays",
+            "radius 3.99 cm; eta decays quickly",
+            format!(
+                "{:.4} cm; eta {:.2e} N -> {:.2e} N in {:.0} ms",
+                1e2 * r(y6),
+                y6.summary.eta_peak,
+                y6.summary.eta_settled,
+                1e3 * y6.summary.eta_decay_time
+            ),
+            (r(y6) - 0.04).abs() < 1e-4 && y6.summary.eta_decay_time < 0.05,
+            "y6-sliding-mode",
+        ),
+        ReproRow::new(
+            "Y6",
+            "the sliding-mode term removes most of Y5's orbit error",
+            "3.86 cm -> 3.99 cm: most of the error removed",
+            format!(
+                "{e5:.2e} m -> {e6:.2e} m ({:.0} % removed)",
+                100.0 * (1.0 - e6 / e5)
+            ),
+            e6 < 0.5 * e5,
+            "y5-composite, y6-sliding-mode",
+        )
+        .differs(why),
+    ]
+}
+
+/// Y7: the observer in the loop works (completes, no slack) with a somewhat larger
+/// radial error than Y6's (at most 3 times).
+pub fn y7_row(y6: &crate::ElasticRun, y7: &crate::ElasticRun) -> ReproRow {
+    let (e6, e7) = (y6.summary.radial_error_max, y7.summary.radial_error_max);
+    ReproRow::new(
+        "Y7",
+        "Y6 with the observer (Kalman gain at q = 0) in the loop",
+        "works; radial error slightly larger",
+        format!("{e7:.2e} m against {e6:.2e} m ({:.2}x)", e7 / e6),
+        y7.summary.completed && y7.summary.slack_events.is_empty() && e7 > e6 && e7 < 3.0 * e6,
+        "y7-observer",
+    )
+}
+
+/// Y8-Y10: decentralized control. Y8 tracks (orbit error after settling below 5e-5 m)
+/// with positive tensions; Y9 (4 cm) is claimed to go unstable; Y10 (filtered
+/// velocities, low gains) tracks with a larger orbit error (over 20 times Y8's).
+pub fn decentralized_rows(
+    y8: &crate::DecentralizedRun,
+    y9: &crate::DecentralizedRun,
+    y10: &crate::DecentralizedRun,
+) -> Vec<ReproRow> {
+    let (s8, s9, s10) = (&y8.summary, &y9.summary, &y10.summary);
+    vec![
+        ReproRow::new(
+            "Y8",
+            "decentralized control on the 3 cm circle: orbit error and tensions",
+            "good tracking, tensions positive",
+            format!("orbit error {:.2e} m after settling; min tension {:.2} N", s8.orbit_error, s8.min_tension.0),
+            s8.completed && s8.orbit_error < 5e-5 && s8.min_tension.0 > 0.0,
+            "y8-decentralized",
+        ),
+        ReproRow::new(
+            "Y9",
+            "decentralized control on the 4 cm circle over 10 s",
+            "works at first, then goes unstable",
+            format!(
+                "{}; orbit error {:.2e} m, growth per revolution {:.2}; min tension {:.2} N",
+                if s9.lost_at.is_some() || !s9.completed { "lost" } else { "stable" },
+                s9.orbit_error,
+                s9.orbit_growth,
+                s9.min_tension.0
+            ),
+            s9.lost_at.is_some() || !s9.completed,
+            "y9-decentralized-4cm",
+        )
+        .differs("in our stiff model the tension variations the observers follow are small (m w^2 R = 0.01 N) and the motors nearly decouple: the loop stays stable at 4 cm (and over 40 s); tensions first cross zero between 5.5 and 5.6 cm (docs/experiments.md Y9)"),
+        ReproRow::new(
+            "Y10",
+            "filtered velocities with kv = 15, kp = 50: orbit error against Y8's",
+            "lower bandwidth, larger orbit error",
+            format!("{:.2e} m ({:.0}x Y8's)", s10.orbit_error, s10.orbit_error / s8.orbit_error),
+            s10.completed && s10.orbit_error > 20.0 * s8.orbit_error,
+            "y10-observer-velocity",
+        ),
+    ]
+}
+
+/// Y11: the poles of one motor's observer error dynamics with the thesis's gains
+/// `k = (100, 3100, -3)` ([Y97 (3.37)-(3.39)]): -20, -30, -50 to 1e-9.
+pub fn y11_row(cert: &agon_synth::MotorCertificate) -> ReproRow {
+    let mut re: Vec<f64> = cert
+        .eigenvalues
+        .iter()
+        .filter(|(_, im)| im.abs() < 1e-9)
+        .map(|(re, _)| *re)
+        .collect();
+    re.sort_by(|a, b| b.total_cmp(a));
+    let has = |p: f64| re.iter().any(|r| (r - p).abs() < 1e-9 * p.abs());
+    ReproRow::new(
+        "Y11",
+        "observer poles of the decentralized observer gains k = (100, 3100, -3)",
+        "poles at -20, -30, -50",
+        format!(
+            "real poles {}",
+            re.iter().map(|r| format!("{r:.6}")).collect::<Vec<_>>().join(", ")
+        ),
+        has(-20.0) && has(-30.0) && has(-50.0),
+        "y8-decentralized",
+    )
+    .note("the motor's closed error matrix also has the tracking loop's pair; the three real observer poles are the thesis's")
+}
+
+/// T1: the paper's target is checked for reachability; on a reachable target (half the
+/// offset) the error enters 1 cm in about 2 s (1.5 to 2.5 s) with a large initial `u`
+/// (at least half the run's largest).
+pub fn t1_rows(stated: &crate::ArmRun, reachable: &crate::ArmRun) -> Vec<ReproRow> {
+    let reach = stated.summary.reach.as_ref();
+    let verdict = match reach.map(|r| &r.position) {
+        Some(crate::ReachVerdict::Unreachable { distance }) => {
+            format!("out of reach by {:.2} mm", 1e3 * distance)
+        }
+        Some(crate::ReachVerdict::Reachable { margin }) => {
+            format!("reachable, margin {:.2} mm", 1e3 * margin)
+        }
+        None => "not checked".into(),
+    };
+    let s = &reachable.summary;
+    vec![
+        ReproRow::new(
+            "T1",
+            "the target y(0) + (0.4, 0.3, 0.2, 0) against the arm's reach (checked before simulating)",
+            "y converges to the target smoothly in about 2 s",
+            format!("{verdict}; the loop settles short of it (final |e| {:.3})", stated.summary.final_task_error),
+            reach.is_some_and(|r| r.is_reachable()),
+            "t1-task-pd",
+        )
+        .differs("the stated target is 1.4067 m from the shoulder against a reach of 1.4 m: no configuration reaches it, and the run shows the arm stretched short of it (docs/experiments.md T1)"),
+        ReproRow::new(
+            "T1",
+            "a reachable target (half the offset): time to stay inside 1 cm, initial u",
+            "smooth convergence in about 2 s; large initial u",
+            format!(
+                "{} s; u(0) = {:.2} N m ({:.0} % of the run's largest)",
+                s.settling_time.map_or("never".into(), |t| format!("{t:.2}")),
+                s.u_start,
+                100.0 * s.u_start / s.u_max
+            ),
+            s.settling_time.is_some_and(|t| (1.5..=2.5).contains(&t)) && s.u_start >= 0.5 * s.u_max,
+            "t1-task-pd-reachable",
+        ),
+    ]
+}
+
+/// T2: a path `y_d(t)` avoids the large initial `u` (less than half of T1's) and
+/// overshoots after the path's velocity jump at its end.
+pub fn t2_row(t1: &crate::ArmRun, t2: &crate::ArmRun, path_end: f64) -> ReproRow {
+    let (u1, u2) = (t1.summary.u_start, t2.summary.u_start);
+    let target = t2.samples.last().map(|s| s.y_d.clone()).unwrap_or_default();
+    let start = t2.samples.first().map(|s| s.y.clone()).unwrap_or_default();
+    let span: f64 = target
+        .iter()
+        .zip(&start)
+        .map(|(a, b)| (a - b).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    // Overshoot: the largest distance past the target along the move's direction.
+    let over = t2
+        .samples
+        .iter()
+        .filter(|s| s.t >= path_end)
+        .map(|s| {
+            let d: f64 = (0..target.len().min(3))
+                .map(|k| (s.y[k] - target[k]) * (target[k] - start[k]))
+                .sum();
+            d / span.max(1e-300)
+        })
+        .fold(0.0, f64::max);
+    ReproRow::new(
+        "T2",
+        "tracking a constant-speed path: initial u against T1's, overshoot after the path ends",
+        "large initial u avoided; overshoot where y_d's velocity jumps",
+        format!(
+            "u(0) = {u2:.2} N m against {u1:.2} N m; overshoot {:.1} % of the move",
+            100.0 * over / span.max(1e-300)
+        ),
+        u2 < 0.5 * u1 && over > 1e-3,
+        "t2-task-path, t1-task-pd-reachable",
+    )
+}
+
+/// T3's closed loop: the [TA81] arm's hand on a crank about the shoulder's vertical axis
+/// (radius and height of the hand at the start, absolute angles (0, -0.7, 1.5, 1.57) as
+/// relative (0, -0.7, 2.2, 0.07)), one turn in 10 s, W = Q = diag(200, 5, 15, 3), the
+/// constraint held by Lagrange multipliers with Baumgarte alpha = beta = 20 1/s.
+///
+/// # Errors
+/// The model's or the law's errors.
+pub fn t3_setup(
+    feedback: agon_synth::CrankFeedback,
+    duration: f64,
+) -> crate::Result<crate::ArmSetup> {
+    let q0 = [0.0, -0.7, 2.2, 0.07];
+    let map = agon_plant::chain::Ta81TaskMap::default();
+    let crank = agon_synth::CrankTaskMap::new(map, [0.0, 0.0]);
+    let mut y = nalgebra::DVector::zeros(4);
+    agon_plant::OutputMap::output(&crank, &q0, &mut y)?;
+    let wq = [200.0, 5.0, 15.0, 3.0];
+    let law = agon_synth::crank_pd(crank.clone(), wq, wq, feedback)?;
+    let mut s = crate::ArmSetup::new(
+        agon_plant::chain::ta81_arm()?,
+        crate::ArmOutput::Crank(crank),
+        std::sync::Arc::new(law),
+        crate::ArmReference::Crank {
+            radius: y[0],
+            height: y[2],
+            phi0: y[1],
+            period: 10.0,
+            phi4: y[3],
+        },
+        q0.to_vec(),
+    );
+    s.constraint = Some(crate::CrankConstraint {
+        radius: y[0],
+        height: y[2],
+        alpha: 20.0,
+        beta: 20.0,
+    });
+    s.duration = duration;
+    s.output_step = 1e-2;
+    Ok(s)
+}
+
+/// T3: over one turn the hand stays on the crank (drift below 1e-6 m) and the crank
+/// angle follows to 0.1 rad with every coordinate fed back; with phi alone the wrist's
+/// error is larger than with the free pair.
+pub fn t3_row(all: &crate::ArmRun, free: &crate::ArmRun, phi_only: &crate::ArmRun) -> ReproRow {
+    let err = |r: &crate::ArmRun, k: usize| {
+        r.samples
+            .iter()
+            .map(|s| (s.y[k] - s.y_d[k]).abs())
+            .fold(0.0, f64::max)
+    };
+    let drift = all.summary.constraint_drift.unwrap_or(f64::NAN);
+    ReproRow::new(
+        "T3",
+        "crank: constraint drift, crank-angle error, and phi fed back alone",
+        "the hand traces the crank circle almost exactly; feeding back only phi is worse",
+        format!(
+            "drift {drift:.1e} m; |phi - phi_d| <= {:.3} rad; wrist error {:.3} rad (phi alone) vs {:.3} rad (free pair)",
+            err(all, 1),
+            err(phi_only, 3),
+            err(free, 3)
+        ),
+        drift < 1e-6 && err(all, 1) < 0.1 && err(phi_only, 3) > err(free, 3),
+        "(built in: verify::reproduce::t3_setup)",
+    )
+}
+
+/// K1: at `n` deterministic pseudo-random states of the [TA81] arm (joint angles in
+/// [-pi, pi), rates in [-2, 2), u in [-5, 5); states with sigma_min(J) < 0.05 skipped),
+/// the exact linearization `M J^-1 (u - Jdot qd) + V` against the operational-space form
+/// `J^T (Lambda u + mu)`: equal to 1e-9 relative.
+///
+/// # Errors
+/// The model's or the law's errors.
+pub fn k1_row(n: usize) -> crate::Result<ReproRow> {
+    use agon_plant::OutputMap;
+    let arm = agon_plant::chain::ta81_arm()?;
+    let map: std::sync::Arc<dyn OutputMap> =
+        std::sync::Arc::new(agon_plant::chain::Ta81TaskMap::default());
+    let g = nalgebra::DMatrix::from_diagonal_element(4, 4, 25.0);
+    let law = agon_synth::ExactLinearization::new(
+        map.clone(),
+        g.clone(),
+        g,
+        agon_synth::Resolution::MinimumNorm,
+    )?;
+    let mut ws = agon_synth::LawWorkspace::for_system(&arm);
+    let r = agon_synth::ReferencePoint::zeros(4);
+    let mut state = 7u64;
+    let mut next = |lo: f64, hi: f64| {
+        // SplitMix64, for a reproducible sample.
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        lo + (hi - lo) * ((z >> 11) as f64 / (1u64 << 53) as f64)
+    };
+    let (mut checked, mut worst) = (0usize, 0.0f64);
+    let mut j = nalgebra::DMatrix::zeros(4, 4);
+    while checked < n {
+        let q: Vec<f64> = (0..4)
+            .map(|_| next(-std::f64::consts::PI, std::f64::consts::PI))
+            .collect();
+        let qd: Vec<f64> = (0..4).map(|_| next(-2.0, 2.0)).collect();
+        let u: Vec<f64> = (0..4).map(|_| next(-5.0, 5.0)).collect();
+        map.jacobian(&q, &mut j)?;
+        let sv = j.clone().svd(false, false).singular_values;
+        if sv.iter().copied().fold(f64::INFINITY, f64::min) < 0.05 {
+            continue;
+        }
+        let mut tau = [0.0; 4];
+        let at = agon_synth::LawInput {
+            sys: &arm,
+            q: &q,
+            qd: &qd,
+            r: &r,
+        };
+        law.torque_for(&at, &u, &mut ws, &mut tau)?;
+        let os = agon_synth::operational_space_torque(&arm, &*map, &q, &qd, &u)?;
+        let t = nalgebra::DVector::from_column_slice(&tau);
+        worst = worst.max((&t - &os).norm() / t.norm().max(1e-300));
+        checked += 1;
+    }
+    Ok(ReproRow::new(
+        "K1",
+        "exact linearization against the operational-space form at random states of the [TA81] arm",
+        "the linearizing laws give the same torque",
+        format!("worst relative difference {worst:.1e} over {checked} states"),
+        worst < 1e-9,
+        "(built in: the ta81-arm preset)",
+    ))
+}
+
+/// K2: at the stretched, singular configuration `q = 0` of the [TA81] arm the exact
+/// linearization refuses, naming the smallest singular value and the configuration.
+///
+/// # Errors
+/// The model's errors.
+pub fn k2_row() -> crate::Result<ReproRow> {
+    let arm = agon_plant::chain::ta81_arm()?;
+    let map: std::sync::Arc<dyn agon_plant::OutputMap> =
+        std::sync::Arc::new(agon_plant::chain::Ta81TaskMap::default());
+    let g = nalgebra::DMatrix::from_diagonal_element(4, 4, 25.0);
+    let law = agon_synth::ExactLinearization::new(
+        map,
+        g.clone(),
+        g,
+        agon_synth::Resolution::MinimumNorm,
+    )?;
+    let mut ws = agon_synth::LawWorkspace::for_system(&arm);
+    let r = agon_synth::ReferencePoint::zeros(4);
+    let q = [0.0; 4];
+    let at = agon_synth::LawInput {
+        sys: &arm,
+        q: &q,
+        qd: &[0.0; 4],
+        r: &r,
+    };
+    let mut tau = [0.0; 4];
+    use agon_synth::ControlLaw;
+    let (ours, holds) = match law.wrench(&at, &mut ws, &mut tau) {
+        Err(e @ agon_synth::SynthError::SingularJacobian { .. }) => (format!("refused: {e}"), true),
+        Err(e) => (format!("failed otherwise: {e}"), false),
+        Ok(()) => (format!("returned torques {tau:?}"), false),
+    };
+    Ok(ReproRow::new(
+        "K2",
+        "exact linearization at the singular configuration q = 0 (arm stretched upright)",
+        "a linearizing, decoupling feedback exists iff J is onto: refuse at singular configurations",
+        ours,
+        holds,
+        "(built in: the ta81-arm preset)",
+    ))
+}

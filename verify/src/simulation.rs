@@ -485,3 +485,214 @@ fn positivity(setup: &Setup, run: &ClosedLoopRun, t: &[f64]) -> Result<Value> {
     }
     Ok(Value::Object(m))
 }
+
+/// A serializable summary as a JSON object (an empty one if it is not an object).
+fn as_object<T: serde::Serialize>(v: &T) -> Map<String, Value> {
+    match serde_json::to_value(v) {
+        Ok(Value::Object(m)) => m,
+        _ => Map::new(),
+    }
+}
+
+/// Simulates decentralized control of a stiff rig (docs/models.md 4.5): the tendon
+/// columns, then the disturbance estimates `dfhat1..n` (N), and its summary.
+///
+/// # Errors
+/// The run's errors.
+pub fn simulate_decentralized(setup: &crate::DecentralizedSetup) -> Result<Simulation> {
+    let run = crate::run_decentralized(setup)?;
+    let n = run.samples.first().map_or(0, |s| s.torques.len());
+    let mut cols: Vec<String> = ["t", "x", "y", "xd", "yd"].map(String::from).to_vec();
+    for p in ["T", "f", "V"] {
+        cols.extend((1..=n).map(|i| format!("{p}{i}")));
+    }
+    cols.extend(["vx", "vy", "radial_error", "tracking_error"].map(String::from));
+    cols.extend((1..=n).map(|i| format!("dfhat{i}")));
+    let mut ts = Timeseries::new(cols);
+    for s in &run.samples {
+        let mut row = vec![s.t, s.q[0], s.q[1], s.q_ref[0], s.q_ref[1]];
+        row.extend(&s.torques);
+        row.extend(&s.tensions);
+        row.extend(&s.voltages);
+        row.extend([s.qd[0], s.qd[1], s.radial_error, s.tracking_error]);
+        row.extend(&s.disturbance);
+        ts.push(row)?;
+    }
+    let mut m = as_object(&run.summary);
+    m.insert("plant".into(), "tendon-stiff".into());
+    m.insert("law".into(), "decentralized".into());
+    let t: Vec<f64> = run.samples.iter().map(|x| x.t).collect();
+    let slack = excursion(&t, |k| run.samples[k].tensions.clone(), 0.0);
+    m.insert("slack_events".into(), excursion_json(slack, "tendon"));
+    m.insert("constraint_drift".into(), Value::Null);
+    m.insert(
+        "radial_error_after_settling_m".into(),
+        num(run.summary.orbit_error),
+    );
+    m.insert("min_tension_n".into(), num(run.summary.min_tension.0));
+    m.insert("max_abs_voltage_v".into(), num(run.summary.max_abs_voltage));
+    m.insert(
+        "torque_range_nm".into(),
+        Value::Array(vec![
+            num(run.summary.torque_range[0]),
+            num(run.summary.torque_range[1]),
+        ]),
+    );
+    let mut lyap = Map::new();
+    lyap.insert(
+        "function".into(),
+        "per-motor V = z^T P z, F^T P + P F = -I".into(),
+    );
+    lyap.insert("max_rise".into(), num(run.summary.lyapunov_max_rise));
+    m.insert("lyapunov".into(), Value::Object(lyap));
+    let mut figures = tendon_figures(n, [f64::NAN, f64::NAN], setup.motor.voltage_limit);
+    for f in &mut figures {
+        f.hlines.retain(|(y, _)| y.is_finite());
+    }
+    figures.push(FigureSpec::per_component(
+        "disturbance.png",
+        "Tension variation estimates (disturbance observers)",
+        "delta f hat [N]",
+        "dfhat",
+        "motor",
+        n,
+    ));
+    Ok(Simulation {
+        kind: "tendon-stiff",
+        timeseries: ts,
+        summary: m,
+        figures,
+    })
+}
+
+/// Simulates the composite law on an elastic rig (docs/models.md 4.4): the tendon
+/// columns of [`crate::ElasticRun::columns`] and its summary.
+///
+/// # Errors
+/// The run's errors.
+pub fn simulate_elastic(setup: &crate::ElasticSetup) -> Result<Simulation> {
+    let run = crate::run_elastic(setup)?;
+    let n = run.samples.first().map_or(0, |s| s.torques.len());
+    let mut ts = Timeseries::new(run.columns());
+    for i in 0..run.samples.len() {
+        if let Some(r) = run.row(i) {
+            ts.push(r)?;
+        }
+    }
+    let s = &run.summary;
+    let mut m = as_object(s);
+    m.insert("plant".into(), "tendon-elastic".into());
+    m.insert("law".into(), "composite".into());
+    m.insert(
+        "radial_error_after_settling_m".into(),
+        num(s.radial_error_max),
+    );
+    m.insert("min_tension_n".into(), num(s.min_tension.0));
+    m.insert("max_abs_voltage_v".into(), num(s.max_voltage.0));
+    m.insert(
+        "torque_range_nm".into(),
+        Value::Array(vec![num(s.torque_range[0]), num(s.torque_range[1])]),
+    );
+    m.insert("constraint_drift".into(), Value::Null);
+    let mut lyap = Map::new();
+    lyap.insert("function".into(), "slow V_s + boundary-layer V_f".into());
+    lyap.insert(
+        "range".into(),
+        Value::Array(vec![num(s.lyapunov_range[0]), num(s.lyapunov_range[1])]),
+    );
+    lyap.insert("vdot_max_certified".into(), num(s.lyapunov_vdot_max));
+    lyap.insert(
+        "certified_fraction".into(),
+        num(s.lyapunov_certified_fraction),
+    );
+    m.insert("lyapunov".into(), Value::Object(lyap));
+    let mut figures = tendon_figures(n, s.torque_range, s.voltage_limit);
+    // The torque figure shows the run's range, not bounds the composite law has none of.
+    if let Some(f) = figures.iter_mut().find(|f| f.file == "torques.png") {
+        f.hlines.clear();
+    }
+    figures.retain(|f| f.file != "radial-error.png");
+    Ok(Simulation {
+        kind: "tendon-elastic",
+        timeseries: ts,
+        summary: m,
+        figures,
+    })
+}
+
+/// Simulates a law on a serial chain (docs/models.md 4.1-4.2): `t, q1..qn, qd1..qdn,
+/// y1..ym, yd1..ydm, tau1..taun` and the summary.
+///
+/// # Errors
+/// The run's errors.
+pub fn simulate_arm(setup: &crate::ArmSetup) -> Result<Simulation> {
+    let run = crate::run_arm(setup)?;
+    let mut ts = Timeseries::new(run.csv_header());
+    for i in 0..run.samples.len() {
+        if let Some(r) = run.csv_row(i) {
+            ts.push(r)?;
+        }
+    }
+    let s = &run.summary;
+    let mut m = as_object(s);
+    m.insert("plant".into(), "chain".into());
+    m.insert("law".into(), setup.law.name().into());
+    m.insert(
+        "constraint_drift".into(),
+        s.constraint_drift.map_or(Value::Null, num),
+    );
+    m.insert(
+        "settling_time_s".into(),
+        s.settling_time.map_or(Value::Null, num),
+    );
+    let mut lyap = Map::new();
+    lyap.insert("function".into(), setup.law.name().into());
+    lyap.insert(
+        "range".into(),
+        Value::Array(vec![num(s.v_range[0]), num(s.v_range[1])]),
+    );
+    lyap.insert("max_rise".into(), num(s.v_max_increase));
+    lyap.insert("non_increasing".into(), s.v_non_increasing.into());
+    m.insert("lyapunov".into(), Value::Object(lyap));
+    let (n, ny) = run
+        .samples
+        .first()
+        .map_or((0, 0), |x| (x.q.len(), x.y.len()));
+    let mut task = FigureSpec::per_component(
+        "task.png",
+        "Task coordinates y against y_d",
+        "y",
+        "y",
+        "y",
+        ny,
+    );
+    task.series.extend((1..=ny).map(|i| SeriesSpec {
+        x: "t".into(),
+        y: format!("yd{i}"),
+        name: format!("y_d {i}"),
+    }));
+    Ok(Simulation {
+        kind: "chain",
+        timeseries: ts,
+        summary: m,
+        figures: vec![
+            task,
+            FigureSpec::per_component(
+                "joints.png",
+                "Joint angles",
+                "q [rad or m]",
+                "q",
+                "joint",
+                n,
+            ),
+            FigureSpec::per_component(
+                "torques.png",
+                "Joint torques",
+                "tau [N m or N]",
+                "tau",
+                "joint",
+                n,
+            ),
+        ],
+    })
+}

@@ -9,7 +9,7 @@ use nalgebra::{DMatrix, DVector};
 
 use super::task::{
     check_gain, check_task, cholesky_in_place, cholesky_solve, lu_in_place, lu_solve, need_output,
-    quad, scalar_gain, singularity_guard, smallest_singular_value, task_kinematics, TaskBuffers,
+    quad, setup_gain, singularity_guard, smallest_singular_value, task_kinematics, TaskBuffers,
 };
 use super::{ControlLaw, LawEntry, LawInput, LawSetup, LawWorkspace, LyapunovValue};
 use crate::error::{Result, SynthError};
@@ -33,8 +33,8 @@ fn build(s: &LawSetup<'_>, resolution: Resolution) -> Result<Box<dyn ControlLaw>
     let ny = out.ny();
     Ok(Box::new(ExactLinearization::new(
         Arc::new(out.clone()),
-        scalar_gain(s.gains.kp, ny),
-        scalar_gain(s.gains.kv, ny),
+        setup_gain(s, false, ny)?,
+        setup_gain(s, true, ny)?,
         resolution,
     )?))
 }

@@ -2,7 +2,7 @@
 
 use nalgebra::DMatrix;
 
-use super::task::{check_gain, quad, scalar_gain};
+use super::task::{check_gain, quad, setup_gain};
 use super::{check_out, ControlLaw, LawEntry, LawInput, LawSetup, LawWorkspace, LyapunovValue};
 use crate::error::Result;
 
@@ -13,8 +13,8 @@ pub(crate) const ENTRY: LawEntry = LawEntry {
     build: |s: &LawSetup<'_>| {
         let n = s.sys.nq();
         Ok(Box::new(JointPdGravity::new(
-            scalar_gain(s.gains.kp, n),
-            scalar_gain(s.gains.kv, n),
+            setup_gain(s, false, n)?,
+            setup_gain(s, true, n)?,
         )?))
     },
 };

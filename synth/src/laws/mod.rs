@@ -64,6 +64,19 @@ pub struct LawSetup<'a> {
     /// The output map `y = h(q)` of a chain plant, for the task-space laws of
     /// [TA81] and [K87] (`None` for a plant without one; those laws then refuse).
     pub output: Option<&'a ChainOutput>,
+    /// Diagonal matrix gains `K_p = diag(kp)`, `K_d = diag(kd)` in place of the scalar
+    /// ones, for the laws with matrix gains ([TA81]'s `W` and `Q`, docs/experiments.md T1).
+    pub diagonal: Option<&'a DiagonalGains>,
+}
+
+/// Diagonal gains of a law with matrix gains: `K_p = diag(kp)`, `K_d = diag(kd)`, each
+/// in the coordinates the law feeds back (task or joint).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DiagonalGains {
+    /// The stiffness diagonal.
+    pub kp: Vec<f64>,
+    /// The damping diagonal.
+    pub kd: Vec<f64>,
 }
 
 /// One registered law: its design-file value and how to build it.
@@ -125,6 +138,7 @@ impl LawKind {
             gains,
             reference,
             output: None,
+            diagonal: None,
         })
     }
 
@@ -145,6 +159,28 @@ impl LawKind {
             gains,
             reference,
             output: Some(output),
+            diagonal: None,
+        })
+    }
+
+    /// As [`LawKind::build_for_output`] with diagonal matrix gains.
+    ///
+    /// # Errors
+    /// As [`LawKind::build`]; a diagonal of the wrong length.
+    pub fn build_for_output_diagonal(
+        &self,
+        sys: &dyn NaturalSystem,
+        output: &ChainOutput,
+        gains: &PdGains,
+        diagonal: &DiagonalGains,
+        reference: &Reference,
+    ) -> Result<Box<dyn ControlLaw>> {
+        (self.0.build)(&LawSetup {
+            sys,
+            gains,
+            reference,
+            output: Some(output),
+            diagonal: Some(diagonal),
         })
     }
 }

@@ -389,6 +389,34 @@ pub(crate) fn check_gain(what: &str, k: &DMatrix<f64>, n: usize) -> Result<()> {
 }
 
 /// `k I_n`.
+/// The stiffness (`damping = false`) or damping gain of a law built from `s`, of size
+/// `n`: the diagonal of [`super::DiagonalGains`] when given, else the scalar gain times `I`.
+pub(crate) fn setup_gain(s: &super::LawSetup<'_>, damping: bool, n: usize) -> Result<DMatrix<f64>> {
+    match s.diagonal {
+        Some(d) => {
+            let (v, what) = if damping {
+                (&d.kd, "K_d diagonal")
+            } else {
+                (&d.kp, "K_p diagonal")
+            };
+            if v.len() != n {
+                return Err(crate::SynthError::DimensionMismatch {
+                    what: what.into(),
+                    expected: format!("{n} entries"),
+                    got: format!("{}", v.len()),
+                });
+            }
+            Ok(DMatrix::from_diagonal(
+                &nalgebra::DVector::from_column_slice(v),
+            ))
+        }
+        None => Ok(scalar_gain(
+            if damping { s.gains.kv } else { s.gains.kp },
+            n,
+        )),
+    }
+}
+
 pub(crate) fn scalar_gain(k: f64, n: usize) -> DMatrix<f64> {
     DMatrix::from_diagonal_element(n, n, k)
 }

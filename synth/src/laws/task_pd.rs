@@ -6,7 +6,7 @@ use std::sync::Arc;
 use agon_plant::OutputMap;
 use nalgebra::DMatrix;
 
-use super::task::{check_gain, check_task, need_output, quad, scalar_gain, task_kinematics};
+use super::task::{check_gain, check_task, need_output, quad, setup_gain, task_kinematics};
 use super::{ControlLaw, LawEntry, LawInput, LawSetup, LawWorkspace, LyapunovValue};
 use crate::error::Result;
 
@@ -18,8 +18,8 @@ pub(crate) const ENTRY: LawEntry = LawEntry {
         let ny = out.ny();
         Ok(Box::new(TaskPd::new(
             Arc::new(out.clone()),
-            scalar_gain(s.gains.kp, ny),
-            TaskDamping::Task(scalar_gain(s.gains.kv, ny)),
+            setup_gain(s, false, ny)?,
+            TaskDamping::Task(setup_gain(s, true, ny)?),
         )?))
     },
 };
@@ -32,8 +32,8 @@ pub(crate) const ENTRY_JOINT_DAMPING: LawEntry = LawEntry {
         let out = need_output("task-space PD with joint damping [TA81 (38)]", s.output)?;
         Ok(Box::new(TaskPd::new(
             Arc::new(out.clone()),
-            scalar_gain(s.gains.kp, out.ny()),
-            TaskDamping::Joint(scalar_gain(s.gains.kv, s.sys.nq())),
+            setup_gain(s, false, out.ny())?,
+            TaskDamping::Joint(setup_gain(s, true, s.sys.nq())?),
         )?))
     },
 };
