@@ -18,3 +18,109 @@ pub fn simulate(design: &Design) -> Result<Simulation, VerifyError> {
         Plan::Arm(p) => agon_verify::simulate_arm(&p.setup()?),
     }
 }
+
+/// `agon verify` on a design: the stiff rig's properties ([`agon_verify::verify_setup`])
+/// for a stiff design; for the other plans the model's properties and the `lyapunov`
+/// property along the design's own run, from the runner's Lyapunov function
+/// (decentralized control: the largest per-motor rise; the elastic rig: the slow and
+/// boundary-layer function; a chain: the law's own `V`).
+///
+/// # Errors
+/// A property that does not apply to the plan; the runs' errors.
+pub fn verify(
+    design: &Design,
+    forces: Option<&agon_synth::WrenchSet>,
+    o: &agon_verify::SuiteOptions,
+) -> Result<Vec<agon_verify::PropertyReport>, VerifyError> {
+    let model_props = ["mass-matrix", "skew", "identities"];
+    if matches!(design.plan, Plan::Stiff) {
+        return agon_verify::verify_setup(&design.setup, forces, o);
+    }
+    for name in &o.only {
+        if !model_props.contains(&name.as_str()) && name != "lyapunov" {
+            return Err(VerifyError::InvalidOption {
+                what: format!("property \"{name}\""),
+                reason: format!(
+                    "does not apply to {} designs: expected one of mass-matrix, skew, identities, lyapunov",
+                    design.plan.name()
+                ),
+            });
+        }
+    }
+    let mut model_only = o.clone();
+    model_only.only = if o.only.is_empty() {
+        model_props.iter().map(|s| (*s).to_string()).collect()
+    } else {
+        o.only
+            .iter()
+            .filter(|n| *n != "lyapunov")
+            .cloned()
+            .collect()
+    };
+    let mut out = if model_only.only.is_empty() {
+        Vec::new()
+    } else {
+        agon_verify::verify_model(&design.setup.plant, &model_only)?
+    };
+    if o.only.is_empty() || o.only.iter().any(|n| n == "lyapunov") {
+        let tol = 1e-6;
+        let report = match &design.plan {
+            Plan::Stiff => return agon_verify::verify_setup(&design.setup, forces, o),
+            Plan::Decentralized(s) => {
+                let run = agon_verify::run_decentralized(s)?;
+                let t: Vec<f64> = run.samples.iter().map(|x| x.t).collect();
+                // The motor whose V rises most, relative to its start.
+                let n = run.samples.first().map_or(0, |x| x.lyapunov.len());
+                let mut worst: Option<agon_verify::PropertyReport> = None;
+                for i in 0..n {
+                    let v: Vec<f64> = run.samples.iter().map(|x| x.lyapunov[i]).collect();
+                    let r = agon_verify::lyapunov_along_design_run(
+                        &format!(
+                            "motor {}'s V = z^T P z (F^T P + P F = -I, docs/models.md 4.5)",
+                            i + 1
+                        ),
+                        &t,
+                        &v,
+                        tol,
+                    );
+                    let replace = match &worst {
+                        None => true,
+                        Some(w) => r.worst_value > w.worst_value,
+                    };
+                    if replace {
+                        worst = Some(r);
+                    }
+                }
+                match worst {
+                    Some(w) => w,
+                    None => agon_verify::lyapunov_along_design_run("V", &t, &[], tol),
+                }
+            }
+            Plan::Elastic(s) => {
+                let run = agon_verify::run_elastic(s)?;
+                let t: Vec<f64> = run.samples.iter().map(|x| x.t).collect();
+                let v: Vec<f64> = run.samples.iter().map(|x| x.lyapunov.v).collect();
+                agon_verify::lyapunov_along_design_run(
+                    "the composite law's V = V_s + V_f (docs/models.md 4.4)",
+                    &t,
+                    &v,
+                    tol,
+                )
+            }
+            Plan::Arm(p) => {
+                let setup = p.setup()?;
+                let run = agon_verify::run_arm(&setup)?;
+                let t: Vec<f64> = run.samples.iter().map(|x| x.t).collect();
+                let v: Vec<f64> = run.samples.iter().map(|x| x.v).collect();
+                agon_verify::lyapunov_along_design_run(
+                    &format!("the {} law's V (docs/models.md 4.1-4.2)", setup.law.name()),
+                    &t,
+                    &v,
+                    tol,
+                )
+            }
+        };
+        out.push(report);
+    }
+    Ok(out)
+}

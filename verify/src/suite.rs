@@ -464,3 +464,81 @@ fn along_run(run: &ClosedLoopRun, allocation: AllocationKind) -> Vec<PropertyRep
     }
     out
 }
+
+/// The `lyapunov` property along a design's own run for a closed loop whose law is not
+/// a registered [`agon_synth::ControlLaw`] on the stiff rig (decentralized control, the
+/// elastic rig's composite law, a chain's task-space laws): the runner's Lyapunov
+/// function `v(t)` at the output samples `t`, and the verdict `holds` when it never
+/// rises by more than `tol` times its initial value between samples (an arm, an
+/// elastic rig) or a counterexample at the worst rise. `statement` says which function.
+pub fn lyapunov_along_design_run(
+    statement: &str,
+    t: &[f64],
+    v: &[f64],
+    tol: f64,
+) -> PropertyReport {
+    // Relative to the run's largest |V|: a tracking run may start at V = 0.
+    let scale = v
+        .iter()
+        .fold(0.0f64, |a, x| a.max(x.abs()))
+        .max(f64::MIN_POSITIVE);
+    let mut worst: Option<(f64, f64, usize)> = None;
+    for k in 1..v.len().min(t.len()) {
+        let rise = (v[k] - v[k - 1]) / scale;
+        let better = match worst {
+            None => true,
+            Some((w, _, _)) => rise > w,
+        };
+        if better {
+            worst = Some((rise, t[k], k));
+        }
+    }
+    let mut details = serde_json::Map::new();
+    details.insert("mode".into(), "along the design's run".into());
+    let mut report = PropertyReport {
+        property: "lyapunov".into(),
+        statement: format!(
+            "along the design's run, {statement} never rises by more than {tol:e} of its largest value between output samples"
+        ),
+        status: Status::Undecided,
+        samples: v.len() as u64,
+        skipped: 0,
+        worst_value: f64::NAN,
+        margin: f64::NAN,
+        counterexample: None,
+        bounds: serde_json::Map::new(),
+        seed: 0,
+        sampler: crate::sampling::Sampler::Grid,
+        throughput_states_per_s: f64::NAN,
+        worst_index: None,
+        sample_margin: None,
+        drawn: v.len() as u64,
+        shard: (0, 1),
+        reason: None,
+        details,
+        map: None,
+    };
+    match worst {
+        None => report.reason = Some("the run has fewer than two samples".into()),
+        Some((rise, at, k)) => {
+            report.status = if rise <= tol {
+                Status::Holds
+            } else {
+                Status::Fails
+            };
+            report.worst_value = rise;
+            report.margin = tol - rise;
+            let mut point = serde_json::Map::new();
+            point.insert("t".into(), at.into());
+            report.counterexample = Some(crate::property::Counterexample {
+                point,
+                margin: tol - rise,
+                value: rise,
+                index: Some(k),
+                component: Some("relative rise of V between samples".into()),
+                rechecked: false,
+            });
+        }
+    }
+    report
+}

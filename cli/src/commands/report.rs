@@ -27,6 +27,24 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<Outcome> {
     let dest = agon_reports::Destination::new(&args.out, args.force)
         .map_err(|e| anyhow::anyhow!("--out {e}"))?;
     let design = super::read_design(args.design.as_deref())?;
+    if !matches!(design.plan, agon_design::Plan::Stiff) {
+        // Decentralized control, the elastic rig's composite law and the chains'
+        // laws: their run's samples, summary and figures (the design review of a
+        // stiff rig, with its workspace map and paper rows, is the stiff plan's).
+        let sim = agon_design::simulate(&design)
+            .with_context(|| format!("invalid design {}", design.source))?;
+        let dir = agon_reports::write_simulation(&dest, &design.name, &design.source, &sim)?;
+        super::out(&format!(
+            "design {} ({}): {}
+report written to {}
+",
+            design.name,
+            design.source,
+            design.plan.name(),
+            dir.display()
+        ))?;
+        return Ok(Outcome::Ok);
+    }
     let review = agon_verify::review(&design.setup)
         .with_context(|| format!("invalid design {}", design.source))?;
     let workspace = super::workspace_map(&design)?.map(|map| {

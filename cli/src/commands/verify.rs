@@ -175,7 +175,7 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<Outcome> {
     let reports = match &subject {
         Subject::Model(plant) => agon_verify::verify_model(plant, &opts).context("--model")?,
         Subject::Design(design) => {
-            agon_verify::verify_setup(&design.setup, Some(&design.workspace.wrench), &opts)
+            agon_design::verify(design, Some(&design.workspace.wrench), &opts)
                 .with_context(|| format!("invalid design {}", design.source))?
         }
     };
