@@ -2,7 +2,7 @@
 //! output path is exit 2 with one line and no output left behind; init never
 //! replaces a file without `--force`.
 
-use agon_tests::cli::{short_rig, Case};
+use agon_tests::cli::{shipped_design, short_rig, Case};
 
 /// The table.
 pub fn cases() -> Vec<Case> {
@@ -38,6 +38,119 @@ pub fn cases() -> Vec<Case> {
         .file("d.toml", short_rig())
         .leaves("s/timeseries.csv")
         .leaves("s/summary.json"),
+        // The plans' keys (issue 10): each names its key and line.
+        Case::new(
+            "plan-composite-key-on-a-stiff-law",
+            "simulate {dir}/d.toml --out {dir}/s",
+            2,
+        )
+        .file(
+            "d.toml",
+            short_rig().replace(
+                "[controller]\n",
+                "[controller]\nfast_gains = [50.0, 15.0]\n",
+            ),
+        )
+        .says("controller.fast_gains")
+        .says("law = \"composite\"")
+        .leaves_no("s"),
+        Case::new(
+            "plan-decentralized-on-an-elastic-rig",
+            "simulate {dir}/d.toml --out {dir}/s",
+            2,
+        )
+        .file(
+            "d.toml",
+            shipped_design("y5-composite.toml")
+                .replace("law = \"composite\"", "law = \"decentralized\"")
+                .replace("fast_gains = [50.0, 15.0]", ""),
+        )
+        .says("controller.law")
+        .says("tendon-stiff"),
+        Case::new(
+            "plan-stiff-law-on-an-elastic-rig",
+            "simulate {dir}/d.toml --out {dir}/s",
+            2,
+        )
+        .file(
+            "d.toml",
+            shipped_design("y5-composite.toml")
+                .replace("law = \"composite\"", "law = \"pd-plus\"")
+                .replace("fast_gains = [50.0, 15.0]", ""),
+        )
+        .says("controller.law")
+        .says("law = \"composite\""),
+        Case::new(
+            "plan-unknown-velocity",
+            "simulate {dir}/d.toml --out {dir}/s",
+            2,
+        )
+        .file(
+            "d.toml",
+            shipped_design("y8-decentralized.toml")
+                .replace("observer_gains", "velocity = \"psychic\"\nobserver_gains"),
+        )
+        .says("controller.velocity")
+        .says("\"measured\", \"filter\" or \"observer\""),
+        Case::new(
+            "plan-unknown-eta-rate",
+            "simulate {dir}/d.toml --out {dir}/s",
+            2,
+        )
+        .file(
+            "d.toml",
+            shipped_design("y5-composite.toml")
+                .replace("fast_gains", "eta_rate = \"soon\"\nfast_gains"),
+        )
+        .says("controller.eta_rate"),
+        Case::new(
+            "plan-kp-diag-alone",
+            "simulate {dir}/d.toml --out {dir}/s",
+            2,
+        )
+        .file(
+            "d.toml",
+            shipped_design("t1-task-pd-reachable.toml")
+                .replace("kd_diag = [15.0, 20.0, 15.0, 5.0]\n", ""),
+        )
+        .says("controller.kd_diag")
+        .says("both kp_diag and kd_diag"),
+        Case::new(
+            "plan-task-target-wrong-length",
+            "simulate {dir}/d.toml --out {dir}/s",
+            2,
+        )
+        .file(
+            "d.toml",
+            shipped_design("t1-task-pd-reachable.toml")
+                .replace("offset = [0.2, 0.15, 0.1, 0.0]", "offset = [0.2, 0.15]"),
+        )
+        .says("task.offset")
+        .says("4"),
+        Case::new(
+            "plan-task-on-a-tendon-rig",
+            "simulate {dir}/d.toml --out {dir}/s",
+            2,
+        )
+        .file(
+            "d.toml",
+            format!("{}\n[task]\ntarget = [0.01, 0.0]\n", short_rig()),
+        )
+        .says("[task] is for chain plants"),
+        Case::new(
+            "plan-observer-needs-sampled-control",
+            "simulate {dir}/d.toml --out {dir}/s",
+            2,
+        )
+        .file(
+            "d.toml",
+            shipped_design("y7-observer.toml").replace(
+                "control = \"sampled\"\ncontrol_period = 1e-4",
+                "control = \"continuous\"",
+            ),
+        )
+        .says("controller.observer")
+        .says("sampled"),
         Case::new("init-unknown-preset", "init --preset nope", 2)
             .says("--preset")
             .says("unknown design \"nope\"")
