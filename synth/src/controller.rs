@@ -356,23 +356,7 @@ impl agon_plant::sim::Controller for StiffTendonController<'_> {
                 }
                 Ok(())
             }
-            // Outside the workspace the law is undefined: a non-finite command
-            // ends the run as an outcome (the workspace event says why).
-            Err(SynthError::Plant(PlantError::OutsideWorkspace { .. })) => {
-                u.fill(f64::NAN);
-                Ok(())
-            }
-            Err(SynthError::Plant(e)) => Err(e),
-            // The simulator's callback speaks `PlantError`: the law's own error is kept,
-            // typed, for the caller ([`StiffTendonController::take_failure`]); the
-            // simulator is only told to stop.
-            Err(e) => {
-                self.failure = Some(e);
-                Err(PlantError::Numerical {
-                    what: "controller".into(),
-                    reason: "the control law or the allocation failed".into(),
-                })
-            }
+            Err(e) => command_failure(e, u, &mut self.failure, "the control law or the allocation"),
         }
     }
 
@@ -391,5 +375,36 @@ impl agon_plant::sim::Controller for StiffTendonController<'_> {
         self.baselines
             .push((t, vec![f64::NAN; self.model.n_tendons()]));
         Ok(())
+    }
+}
+
+/// What a controller's error means to the simulator, the one rule of every closed loop:
+/// outside the workspace the law is undefined, so the command is non-finite and the run
+/// ends as an outcome (the workspace event says why); the model's other errors pass
+/// through; the law's, allocation's or observer's own error is kept, typed, in
+/// `failure` for the caller (the simulator's callback speaks `PlantError`), and the
+/// simulator is told to stop, naming `what` failed.
+///
+/// # Errors
+/// The model's error, or [`PlantError::Numerical`] for the controller's own.
+pub fn command_failure(
+    e: SynthError,
+    u: &mut [f64],
+    failure: &mut Option<SynthError>,
+    what: &str,
+) -> agon_plant::Result<()> {
+    match e {
+        SynthError::Plant(PlantError::OutsideWorkspace { .. }) => {
+            u.fill(f64::NAN);
+            Ok(())
+        }
+        SynthError::Plant(e) => Err(e),
+        e => {
+            *failure = Some(e);
+            Err(PlantError::Numerical {
+                what: "controller".into(),
+                reason: format!("{what} failed"),
+            })
+        }
     }
 }

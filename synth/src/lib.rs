@@ -53,7 +53,7 @@ pub use allocation::{
     Allocation, AllocationStatus, Allocator, BoundActivity, Method, Objective, TorqueBounds,
 };
 pub use bias_allocation::{bias_allocation, bias_allocation_into, BiasAllocation, BoundViolation};
-pub use controller::{AllocationKind, ControllerDesign, StiffTendonController};
+pub use controller::{command_failure, AllocationKind, ControllerDesign, StiffTendonController};
 pub use decentralized::{
     motor_certificate, DecentralizedCommand, DecentralizedController, DecentralizedDesign,
     MotorCertificate, VelocitySource,

@@ -245,17 +245,8 @@ impl Controller for LoopController<'_> {
                 u[n..].copy_from_slice(&c.correction);
                 Ok(())
             }
-            Err(SynthError::Plant(PlantError::OutsideWorkspace { .. })) => {
-                u.fill(f64::NAN);
-                Ok(())
-            }
-            Err(SynthError::Plant(e)) => Err(e),
             Err(e) => {
-                self.failure = Some(e);
-                Err(PlantError::Numerical {
-                    what: "controller".into(),
-                    reason: "the decentralized controller failed".into(),
-                })
+                agon_synth::command_failure(e, u, &mut self.failure, "the decentralized controller")
             }
         }
     }

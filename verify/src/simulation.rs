@@ -243,30 +243,62 @@ pub fn excursion_json(e: Option<Excursion>, component: &str) -> Value {
     }
 }
 
-/// The samples of a stiff-rig run: `t, x, y, xd, yd` (the workpiece and the reference
+/// The table of a tendon-rig run: `t, x, y, xd, yd` (the workpiece and the reference
 /// `(x_d, y_d)`, m), `T1..Tn, f1..fn, V1..Vn`, then the velocity `vx, vy` (m/s),
-/// `radial_error, tracking_error` (m) and the bias baseline `Tb1..Tbn` (N m).
-pub fn stiff_timeseries(run: &ClosedLoopRun) -> Result<Timeseries> {
-    let n = run.samples.first().map_or(0, |s| s.torques.len());
+/// `radial_error, tracking_error` (m) and one more column per motor, `{extra}1..n`.
+fn tendon_table(n: usize, extra: &str) -> Timeseries {
     let mut cols: Vec<String> = ["t", "x", "y", "xd", "yd"].map(String::from).to_vec();
     for p in ["T", "f", "V"] {
         cols.extend((1..=n).map(|i| format!("{p}{i}")));
     }
     cols.extend(["vx", "vy", "radial_error", "tracking_error"].map(String::from));
-    cols.extend((1..=n).map(|i| format!("Tb{i}")));
-    let mut ts = Timeseries::new(cols);
-    for s in &run.samples {
-        let mut row = vec![s.t, s.q[0], s.q[1], s.q_ref[0], s.q_ref[1]];
-        row.extend(&s.torques);
-        row.extend(&s.tensions);
-        row.extend(&s.voltages);
-        row.extend([s.qd[0], s.qd[1], s.radial_error, s.tracking_error]);
-        if s.bias_torques.len() == n {
-            row.extend(&s.bias_torques);
-        } else {
-            row.resize(row.len() + n, f64::NAN);
+    cols.extend((1..=n).map(|i| format!("{extra}{i}")));
+    Timeseries::new(cols)
+}
+
+/// One row of [`tendon_table`].
+struct TendonRow<'a> {
+    t: f64,
+    q: [f64; 2],
+    q_ref: [f64; 2],
+    qd: [f64; 2],
+    errors: [f64; 2],
+    per_motor: [&'a [f64]; 4],
+}
+
+impl TendonRow<'_> {
+    fn values(&self, n: usize) -> Vec<f64> {
+        let mut row = vec![self.t, self.q[0], self.q[1], self.q_ref[0], self.q_ref[1]];
+        for (k, v) in self.per_motor.iter().enumerate() {
+            if k == 3 {
+                row.extend([self.qd[0], self.qd[1], self.errors[0], self.errors[1]]);
+            }
+            // A missing column (e.g. no baseline at a sample) is NaN, not a short row.
+            if v.len() == n {
+                row.extend(*v);
+            } else {
+                row.resize(row.len() + n, f64::NAN);
+            }
         }
-        ts.push(row)?;
+        row
+    }
+}
+
+/// The samples of a stiff-rig run ([`tendon_table`], the extra columns the bias
+/// baseline `Tb1..Tbn`, N m).
+pub fn stiff_timeseries(run: &ClosedLoopRun) -> Result<Timeseries> {
+    let n = run.samples.first().map_or(0, |s| s.torques.len());
+    let mut ts = tendon_table(n, "Tb");
+    for s in &run.samples {
+        let row = TendonRow {
+            t: s.t,
+            q: s.q,
+            q_ref: s.q_ref,
+            qd: s.qd,
+            errors: [s.radial_error, s.tracking_error],
+            per_motor: [&s.torques, &s.tensions, &s.voltages, &s.bias_torques],
+        };
+        ts.push(row.values(n))?;
     }
     Ok(ts)
 }
@@ -502,21 +534,17 @@ fn as_object<T: serde::Serialize>(v: &T) -> Map<String, Value> {
 pub fn simulate_decentralized(setup: &crate::DecentralizedSetup) -> Result<Simulation> {
     let run = crate::run_decentralized(setup)?;
     let n = run.samples.first().map_or(0, |s| s.torques.len());
-    let mut cols: Vec<String> = ["t", "x", "y", "xd", "yd"].map(String::from).to_vec();
-    for p in ["T", "f", "V"] {
-        cols.extend((1..=n).map(|i| format!("{p}{i}")));
-    }
-    cols.extend(["vx", "vy", "radial_error", "tracking_error"].map(String::from));
-    cols.extend((1..=n).map(|i| format!("dfhat{i}")));
-    let mut ts = Timeseries::new(cols);
+    let mut ts = tendon_table(n, "dfhat");
     for s in &run.samples {
-        let mut row = vec![s.t, s.q[0], s.q[1], s.q_ref[0], s.q_ref[1]];
-        row.extend(&s.torques);
-        row.extend(&s.tensions);
-        row.extend(&s.voltages);
-        row.extend([s.qd[0], s.qd[1], s.radial_error, s.tracking_error]);
-        row.extend(&s.disturbance);
-        ts.push(row)?;
+        let row = TendonRow {
+            t: s.t,
+            q: s.q,
+            q_ref: s.q_ref,
+            qd: s.qd,
+            errors: [s.radial_error, s.tracking_error],
+            per_motor: [&s.torques, &s.tensions, &s.voltages, &s.disturbance],
+        };
+        ts.push(row.values(n))?;
     }
     let mut m = as_object(&run.summary);
     m.insert("plant".into(), "tendon-stiff".into());

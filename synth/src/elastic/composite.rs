@@ -690,20 +690,12 @@ impl agon_plant::sim::Controller for CompositeController<'_> {
                 }
                 Ok(())
             }
-            // Outside the workspace the law is undefined: a non-finite command ends
-            // the run as an outcome (the workspace event says why).
-            Err(SynthError::Plant(PlantError::OutsideWorkspace { .. })) => {
-                u.fill(f64::NAN);
-                Ok(())
-            }
-            Err(SynthError::Plant(e)) => Err(e),
-            Err(e) => {
-                self.failure = Some(e);
-                Err(PlantError::Numerical {
-                    what: "controller".into(),
-                    reason: "the composite law, its allocation or its observer failed".into(),
-                })
-            }
+            Err(e) => crate::controller::command_failure(
+                e,
+                u,
+                &mut self.failure,
+                "the composite law, its allocation or its observer",
+            ),
         }
     }
 }

@@ -133,13 +133,7 @@ impl LawKind {
         gains: &PdGains,
         reference: &Reference,
     ) -> Result<Box<dyn ControlLaw>> {
-        (self.0.build)(&LawSetup {
-            sys,
-            gains,
-            reference,
-            output: None,
-            diagonal: None,
-        })
+        self.build_with(sys, None, gains, None, reference)
     }
 
     /// As [`LawKind::build`] for a chain plant with the output map `output`, which
@@ -154,12 +148,23 @@ impl LawKind {
         gains: &PdGains,
         reference: &Reference,
     ) -> Result<Box<dyn ControlLaw>> {
+        self.build_with(sys, Some(output), gains, None, reference)
+    }
+
+    fn build_with(
+        &self,
+        sys: &dyn NaturalSystem,
+        output: Option<&ChainOutput>,
+        gains: &PdGains,
+        diagonal: Option<&DiagonalGains>,
+        reference: &Reference,
+    ) -> Result<Box<dyn ControlLaw>> {
         (self.0.build)(&LawSetup {
             sys,
             gains,
             reference,
-            output: Some(output),
-            diagonal: None,
+            output,
+            diagonal,
         })
     }
 
@@ -175,13 +180,7 @@ impl LawKind {
         diagonal: &DiagonalGains,
         reference: &Reference,
     ) -> Result<Box<dyn ControlLaw>> {
-        (self.0.build)(&LawSetup {
-            sys,
-            gains,
-            reference,
-            output: Some(output),
-            diagonal: Some(diagonal),
-        })
+        self.build_with(sys, Some(output), gains, Some(diagonal), reference)
     }
 }
 
