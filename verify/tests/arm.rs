@@ -8,13 +8,13 @@ use std::sync::Arc;
 use agon_plant::chain::{ta81_arm, FramePointMap, Joint, Link, Ta81TaskMap};
 use agon_plant::{ChainOutput, OutputMap, SerialChain};
 use agon_synth::{
-    crank_pd, ControlLaw, CrankFeedback, CrankTaskMap, ExactLinearization, JointPdGravity,
-    Resolution, SynthError, TaskDamping, TaskPd,
+    ControlLaw, CrankFeedback, ExactLinearization, JointPdGravity, Resolution, SynthError,
+    TaskDamping, TaskPd,
 };
 use agon_verify::setup::IntegratorKind;
 use agon_verify::{
-    run_arm, ArmControl, ArmOutput, ArmReference, ArmRun, ArmSetup, CrankConstraint, PathProfile,
-    ReachVerdict, VerifyError,
+    run_arm, ArmControl, ArmOutput, ArmReference, ArmRun, ArmSetup, PathProfile, ReachVerdict,
+    VerifyError,
 };
 use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, Vector3};
 
@@ -257,34 +257,8 @@ fn t2_a_path_avoids_the_large_initial_u_and_overshoots_where_its_velocity_jumps(
 /// height are the hand's at the start (so the start satisfies the constraint); one
 /// turn in 10 s; W = Q = diag(200, 5, 15, 3).
 fn t3_setup(feedback: CrankFeedback, duration: f64) -> ArmSetup {
-    let q0 = [0.0, -0.7, 2.2, 0.07];
-    let crank = CrankTaskMap::new(map(), [0.0, 0.0]);
-    let mut y = DVector::zeros(4);
-    crank.output(&q0, &mut y).unwrap();
-    let wq = [200.0, 5.0, 15.0, 3.0];
-    let law = crank_pd(crank.clone(), wq, wq, feedback).unwrap();
-    let mut s = ArmSetup::new(
-        ta81_arm().unwrap(),
-        ArmOutput::Crank(crank),
-        Arc::new(law),
-        ArmReference::Crank {
-            radius: y[0],
-            height: y[2],
-            phi0: y[1],
-            period: 10.0,
-            phi4: y[3],
-        },
-        q0.to_vec(),
-    );
-    s.constraint = Some(CrankConstraint {
-        radius: y[0],
-        height: y[2],
-        alpha: 20.0,
-        beta: 20.0,
-    });
-    s.duration = duration;
-    s.output_step = 1e-2;
-    s
+    // The same closed loop `agon reproduce` runs for T3.
+    agon_verify::reproduce::t3_setup(feedback, duration).unwrap()
 }
 
 /// docs/experiments.md T3: over one turn (10 s) the hand stays on the crank circle
