@@ -129,6 +129,18 @@ fn build(raw: DesignFile, ctx: &Ctx<'_>, base_dir: &Path) -> Result<Design, Desi
             }
         })?;
     }
+    // A set point is checked for reachability before anything runs: on a tendon rig it
+    // must lie inside the workspace, and the error gives its distance to it.
+    if let (Some(geometry), Reference::SetPoint { q }) = (plant.tendon_geometry(), &trajectory) {
+        geometry.check_configuration(q).map_err(|e| {
+            ctx.plant_ctx(
+                "trajectory",
+                "target",
+                "the set point is not reachable: ",
+                e,
+            )
+        })?;
+    }
     // Elastic rigs are built at rest in equilibrium at q0 with the pretension.
     let plant = match plant {
         PlantModel::TendonElastic(p) => {

@@ -151,6 +151,21 @@ pub fn cases() -> Vec<Case> {
         )
         .says("controller.observer")
         .says("sampled"),
+        // A set point is checked for reachability before the run, with its distance.
+        Case::new(
+            "plan-tendon-set-point-unreachable",
+            "simulate {dir}/d.toml --out {dir}/s",
+            2,
+        )
+        .file(
+            "d.toml",
+            shipped_design("y13-step.toml")
+                .replace("target = [0.01, 0.0]", "target = [0.07, 0.03]"),
+        )
+        .says("trajectory.target")
+        .says("not reachable")
+        .says("0.01414 m outside")
+        .leaves_no("s"),
         Case::new("init-unknown-preset", "init --preset nope", 2)
             .says("--preset")
             .says("unknown design \"nope\"")
