@@ -79,6 +79,9 @@ pub struct ArmPlan {
     pub integrator: agon_verify::IntegratorKind,
     /// Settling band of the task error.
     pub settle_band: f64,
+    /// The crank task ([TA81] 4): feedback, period (s) and Baumgarte gain (1/s); the
+    /// law is then task PD on the crank's coordinates, `law` unused.
+    pub crank: Option<(agon_synth::CrankFeedback, f64, f64)>,
 }
 
 impl ArmPlan {
@@ -86,7 +89,29 @@ impl ArmPlan {
     ///
     /// # Errors
     /// The law's refusal (e.g. a gain diagonal of the wrong length).
-    pub fn setup(&self) -> Result<agon_verify::ArmSetup, agon_synth::SynthError> {
+    pub fn setup(&self) -> Result<agon_verify::ArmSetup, agon_verify::VerifyError> {
+        if let Some((feedback, period, baumgarte)) = self.crank {
+            let four = |v: &[f64]| -> [f64; 4] {
+                std::array::from_fn(|k| v.get(k).copied().unwrap_or(0.0))
+            };
+            let (w, d) = match &self.diagonal {
+                Some(g) => (four(&g.kp), four(&g.kd)),
+                None => ([self.gains.kp; 4], [self.gains.kv; 4]),
+            };
+            let q0 = four(&self.q0);
+            let mut s = agon_verify::reproduce::crank_setup(q0, w, d, feedback, period, baumgarte)?;
+            s.duration = self.duration;
+            s.output_step = self.output_step;
+            s.integrator = self.integrator;
+            s.settle_band = self.settle_band;
+            s.control = match self.control {
+                agon_plant::sim::ControlMode::Sampled { period } => {
+                    agon_verify::ArmControl::Sampled { period }
+                }
+                agon_plant::sim::ControlMode::Continuous => agon_verify::ArmControl::Continuous,
+            };
+            return Ok(s);
+        }
         let target = match &self.reference {
             agon_verify::ArmReference::SetPoint { y } => y.clone(),
             agon_verify::ArmReference::Path { target, .. } => target.clone(),
@@ -145,6 +170,14 @@ pub(crate) fn build_arm_plan(
         return Ok(None);
     };
     let law = setup.controller.law;
+    let crank_law = c.law.as_deref() == Some("crank-pd");
+    if crank_law != (task.kind.as_deref() == Some("crank")) {
+        return Err(ctx.err(
+            "controller",
+            "law",
+            "law = \"crank-pd\" goes with [task] kind = \"crank\", and only with it",
+        ));
+    }
     let ny = agon_plant::OutputMap::ny(output);
     let diag = |key: &str, v: &Option<Vec<f64>>| -> Result<Option<Vec<f64>>, DesignError> {
         match v {
@@ -180,6 +213,65 @@ pub(crate) fn build_arm_plan(
     agon_plant::OutputMap::output(output, &setup.q0, &mut y0v)
         .map_err(|e| ctx.plant_at("initial", "q", e))?;
     let y0: Vec<f64> = y0v.iter().copied().collect();
+    if crank_law {
+        if !matches!(output, agon_plant::ChainOutput::Ta81(_)) || setup.q0.len() != 4 {
+            return Err(ctx.err(
+                "task",
+                "kind",
+                "kind = \"crank\" is the [TA81] arm's crank: expected plant preset = \"ta81-arm\"",
+            ));
+        }
+        ctx.refuse(
+            "task",
+            &[("target", task.target.is_some()), ("offset", task.offset.is_some()), ("duration", task.duration.is_some()), ("profile", task.profile.is_some())],
+            "the crank's reference is its turn: radius and height from the start, one turn per period",
+        )?;
+        let feedback = match task.feedback.as_deref().unwrap_or("all") {
+            "all" => agon_synth::CrankFeedback::All,
+            "free" => agon_synth::CrankFeedback::Free,
+            "crank-angle" => agon_synth::CrankFeedback::CrankAngleOnly,
+            other => {
+                return Err(ctx.err(
+                    "task",
+                    "feedback",
+                    format!(
+                    "unknown feedback \"{other}\": expected \"all\", \"free\" or \"crank-angle\""
+                ),
+                ))
+            }
+        };
+        let period = positive(ctx, "task", "period", task.period.unwrap_or(10.0))?;
+        let baumgarte = positive(ctx, "task", "baumgarte", task.baumgarte.unwrap_or(20.0))?;
+        let s = &setup.simulation;
+        let plan = ArmPlan {
+            chain: chain.clone(),
+            output: output.clone(),
+            law,
+            gains: setup.controller.gains,
+            diagonal,
+            reference: agon_verify::ArmReference::SetPoint { y: Vec::new() },
+            q0: setup.q0.clone(),
+            qd0: setup.qd0.clone(),
+            duration: s.duration,
+            output_step: s.output_step,
+            control: s.control,
+            integrator: s.integrator,
+            settle_band: positive(ctx, "task", "settle_band", task.settle_band.unwrap_or(1e-3))?,
+            crank: Some((feedback, period, baumgarte)),
+        };
+        plan.setup()
+            .map_err(|e| ctx.err("controller", "kp_diag", e.to_string()))?;
+        return Ok(Some(plan));
+    }
+    ctx.refuse(
+        "task",
+        &[
+            ("period", task.period.is_some()),
+            ("feedback", task.feedback.is_some()),
+            ("baumgarte", task.baumgarte.is_some()),
+        ],
+        "period, feedback and baumgarte are for kind = \"crank\"",
+    )?;
     let target = match (&task.target, &task.offset) {
         (Some(t), None) => crate::check::checked_vec(ctx, "task", "target", t, ny)?,
         (None, Some(o)) => {
@@ -244,10 +336,13 @@ pub(crate) fn build_arm_plan(
         control: s.control,
         integrator: s.integrator,
         settle_band: positive(ctx, "task", "settle_band", task.settle_band.unwrap_or(1e-3))?,
+        crank: None,
     };
     // Build the law once here, so that a refusal names the key now, not at run time.
-    plan.setup()
-        .map_err(|e| ctx.synth_at("controller", "law", e))?;
+    plan.setup().map_err(|e| match e {
+        agon_verify::VerifyError::Synth(e) => ctx.synth_at("controller", "law", e),
+        other => ctx.err("controller", "law", other.to_string()),
+    })?;
     Ok(Some(plan))
 }
 
@@ -286,7 +381,7 @@ pub(crate) fn stiff_spec(
     let mut s = spec.clone();
     match law {
         "composite" => s.law = Some(spec.slow_law.clone().unwrap_or("computed-torque".into())),
-        "decentralized" => s.law = Some("computed-torque".into()),
+        "decentralized" | "crank-pd" => s.law = Some("computed-torque".into()),
         _ => {}
     }
     Ok(s)

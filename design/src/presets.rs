@@ -56,6 +56,7 @@ pub const DESIGN_PRESETS: &[(&str, &str)] = &[
         "t2-task-path",
         include_str!("../../designs/t2-task-path.toml"),
     ),
+    ("t3-crank", include_str!("../../designs/t3-crank.toml")),
 ];
 
 /// The text of the shipped design `name`, if there is one.

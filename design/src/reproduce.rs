@@ -4,8 +4,8 @@
 use std::path::Path;
 
 use agon_verify::reproduce::{
-    decentralized_rows, k1_row, k2_row, t1_rows, t2_row, t3_row, t3_setup, y11_row, y12_row,
-    y13_row, y1_rows, y2_row, y3_row, y4_row, y5_y6_rows, y7_row,
+    decentralized_rows, k1_row, k2_row, t1_rows, t2_row, t3_row, y11_row, y12_row, y13_row,
+    y1_rows, y2_row, y3_row, y4_row, y5_y6_rows, y7_row,
 };
 use agon_verify::{check_run, run_closed_loop, ClosedLoopRun, LoopCheck, ReproRow};
 
@@ -91,7 +91,7 @@ fn decentralized(name: &str) -> Result<agon_verify::DecentralizedRun, ReproduceE
 fn arm(name: &str) -> Result<(agon_verify::ArmRun, crate::plan::ArmPlan), ReproduceError> {
     match shipped(name)?.plan {
         crate::Plan::Arm(p) => {
-            let setup = p.setup().map_err(|e| run_err(name)(e.into()))?;
+            let setup = p.setup().map_err(run_err(name))?;
             Ok((agon_verify::run_arm(&setup).map_err(run_err(name))?, *p))
         }
         _ => Err(ReproduceError::Kind(name.into())),
@@ -160,12 +160,17 @@ pub fn reproduce(progress: &dyn Fn(&str)) -> Result<Vec<ReproRow>, ReproduceErro
         _ => 0.0,
     };
     rows.push(t2_row(&t1r, &t2, path_end));
+    let (t3_all, p3) = arm("t3-crank")?;
     let t3 = |fb| -> Result<agon_verify::ArmRun, ReproduceError> {
-        let s = t3_setup(fb, 10.0).map_err(run_err("T3"))?;
-        agon_verify::run_arm(&s).map_err(run_err("T3"))
+        let mut p = p3.clone();
+        if let Some(c) = &mut p.crank {
+            c.0 = fb;
+        }
+        let s = p.setup().map_err(run_err("t3-crank"))?;
+        agon_verify::run_arm(&s).map_err(run_err("t3-crank"))
     };
     rows.push(t3_row(
-        &t3(agon_synth::CrankFeedback::All)?,
+        &t3_all,
         &t3(agon_synth::CrankFeedback::Free)?,
         &t3(agon_synth::CrankFeedback::CrankAngleOnly)?,
     ));

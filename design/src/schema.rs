@@ -154,6 +154,14 @@ pub struct TaskSpec {
     pub profile: Option<String>,
     /// Settling band of the task error (default 1e-3, in `y`'s units).
     pub settle_band: Option<f64>,
+    /// `crank` ([TA81] 4, with `law = "crank-pd"` on the `ta81-arm`): one turn per
+    /// `period` (s, default 10).
+    pub period: Option<f64>,
+    /// `crank`: the coordinates of `(r, phi, z, phi_4)` fed back: `all` (default),
+    /// `free` (`phi`, `phi_4`) or `crank-angle` (`phi` alone).
+    pub feedback: Option<String>,
+    /// `crank`: Baumgarte's `alpha = beta` (1/s, default 20) holding the constraint.
+    pub baumgarte: Option<f64>,
 }
 
 /// `[trajectory]`.

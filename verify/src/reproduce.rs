@@ -513,24 +513,28 @@ pub fn t2_row(t1: &crate::ArmRun, t2: &crate::ArmRun, path_end: f64) -> ReproRow
     )
 }
 
-/// T3's closed loop: the [TA81] arm's hand on a crank about the shoulder's vertical axis
-/// (radius and height of the hand at the start, absolute angles (0, -0.7, 1.5, 1.57) as
-/// relative (0, -0.7, 2.2, 0.07)), one turn in 10 s, W = Q = diag(200, 5, 15, 3), the
-/// constraint held by Lagrange multipliers with Baumgarte alpha = beta = 20 1/s.
+/// A crank task on the [TA81] arm (docs/models.md 4.1, [TA81] 4): the hand on a crank
+/// about the shoulder's vertical axis whose radius and height are the hand's at `q0`
+/// (so the start satisfies the constraint), one turn per `period`, task PD on
+/// `y = (r, phi, z, phi_4)` with the diagonal gains `w` (stiffness) and `d` (damping)
+/// on the coordinates `feedback` selects, the constraint held by Lagrange multipliers
+/// with Baumgarte `alpha = beta = baumgarte` (1/s).
 ///
 /// # Errors
 /// The model's or the law's errors.
-pub fn t3_setup(
+pub fn crank_setup(
+    q0: [f64; 4],
+    w: [f64; 4],
+    d: [f64; 4],
     feedback: agon_synth::CrankFeedback,
-    duration: f64,
+    period: f64,
+    baumgarte: f64,
 ) -> crate::Result<crate::ArmSetup> {
-    let q0 = [0.0, -0.7, 2.2, 0.07];
     let map = agon_plant::chain::Ta81TaskMap::default();
     let crank = agon_synth::CrankTaskMap::new(map, [0.0, 0.0]);
     let mut y = nalgebra::DVector::zeros(4);
     agon_plant::OutputMap::output(&crank, &q0, &mut y)?;
-    let wq = [200.0, 5.0, 15.0, 3.0];
-    let law = agon_synth::crank_pd(crank.clone(), wq, wq, feedback)?;
+    let law = agon_synth::crank_pd(crank.clone(), w, d, feedback)?;
     let mut s = crate::ArmSetup::new(
         agon_plant::chain::ta81_arm()?,
         crate::ArmOutput::Crank(crank),
@@ -539,7 +543,7 @@ pub fn t3_setup(
             radius: y[0],
             height: y[2],
             phi0: y[1],
-            period: 10.0,
+            period,
             phi4: y[3],
         },
         q0.to_vec(),
@@ -547,9 +551,24 @@ pub fn t3_setup(
     s.constraint = Some(crate::CrankConstraint {
         radius: y[0],
         height: y[2],
-        alpha: 20.0,
-        beta: 20.0,
+        alpha: baumgarte,
+        beta: baumgarte,
     });
+    Ok(s)
+}
+
+/// T3's closed loop ([`crank_setup`]): [TA81]'s absolute angles (0, -0.7, 1.5, 1.57) as
+/// relative (0, -0.7, 2.2, 0.07), one turn in 10 s, W = Q = diag(200, 5, 15, 3),
+/// Baumgarte 20 1/s, output every 10 ms.
+///
+/// # Errors
+/// The model's or the law's errors.
+pub fn t3_setup(
+    feedback: agon_synth::CrankFeedback,
+    duration: f64,
+) -> crate::Result<crate::ArmSetup> {
+    let wq = [200.0, 5.0, 15.0, 3.0];
+    let mut s = crank_setup([0.0, -0.7, 2.2, 0.07], wq, wq, feedback, 10.0, 20.0)?;
     s.duration = duration;
     s.output_step = 1e-2;
     Ok(s)
@@ -577,7 +596,7 @@ pub fn t3_row(all: &crate::ArmRun, free: &crate::ArmRun, phi_only: &crate::ArmRu
             err(free, 3)
         ),
         drift < 1e-6 && err(all, 1) < 0.1 && err(phi_only, 3) > err(free, 3),
-        "(built in: verify::reproduce::t3_setup)",
+        "t3-crank",
     )
 }
 

@@ -151,6 +151,28 @@ pub fn cases() -> Vec<Case> {
         )
         .says("controller.observer")
         .says("sampled"),
+        Case::new(
+            "plan-crank-law-without-crank-task",
+            "simulate {dir}/d.toml --out {dir}/s",
+            2,
+        )
+        .file(
+            "d.toml",
+            shipped_design("t3-crank.toml").replace("kind = \"crank\"", "kind = \"set-point\""),
+        )
+        .says("controller.law")
+        .says("kind = \"crank\""),
+        Case::new(
+            "plan-crank-unknown-feedback",
+            "simulate {dir}/d.toml --out {dir}/s",
+            2,
+        )
+        .file(
+            "d.toml",
+            shipped_design("t3-crank.toml").replace("feedback = \"all\"", "feedback = \"some\""),
+        )
+        .says("task.feedback")
+        .says("\"crank-angle\""),
         // A set point is checked for reachability before the run, with its distance.
         Case::new(
             "plan-tendon-set-point-unreachable",
