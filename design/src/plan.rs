@@ -85,6 +85,21 @@ pub struct ArmPlan {
 }
 
 impl ArmPlan {
+    /// The run settings of the design on a runner's setup: duration, output step,
+    /// integrator, settling band, and digital or continuous control.
+    fn apply_run(&self, s: &mut agon_verify::ArmSetup) {
+        s.duration = self.duration;
+        s.output_step = self.output_step;
+        s.integrator = self.integrator;
+        s.settle_band = self.settle_band;
+        s.control = match self.control {
+            agon_plant::sim::ControlMode::Sampled { period } => {
+                agon_verify::ArmControl::Sampled { period }
+            }
+            agon_plant::sim::ControlMode::Continuous => agon_verify::ArmControl::Continuous,
+        };
+    }
+
     /// The runner's setup, with the law built for the chain's output map.
     ///
     /// # Errors
@@ -100,16 +115,7 @@ impl ArmPlan {
             };
             let q0 = four(&self.q0);
             let mut s = agon_verify::reproduce::crank_setup(q0, w, d, feedback, period, baumgarte)?;
-            s.duration = self.duration;
-            s.output_step = self.output_step;
-            s.integrator = self.integrator;
-            s.settle_band = self.settle_band;
-            s.control = match self.control {
-                agon_plant::sim::ControlMode::Sampled { period } => {
-                    agon_verify::ArmControl::Sampled { period }
-                }
-                agon_plant::sim::ControlMode::Continuous => agon_verify::ArmControl::Continuous,
-            };
+            self.apply_run(&mut s);
             return Ok(s);
         }
         let target = match &self.reference {
@@ -135,16 +141,7 @@ impl ArmPlan {
             self.q0.clone(),
         );
         s.qd0 = self.qd0.clone();
-        s.duration = self.duration;
-        s.output_step = self.output_step;
-        s.control = match self.control {
-            agon_plant::sim::ControlMode::Sampled { period } => {
-                agon_verify::ArmControl::Sampled { period }
-            }
-            agon_plant::sim::ControlMode::Continuous => agon_verify::ArmControl::Continuous,
-        };
-        s.integrator = self.integrator;
-        s.settle_band = self.settle_band;
+        self.apply_run(&mut s);
         Ok(s)
     }
 }
