@@ -9,7 +9,7 @@ use agon_synth::{
 };
 use agon_verify::{DecentralizedSetup, ElasticSetup, Pretension, Setup};
 
-use crate::check::{positive, Ctx};
+use crate::check::{opt_arr, positive, Ctx};
 use crate::error::DesignError;
 use crate::schema::ControllerSpec;
 
@@ -393,18 +393,6 @@ fn law_of<'a>(spec: &'a ControllerSpec, plant: &PlantModel) -> &'a str {
     })
 }
 
-fn arr<const N: usize>(
-    ctx: &Ctx<'_>,
-    key: &str,
-    v: &Option<Vec<f64>>,
-    default: [f64; N],
-) -> Result<[f64; N], DesignError> {
-    match v {
-        None => Ok(default),
-        Some(v) => crate::check::checked_arr::<N>(ctx, "controller", key, v),
-    }
-}
-
 /// The design's plan, from its `[controller]` table and the stiff-case [`Setup`]
 /// already built (plant, motor, reference, start, simulation).
 pub(crate) fn build_plan(
@@ -434,7 +422,7 @@ pub(crate) fn build_plan(
     match (law, &setup.plant) {
         ("decentralized", PlantModel::TendonStiff(p)) => {
             let c = &setup.controller;
-            let observer = arr(ctx, "observer_gains", &spec.observer_gains, [100.0, 3100.0, -3.0])?;
+            let observer = opt_arr(ctx, "controller", "observer_gains", spec.observer_gains.as_ref(), [100.0, 3100.0, -3.0])?;
             let velocity = match spec.velocity.as_deref().unwrap_or("measured") {
                 "measured" => {
                     ctx.refuse(
@@ -446,7 +434,7 @@ pub(crate) fn build_plan(
                 }
                 "observer" => VelocitySource::Observer,
                 "filter" => {
-                    let [a, b] = arr(ctx, "filter", &spec.filter, [1000.0, 1000.0])?;
+                    let [a, b] = opt_arr(ctx, "controller", "filter", spec.filter.as_ref(), [1000.0, 1000.0])?;
                     let f = VelocityFilter::new(
                         positive(ctx, "controller", "filter", a)?,
                         positive(ctx, "controller", "filter", b)?,
@@ -492,7 +480,7 @@ pub(crate) fn build_plan(
         }
         ("decentralized", _) => Err(kind_err("tendon-stiff")),
         ("composite", PlantModel::TendonElastic(p)) => {
-            let [k1, k2] = arr(ctx, "fast_gains", &spec.fast_gains, [FastGains::THESIS.k1, FastGains::THESIS.k2])?;
+            let [k1, k2] = opt_arr(ctx, "controller", "fast_gains", spec.fast_gains.as_ref(), [FastGains::THESIS.k1, FastGains::THESIS.k2])?;
             let sliding = match &spec.sliding {
                 None => None,
                 Some(v) => {

@@ -32,7 +32,8 @@ pub fn verify(
     forces: Option<&agon_synth::WrenchSet>,
     o: &agon_verify::SuiteOptions,
 ) -> Result<Vec<agon_verify::PropertyReport>, VerifyError> {
-    let model_props = ["mass-matrix", "skew", "identities"];
+    // The properties of the model alone (no design's law or allocation).
+    let model_props = agon_verify::suite::applicable(&design.setup.plant, false);
     if matches!(design.plan, Plan::Stiff) {
         return agon_verify::verify_setup(&design.setup, forces, o);
     }
@@ -41,8 +42,9 @@ pub fn verify(
             return Err(VerifyError::InvalidOption {
                 what: format!("property \"{name}\""),
                 reason: format!(
-                    "does not apply to {} designs: expected one of mass-matrix, skew, identities, lyapunov",
-                    design.plan.name()
+                    "does not apply to {} designs: expected one of {}, lyapunov",
+                    design.plan.name(),
+                    model_props.join(", ")
                 ),
             });
         }

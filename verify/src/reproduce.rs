@@ -83,28 +83,23 @@ pub fn radial_error_after(run: &ClosedLoopRun, t0: f64) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// The smallest motor torque of a run, its time and motor (1-based).
+/// The smallest motor torque of a run, its time and motor (1-based): the excursion
+/// of every torque below `+inf`, i.e. over the whole run.
 fn min_torque(run: &ClosedLoopRun) -> (f64, f64, usize) {
-    let mut out = (f64::INFINITY, f64::NAN, 0);
-    for s in &run.samples {
-        for (i, &t) in s.torques.iter().enumerate() {
-            if t < out.0 {
-                out = (t, s.t, i + 1);
-            }
-        }
+    match torque_excursion(run, f64::INFINITY) {
+        Some(e) => (e.worst, e.worst_t, e.worst_index + 1),
+        None => (f64::INFINITY, f64::NAN, 0),
     }
-    out
 }
 
 /// When the run's torques are negative: from the first to the last sample (s).
 fn negative_span(run: &ClosedLoopRun) -> Option<(f64, f64)> {
-    let neg: Vec<f64> = run
-        .samples
-        .iter()
-        .filter(|s| s.torques.iter().any(|&t| t < 0.0))
-        .map(|s| s.t)
-        .collect();
-    Some((*neg.first()?, *neg.last()?))
+    torque_excursion(run, 0.0).map(|e| (e.first_t, e.last_t))
+}
+
+fn torque_excursion(run: &ClosedLoopRun, floor: f64) -> Option<crate::simulation::Excursion> {
+    let t: Vec<f64> = run.samples.iter().map(|s| s.t).collect();
+    crate::simulation::excursion(&t, |k| run.samples[k].torques.as_slice(), floor)
 }
 
 /// Y1 (docs/experiments.md): `bias` is the thesis's design (bias allocation, from rest
@@ -621,16 +616,8 @@ pub fn k1_row(n: usize) -> crate::Result<ReproRow> {
     )?;
     let mut ws = agon_synth::LawWorkspace::for_system(&arm);
     let r = agon_synth::ReferencePoint::zeros(4);
-    let mut state = 7u64;
-    let mut next = |lo: f64, hi: f64| {
-        // SplitMix64, for a reproducible sample.
-        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        lo + (hi - lo) * ((z >> 11) as f64 / (1u64 << 53) as f64)
-    };
+    let mut rng = crate::sampling::SplitMix64::new(7);
+    let mut next = |lo: f64, hi: f64| lo + (hi - lo) * rng.next_f64();
     let (mut checked, mut worst) = (0usize, 0.0f64);
     let mut j = nalgebra::DMatrix::zeros(4, 4);
     while checked < n {

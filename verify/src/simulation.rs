@@ -194,7 +194,11 @@ pub struct Excursion {
 }
 
 /// The excursion below `floor` of the components `values(i)` of every sample, if any.
-pub fn excursion(t: &[f64], values: impl Fn(usize) -> Vec<f64>, floor: f64) -> Option<Excursion> {
+pub fn excursion<'a>(
+    t: &[f64],
+    values: impl Fn(usize) -> &'a [f64],
+    floor: f64,
+) -> Option<Excursion> {
     let dt = if t.len() > 1 { t[1] - t[0] } else { 0.0 };
     let mut out: Option<Excursion> = None;
     for (k, &tk) in t.iter().enumerate() {
@@ -376,13 +380,9 @@ pub fn simulate_stiff(setup: &Setup) -> Result<Simulation> {
     );
     // The radial (orbit) error after settling: the largest |radial error| from the
     // settling time on.
-    let after = s.radial_settle_time.map(|ts| {
-        run.samples
-            .iter()
-            .filter(|x| x.t >= ts)
-            .map(|x| x.radial_error.abs())
-            .fold(0.0, f64::max)
-    });
+    let after = s
+        .radial_settle_time
+        .map(|ts| crate::reproduce::radial_error_after(&run, ts));
     m.insert(
         "radial_error_after_settling_m".into(),
         after.map_or(Value::Null, num),
@@ -400,7 +400,7 @@ pub fn simulate_stiff(setup: &Setup) -> Result<Simulation> {
     );
     m.insert("max_abs_voltage_v".into(), num(s.max_abs_voltage));
     m.insert("voltage_limit_v".into(), num(run.voltage_limit));
-    let slack = excursion(&t, |k| run.samples[k].tensions.clone(), 0.0);
+    let slack = excursion(&t, |k| run.samples[k].tensions.as_slice(), 0.0);
     m.insert("slack_events".into(), excursion_json(slack, "tendon"));
     // A stiff rig has no constraint to drift from.
     m.insert("constraint_drift".into(), Value::Null);
@@ -466,7 +466,7 @@ fn lyapunov_along(setup: &Setup, run: &ClosedLoopRun) -> Result<Value> {
 /// same wrenches for a QP design; a Clarabel run of the same design for a bias one).
 fn positivity(setup: &Setup, run: &ClosedLoopRun, t: &[f64]) -> Result<Value> {
     let mut m = Map::new();
-    let own = excursion(t, |k| run.samples[k].torques.clone(), 0.0);
+    let own = excursion(t, |k| run.samples[k].torques.as_slice(), 0.0);
     m.insert(
         "allocation".into(),
         allocation_key(setup.controller.allocation).into(),
@@ -474,7 +474,7 @@ fn positivity(setup: &Setup, run: &ClosedLoopRun, t: &[f64]) -> Result<Value> {
     m.insert("negative_torque".into(), excursion_json(own, "motor"));
     match setup.controller.allocation {
         agon_synth::AllocationKind::Qp { .. } => {
-            let bias = excursion(t, |k| run.samples[k].bias_torques.clone(), 0.0);
+            let bias = excursion(t, |k| run.samples[k].bias_torques.as_slice(), 0.0);
             m.insert("bias_same_wrenches".into(), excursion_json(bias, "motor"));
         }
         agon_synth::AllocationKind::Bias { .. } => {
@@ -487,7 +487,7 @@ fn positivity(setup: &Setup, run: &ClosedLoopRun, t: &[f64]) -> Result<Value> {
             match run_closed_loop(&other) {
                 Ok(r) => {
                     let tt: Vec<f64> = r.samples.iter().map(|x| x.t).collect();
-                    let ex = excursion(&tt, |k| r.samples[k].torques.clone(), 0.0);
+                    let ex = excursion(&tt, |k| r.samples[k].torques.as_slice(), 0.0);
                     let chk = check_run(&r, Y1_SETTLE_BAND);
                     c.insert("run_end".into(), r.end.reason.clone().into());
                     c.insert("negative_torque".into(), excursion_json(ex, "motor"));
@@ -550,7 +550,7 @@ pub fn simulate_decentralized(setup: &crate::DecentralizedSetup) -> Result<Simul
     m.insert("plant".into(), "tendon-stiff".into());
     m.insert("law".into(), "decentralized".into());
     let t: Vec<f64> = run.samples.iter().map(|x| x.t).collect();
-    let slack = excursion(&t, |k| run.samples[k].tensions.clone(), 0.0);
+    let slack = excursion(&t, |k| run.samples[k].tensions.as_slice(), 0.0);
     m.insert("slack_events".into(), excursion_json(slack, "tendon"));
     m.insert("constraint_drift".into(), Value::Null);
     m.insert(
