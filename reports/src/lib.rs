@@ -10,6 +10,10 @@
 //! The drawing and table types take plain slices and vectors; [`write_design_report`]
 //! assembles them for the runs `agon-verify` made and checked; this crate runs nothing.
 #![deny(missing_docs)]
+#![cfg_attr(
+    not(test),
+    deny(clippy::unwrap_used, clippy::expect_used, clippy::panic)
+)]
 
 mod design_report;
 mod error;
