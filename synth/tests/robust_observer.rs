@@ -15,9 +15,11 @@ fn thesis() -> (ElasticTendonPositioner, ElasticLpv, RobustObserverOptions) {
     let lpv = ElasticLpv::new(&rig);
     let mut o = RobustObserverOptions::new(WorkspaceRegion::diamond(0.06).unwrap());
     o.check_grid = 41;
-    // One solve at a fixed decay rate, at the polytope's 81 vertices (the bisection is
-    // `agon observer`'s; a grid design is checked at the vertices afterwards).
-    o.decay = Some(1.0);
+    // One solve at a fixed decay rate, at the polytope's 81 vertices. The bisection is
+    // `agon observer`'s: `agon observer --method lmi --json` (grid bracket, then the
+    // vertices) certifies 54.50 1/s, refuses 55.00 at the vertices and 64.63 on the grid
+    // (measured 2026-12-20); 50 1/s lies inside.
+    o.decay = Some(50.0);
     o.points = agon_synth::elastic::LmiPoints::Vertices;
     // Three solves at most for the fixed-gain check's decay search.
     o.search.max_solves = 3;
@@ -38,8 +40,8 @@ fn certificate_eigenvalue(
     ((&m + m.transpose()) * 0.5).symmetric_eigenvalues().max()
 }
 
-/// The headline: a constant L (12 x 6) with P > 0, designed on the 13 points of a 5 x 5
-/// grid, certified at the 81 polytope vertices (so on the whole region, by convexity),
+/// The headline: a constant L (12 x 6) with P > 0 and decay rate 50 1/s, designed at
+/// the 81 polytope vertices, certified there in SI (so on the whole region, by convexity),
 /// and the certificate holding at every point of a 41 x 41 grid of the region (checked
 /// independently of the polytope) and at random interior points.
 #[test]

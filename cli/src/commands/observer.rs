@@ -23,6 +23,17 @@ pub enum Method {
     LqgNominal,
 }
 
+/// Where the LMIs are imposed (agon_synth::elastic::LmiPoints).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Points {
+    /// The decay-rate bracket on a 5 x 5 grid, then the polytope's vertices.
+    GridThenVertices,
+    /// The polytope's vertices.
+    Vertices,
+    /// A 5 x 5 grid of the region.
+    Grid,
+}
+
 /// Arguments of `agon observer`.
 #[derive(Debug, Args)]
 pub struct ObserverArgs {
@@ -40,6 +51,12 @@ pub struct ObserverArgs {
     /// Required decay rate alpha (1/s) for lmi (default: the largest one certified).
     #[arg(long)]
     decay: Option<f64>,
+    /// Where --method lmi imposes its LMIs: grid-then-vertices (the default: the bracket on
+    /// a 5 x 5 grid, then the 81 polytope vertices, certified over the whole region),
+    /// vertices (bisection at the vertices from scratch), grid (fast; the grid's P is then
+    /// only checked at the vertices).
+    #[arg(long, value_enum, default_value = "grid-then-vertices")]
+    lmi_points: Points,
     /// The workspace region |x| + |y| <= RADIUS (m) the gain must serve.
     #[arg(long, default_value_t = 0.06)]
     region_radius: f64,
@@ -194,6 +211,11 @@ fn robust(args: &ObserverArgs) -> anyhow::Result<Outcome> {
     let lpv = ElasticLpv::new(&rig);
     let mut o = RobustObserverOptions::new(region.clone());
     o.decay = args.decay;
+    o.points = match args.lmi_points {
+        Points::GridThenVertices => agon_synth::elastic::LmiPoints::GridThenVertices(5),
+        Points::Vertices => agon_synth::elastic::LmiPoints::Vertices,
+        Points::Grid => agon_synth::elastic::LmiPoints::Grid(5),
+    };
     let (method, obs) = match args.method {
         Method::Lmi => (
             "lmi",
@@ -235,6 +257,13 @@ fn robust(args: &ObserverArgs) -> anyhow::Result<Outcome> {
         "L": rows_of(&obs.l),
         "P": obs.p.as_ref().map(rows_of),
         "decay_rate": obs.decay_rate,
+        "lmi_decay_rate": obs.lmi_decay_rate,
+        "grid_decay_rate": obs.grid_decay_rate,
+        "region_decay_rate_upper": obs.region_decay_upper,
+        "lmi_points": match obs.points {
+            agon_synth::elastic::LmiPoints::Grid(_) => "grid",
+            _ => "vertices",
+        },
         "decay_rate_upper": obs.decay_upper,
         "certified": obs.certified,
         "solver_status": obs.status.as_str(),

@@ -24,6 +24,6 @@ pub use lpv::ElasticLpv;
 pub use observer::{ElasticObserver, ObserverDesign, ObserverWeights};
 pub use polytope::{LpvPolytope, TendonArc, Tightness, WorkspaceRegion};
 pub use robust::{
-    certificate_lambda_max, check_fixed_gain, design_lmi_observer, GridCheck, LmiPoints,
-    RobustObserver, RobustObserverOptions,
+    certificate_lambda_max, check_fixed_gain, design_lmi_observer, vertex_decay_rate, GridCheck,
+    LmiPoints, RobustObserver, RobustObserverOptions,
 };

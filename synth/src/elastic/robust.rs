@@ -14,25 +14,35 @@ use super::lpv::ElasticLpv;
 use super::polytope::{LpvPolytope, Tightness, WorkspaceRegion};
 use crate::error::Result;
 use crate::linalg::convert::{to_faer, to_nalgebra};
-use crate::lmi::{max_decay_observer, DecaySearch, LmiStatus, ObserverLmiOptions};
+use crate::lmi::{
+    max_decay_observer, DecaySearch, LmiStatus, ObserverLmiOptions, QuadraticObserver,
+};
 
 /// Where the design's LMIs are imposed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LmiPoints {
     /// At the `3^n` vertices of the parameter polytope: a certificate for the whole region
     /// by convexity (81 LMIs for four tendons; about 11 s per Clarabel solve on the thesis
-    /// rig in a release build, so a decay-rate bisection takes minutes).
+    /// rig in a release build, so a decay-rate bisection from scratch takes minutes).
     Vertices,
     /// At the region's points of a `k x k` grid (and its corners): the design is then
     /// checked at the polytope's vertices and on the dense check grid, and proved over the
-    /// region by `agon verify --property observer-certificate --certify`.
+    /// region by `agon verify --property observer-certificate --certify`. Fast (about
+    /// 0.5 s per solve for `k = 5`), but the grid's `P` need not hold at the vertices.
     Grid(usize),
+    /// The decay-rate bisection on a `k x k` grid first (cheap), whose first infeasible
+    /// rate bounds every constant gain's certified rate over the region from above (the
+    /// grid lies in the region); then the vertex LMIs, bisected inside that bracket
+    /// (starting at 3/4 of the grid's rate) to [`RobustObserverOptions::vertex_rel_tol`].
+    /// The default: a certificate for the whole region in a handful of vertex solves.
+    GridThenVertices(usize),
 }
 
 /// Options of [`design_lmi_observer`] and [`check_fixed_gain`].
 #[derive(Debug, Clone)]
 pub struct RobustObserverOptions {
-    /// Where the LMIs are imposed (default a 5 x 5 grid: 13 points of the thesis region).
+    /// Where the LMIs are imposed (default [`LmiPoints::GridThenVertices`] on a 5 x 5
+    /// grid: 13 points of the thesis region, then the 81 vertices).
     pub points: LmiPoints,
     /// The region of workpiece positions the gain must serve.
     pub region: WorkspaceRegion,
@@ -44,13 +54,16 @@ pub struct RobustObserverOptions {
     pub lmi: ObserverLmiOptions,
     /// The decay-rate bisection.
     pub search: DecaySearch,
+    /// The relative width at which the vertex stage of [`LmiPoints::GridThenVertices`]
+    /// stops (default `1e-2`: each vertex solve costs about 20 grid solves).
+    pub vertex_rel_tol: f64,
 }
 
 impl RobustObserverOptions {
     /// The defaults over `region`.
     pub fn new(region: WorkspaceRegion) -> Self {
         Self {
-            points: LmiPoints::Grid(5),
+            points: LmiPoints::GridThenVertices(5),
             region,
             decay: None,
             check_grid: 121,
@@ -60,6 +73,7 @@ impl RobustObserverOptions {
                 ..ObserverLmiOptions::default()
             },
             search: DecaySearch::default(),
+            vertex_rel_tol: 1e-2,
         }
     }
 }
@@ -88,10 +102,23 @@ pub struct RobustObserver {
     pub l: DMatrix<f64>,
     /// The quadratic certificate `P` (`nx x nx`, SI), when one was found.
     pub p: Option<DMatrix<f64>>,
-    /// The certified decay rate `alpha` (1/s), when certified.
+    /// The certified decay rate `alpha` (1/s) over the whole region, when certified.
     pub decay_rate: Option<f64>,
-    /// The smallest decay rate tried and not certified (the bracket's upper end).
+    /// The decay rate the LMIs certified at their own points (the grid's or the
+    /// vertices'); with [`LmiPoints::Grid`] it can exceed `decay_rate`, which is then
+    /// what the same `(L, P)` certifies at the polytope's vertices ([`vertex_decay_rate`]).
+    pub lmi_decay_rate: Option<f64>,
+    /// The smallest decay rate tried at the LMI points and not certified there (the
+    /// bracket's upper end).
     pub decay_upper: Option<f64>,
+    /// With a grid stage: the largest rate certified on the grid.
+    pub grid_decay_rate: Option<f64>,
+    /// With a grid stage: the smallest rate not certified on the grid. The grid lies in
+    /// the region, so no constant `L` has a quadratic certificate over the region at this
+    /// rate or above: `[decay_rate, region_decay_upper)` brackets the best one.
+    pub region_decay_upper: Option<f64>,
+    /// Where the LMIs of the returned design were imposed.
+    pub points: LmiPoints,
     /// Clarabel's status of the design's last solve (the certificate's solve).
     pub status: LmiStatus,
     /// Whether `P > 0` and every vertex LMI holds, checked in SI.
@@ -124,44 +151,116 @@ pub struct RobustObserver {
 /// docs/models.md 4.6 (the LMI route (b)); [Y97 4.3]; Boyd, El Ghaoui, Feron,
 /// Balakrishnan, *Linear Matrix Inequalities in System and Control Theory*, SIAM 1994, 5.1.
 pub fn design_lmi_observer(lpv: &ElasticLpv, o: &RobustObserverOptions) -> Result<RobustObserver> {
+    crate::error::check_positive("vertex_rel_tol", o.vertex_rel_tol)?;
     let poly = LpvPolytope::new(lpv, &o.region)?;
-    let vertices: Vec<Mat<f64>> = match o.points {
-        LmiPoints::Vertices => poly.vertex_matrices().iter().map(to_faer).collect(),
-        LmiPoints::Grid(k) => {
-            let mut pts = o.region.grid(k);
-            pts.extend_from_slice(o.region.vertices());
-            pts.iter()
-                .map(|q| lpv.f(q).map(|f| to_faer(&f)))
-                .collect::<Result<_>>()?
-        }
+    let vertex_fs: Vec<Mat<f64>> = poly.vertex_matrices().iter().map(to_faer).collect();
+    let grid_fs = |k: usize| -> Result<Vec<Mat<f64>>> {
+        let mut pts = o.region.grid(k);
+        pts.extend_from_slice(o.region.vertices());
+        pts.iter()
+            .map(|q| lpv.f(q).map(|f| to_faer(&f)))
+            .collect::<Result<_>>()
     };
     let h = to_faer(&lpv.h());
     let mut lmi = o.lmi.clone();
-    let (design, lower, upper, solves) = match o.decay {
-        Some(alpha) => {
-            lmi.alpha = alpha;
-            let d = crate::lmi::observer_quadratic_stabilization(&vertices, h.as_ref(), &lmi)?;
-            let certified = d.certified;
-            (
-                d,
-                certified.then_some(alpha),
-                (!certified).then_some(alpha),
-                1,
-            )
+    // (design, certified rate at its points, smallest rate refused there, solves)
+    let stage = |fs: &[Mat<f64>]| -> Result<(QuadraticObserver, Option<f64>, Option<f64>, usize)> {
+        match o.decay {
+            Some(alpha) => {
+                let mut lmi = o.lmi.clone();
+                lmi.alpha = alpha;
+                let d = crate::lmi::observer_quadratic_stabilization(fs, h.as_ref(), &lmi)?;
+                let ok = d.certified;
+                Ok((d, ok.then_some(alpha), (!ok).then_some(alpha), 1))
+            }
+            None => {
+                let r = max_decay_observer(fs, h.as_ref(), &o.lmi, &o.search)?;
+                Ok((r.design, r.lower, r.upper, r.solves))
+            }
         }
-        None => {
-            let r = max_decay_observer(&vertices, h.as_ref(), &lmi, &o.search)?;
-            (r.design, r.lower, r.upper, r.solves)
+    };
+    let (design, lower, upper, solves, grid_rates, points) = match o.points {
+        LmiPoints::Vertices => {
+            let (d, lo, hi, n) = stage(&vertex_fs)?;
+            (d, lo, hi, n, None, LmiPoints::Vertices)
+        }
+        LmiPoints::Grid(k) => {
+            let (d, lo, hi, n) = stage(&grid_fs(k)?)?;
+            (d, lo, hi, n, Some((lo, hi)), LmiPoints::Grid(k))
+        }
+        LmiPoints::GridThenVertices(k) => {
+            let (gd, glo, ghi, gn) = stage(&grid_fs(k)?)?;
+            match (o.decay, glo.filter(|_| gd.certified)) {
+                // Not even the grid: no vertex solve can succeed.
+                (_, None) => (gd, glo, ghi, gn, Some((glo, ghi)), LmiPoints::Grid(k)),
+                (Some(_), Some(_)) => {
+                    let (d, lo, hi, n) = stage(&vertex_fs)?;
+                    (d, lo, hi, gn + n, Some((glo, ghi)), LmiPoints::Vertices)
+                }
+                (None, Some(g)) => {
+                    lmi.objective = crate::lmi::GainObjective::Feasibility;
+                    let mut solve = |alpha: f64| -> Result<Option<QuadraticObserver>> {
+                        lmi.alpha = alpha;
+                        let d = crate::lmi::observer_quadratic_stabilization(
+                            &vertex_fs,
+                            h.as_ref(),
+                            &lmi,
+                        )?;
+                        Ok(d.certified.then_some(d))
+                    };
+                    let b = bisect_in(&mut solve, g, ghi, o.vertex_rel_tol)?;
+                    match b.design {
+                        Some((d, lo)) => (
+                            d,
+                            Some(lo),
+                            b.upper,
+                            gn + b.solves,
+                            Some((glo, ghi)),
+                            LmiPoints::Vertices,
+                        ),
+                        // The vertex LMIs refuse even alpha = 0: the grid's design, checked.
+                        None => (
+                            gd,
+                            glo,
+                            ghi,
+                            gn + b.solves,
+                            Some((glo, ghi)),
+                            LmiPoints::Grid(k),
+                        ),
+                    }
+                }
+            }
         }
     };
     let l = to_nalgebra(design.l.as_ref());
     let p = design.certified.then(|| to_nalgebra(design.p.as_ref()));
-    let grid = grid_check(lpv, &o.region, o.check_grid, &l, p.as_ref().zip(lower))?;
-    // The certificate at the polytope's vertices (SI), whatever points the LMIs used:
-    // all positive means it holds on the whole region.
-    let vertex_margins: Vec<f64> = match (&p, lower) {
-        (Some(p), Some(alpha)) => poly
-            .vertex_matrices()
+    let lmi_rate = lower.filter(|_| design.certified);
+    // The rate the same (L, P) certifies at the polytope's vertices (SI): with vertex
+    // LMIs it is the LMIs' own rate; after grid LMIs it may be lower (or none).
+    let vertex_matrices = poly.vertex_matrices();
+    let region_rate = match (&p, lmi_rate) {
+        (Some(p), Some(alpha)) => {
+            let closed: Vec<DMatrix<f64>> =
+                vertex_matrices.iter().map(|f| f - &l * lpv.h()).collect();
+            match vertex_decay_rate(&closed, p) {
+                // The LMIs' rate holds at every vertex.
+                Some(v) if v > alpha => Some(alpha),
+                // A required rate that does not: not certified.
+                _ if o.decay.is_some() => None,
+                // Back off by the bisection's tolerance so that every vertex margin is
+                // strictly positive at the reported rate.
+                Some(v) => Some(v * (1.0 - 1e-3)).filter(|&v| v > 0.0),
+                None => None,
+            }
+        }
+        _ => None,
+    };
+    let cert_alpha = region_rate.or(lmi_rate);
+    let grid = grid_check(lpv, &o.region, o.check_grid, &l, p.as_ref().zip(cert_alpha))?;
+    // The certificate at the polytope's vertices (SI) at the certified rate: all
+    // positive means it holds on the whole region.
+    let vertex_margins: Vec<f64> = match (&p, cert_alpha) {
+        (Some(p), Some(alpha)) => vertex_matrices
             .iter()
             .map(|f| -certificate_lambda_max(&(f - &l * lpv.h()), p, alpha))
             .collect(),
@@ -171,8 +270,12 @@ pub fn design_lmi_observer(lpv: &ElasticLpv, o: &RobustObserverOptions) -> Resul
     Ok(RobustObserver {
         l,
         p,
-        decay_rate: lower.filter(|_| design.certified),
+        decay_rate: region_rate.filter(|_| on_region),
+        lmi_decay_rate: lmi_rate,
         decay_upper: upper,
+        grid_decay_rate: grid_rates.and_then(|g| g.0),
+        region_decay_upper: grid_rates.and_then(|g| g.1),
+        points,
         status: design.status,
         certified: design.certified && on_region,
         vertex_margins,
@@ -180,6 +283,103 @@ pub fn design_lmi_observer(lpv: &ElasticLpv, o: &RobustObserverOptions) -> Resul
         grid,
         tightness: poly.tightness(),
     })
+}
+
+/// The outcome of [`bisect_in`].
+struct Bracketed<T> {
+    /// The design at the largest certified rate, and that rate.
+    design: Option<(T, f64)>,
+    /// The smallest rate refused.
+    upper: Option<f64>,
+    solves: usize,
+}
+
+/// Bisection of a decay rate inside a known bracket: `hint` (a rate certified by LMIs at
+/// a subset of the points) and `upper` (one refused, or none). `solve(alpha)` gives the
+/// design when `alpha` is certified. The first trial is `3/4 hint`; if refused, the
+/// trials halve (down to `1e-3 hint`, then `alpha = 0`, plain quadratic stability); then
+/// doubling (without an upper end, to `4 hint`) and bisection to `upper - lower <= rel_tol
+/// upper` (or `<= 1e-3 hint`). The observer LMIs' feasible rates are an interval [BEFB94 5.1.1], so the
+/// bracket holds.
+fn bisect_in<T>(
+    solve: &mut dyn FnMut(f64) -> Result<Option<T>>,
+    hint: f64,
+    upper: Option<f64>,
+    rel_tol: f64,
+) -> Result<Bracketed<T>> {
+    let mut out = Bracketed {
+        design: None,
+        upper,
+        solves: 0,
+    };
+    let mut trial = 0.75 * hint;
+    // Downwards until one is certified.
+    while out.design.is_none() {
+        out.solves += 1;
+        match solve(trial)? {
+            Some(d) => out.design = Some((d, trial)),
+            None => {
+                out.upper = Some(trial);
+                if trial == 0.0 {
+                    return Ok(out);
+                }
+                trial = if trial > 1e-3 * hint {
+                    0.5 * trial
+                } else {
+                    0.0
+                };
+            }
+        }
+    }
+    let cap = upper.unwrap_or(4.0 * hint.max(1.0));
+    loop {
+        let lo = out.design.as_ref().map_or(0.0, |(_, a)| *a);
+        let hi = out.upper.unwrap_or(cap);
+        if hi - lo <= rel_tol * hi || hi - lo <= 1e-3 * hint || lo >= cap {
+            return Ok(out);
+        }
+        let mid = if out.upper.is_some() {
+            0.5 * (lo + hi)
+        } else {
+            (2.0 * lo).min(cap)
+        };
+        out.solves += 1;
+        match solve(mid)? {
+            Some(d) => out.design = Some((d, mid)),
+            None => out.upper = Some(mid),
+        }
+    }
+}
+
+/// The largest `alpha` with `A_j^T P + P A_j + 2 alpha P < 0` at every `A_j` (`P > 0`):
+///
+/// ```text
+/// alpha_j = -lambda_max(S^-T (A_j^T P + P A_j) S^-1) / 2,    P = S^T S,
+/// ```
+///
+/// the minimum over `j` (a generalized eigenvalue problem per vertex in closed form,
+/// [BEFB94 5.1.1]; congruence by `S^-1` keeps the sign of the matrix). `None` when `P` is
+/// not positive definite or a matrix is not square of `P`'s order. With `A_j = F_j - L H`
+/// at the vertices of [`LpvPolytope`], `e^T P e` then falls at least as `exp(-2 alpha t)`
+/// over the whole region (docs/models.md 4.6).
+pub fn vertex_decay_rate(closed_loops: &[DMatrix<f64>], p: &DMatrix<f64>) -> Option<f64> {
+    let n = p.nrows();
+    let chol = nalgebra::Cholesky::new(p.clone())?;
+    // P = S^T S with S = L^T (nalgebra's factor is lower: P = L L^T).
+    let l_factor = chol.l();
+    let mut worst = f64::INFINITY;
+    for a in closed_loops {
+        if a.nrows() != n || a.ncols() != n {
+            return None;
+        }
+        let m = a.transpose() * p + p * a;
+        // L^-1 M L^-T.
+        let x = l_factor.solve_lower_triangular(&m)?;
+        let y = l_factor.solve_lower_triangular(&x.transpose())?;
+        let lmax = ((&y + y.transpose()) * 0.5).symmetric_eigenvalues().max();
+        worst = worst.min(-lmax / 2.0);
+    }
+    worst.is_finite().then_some(worst)
 }
 
 /// Whether a given gain `l` (e.g. the thesis's LQG gain at `q = 0`) is safe over the
@@ -214,7 +414,11 @@ pub fn check_fixed_gain(
         l: l.clone(),
         p,
         decay_rate: r.lower.filter(|_| r.design.certified),
+        lmi_decay_rate: r.lower.filter(|_| r.design.certified),
         decay_upper: r.upper,
+        grid_decay_rate: None,
+        region_decay_upper: None,
+        points: LmiPoints::Vertices,
         status: r.design.status,
         certified: r.design.certified,
         vertex_margins: r.design.vertex_margins,
@@ -274,4 +478,40 @@ fn grid_check(
         out.points += 1;
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::bisect_in;
+
+    /// The bracket logic on a known feasible interval `[0, 10]` (the threshold stands in
+    /// for the LMIs' largest certified rate).
+    fn run(hint: f64, upper: Option<f64>, threshold: f64) -> (Option<f64>, Option<f64>, usize) {
+        let mut solve = |a: f64| Ok((a <= threshold).then_some(()));
+        let b = bisect_in(&mut solve, hint, upper, 1e-2).unwrap();
+        (b.design.map(|d| d.1), b.upper, b.solves)
+    }
+
+    #[test]
+    fn brackets_the_threshold_from_every_side() {
+        // Inside the grid's bracket [hint, upper): first trial 3/4 hint certified.
+        let (lo, hi, n) = run(12.0, Some(12.5), 10.0);
+        let (lo, hi) = (lo.unwrap(), hi.unwrap());
+        assert!(lo <= 10.0 && hi > 10.0 && hi - lo <= 1e-2 * hi, "{lo} {hi}");
+        assert!(n <= 8, "{n} solves");
+        // A threshold far below the hint: the trials halve first (to the absolute
+        // tolerance 1e-3 hint).
+        let (lo, hi, _) = run(64.0, Some(65.0), 1.0);
+        let (lo, hi) = (lo.unwrap(), hi.unwrap());
+        assert!(lo <= 1.0 && hi > 1.0 && hi - lo <= 0.064, "{lo} {hi}");
+        // No upper end: doubling up to 4 hint.
+        let (lo, hi, _) = run(2.0, None, 5.0);
+        assert!(lo.unwrap() <= 5.0 && hi.unwrap() > 5.0);
+        let (lo, hi, _) = run(2.0, None, 100.0);
+        assert_eq!((lo, hi), (Some(8.0), None));
+        // Only alpha = 0 certified, and nothing certified.
+        assert_eq!(run(8.0, Some(9.0), 0.0).0, Some(0.0));
+        let (lo, hi, _) = run(8.0, Some(9.0), -1.0);
+        assert_eq!((lo, hi), (None, Some(0.0)));
+    }
 }

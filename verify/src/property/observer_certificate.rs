@@ -315,7 +315,9 @@ pub fn verify_observer_certificate(
         "max_frozen_real_part_at".into(),
         serde_json::json!(obs.grid.max_real_part_at),
     );
-    let (Some(p), Some(alpha)) = (obs.p.as_ref(), obs.decay_rate) else {
+    // The rate certified over the region, else the one the LMIs certified at their own
+    // points (then the vertices fail and say where).
+    let (Some(p), Some(alpha)) = (obs.p.as_ref(), obs.decay_rate.or(obs.lmi_decay_rate)) else {
         // No certificate: report the frozen-q evidence.
         let q = obs.grid.max_real_part_at;
         let re = obs.grid.max_real_part;
@@ -394,7 +396,10 @@ pub fn certify_observer(
     use agon_synth::elastic::{design_lmi_observer, RobustObserverOptions};
     let lpv = ElasticLpv::new(rig);
     let obs = design_lmi_observer(&lpv, &RobustObserverOptions::new(region.clone()))?;
-    let (Some(p), Some(alpha)) = (obs.p.as_ref(), obs.decay_rate) else {
+    // The LMIs' own rate (at their grid points): the polytope's vertices already prove
+    // `decay_rate` by convexity, the branch and bound works on `F(q)` itself and may prove
+    // the higher rate the loose polytope cannot.
+    let (Some(p), Some(alpha)) = (obs.p.as_ref(), obs.lmi_decay_rate.or(obs.decay_rate)) else {
         return Ok(None);
     };
     let prop = ObserverCertificate::new(&lpv, region, &obs.l, p, alpha)?;
@@ -409,6 +414,10 @@ pub fn certify_observer(
         "elastic tendon rig, LPV model of docs/models.md 2.3",
     );
     r.details.insert("decay_rate".into(), alpha.into());
+    r.details.insert(
+        "vertex_certified_decay_rate".into(),
+        obs.decay_rate.map_or(serde_json::Value::Null, Into::into),
+    );
     r.details
         .insert("region_shape".into(), region.name().into());
     Ok(Some(r))
