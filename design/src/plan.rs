@@ -7,11 +7,12 @@ use agon_synth::{
     CompositeDesign, ControllerDesign, DecentralizedDesign, EtaRate, FastGains, ObserverDesign,
     SlidingMode, VelocityFilter, VelocitySource,
 };
-use agon_verify::{DecentralizedSetup, ElasticSetup, Pretension, Setup};
+use agon_verify::{DecentralizedSetup, ElasticSetup, ObserverGain, Pretension, Setup};
 
 use crate::check::{opt_arr, positive, Ctx};
 use crate::error::DesignError;
 use crate::schema::ControllerSpec;
+use agon_plant::error::Num;
 
 /// The closed loop of a design.
 #[derive(Debug, Clone, PartialEq)]
@@ -45,6 +46,8 @@ const PLAN_KEYS: &[(&str, &str)] = &[
     ("sliding", "composite"),
     ("eta_rate", "composite"),
     ("observer", "composite"),
+    ("observer_decay", "composite"),
+    ("observer_region", "composite"),
     ("observer_gains", "decentralized"),
     ("velocity", "decentralized"),
     ("filter", "decentralized"),
@@ -350,6 +353,8 @@ fn present(c: &ControllerSpec, key: &str) -> bool {
         "sliding" => c.sliding.is_some(),
         "eta_rate" => c.eta_rate.is_some(),
         "observer" => c.observer.is_some(),
+        "observer_decay" => c.observer_decay.is_some(),
+        "observer_region" => c.observer_region.is_some(),
         "observer_gains" => c.observer_gains.is_some(),
         "velocity" => c.velocity.is_some(),
         "filter" => c.filter.is_some(),
@@ -499,17 +504,41 @@ pub(crate) fn build_plan(
                     ))
                 }
             };
+            let period = match s.control {
+                agon_plant::sim::ControlMode::Sampled { period } => period,
+                agon_plant::sim::ControlMode::Continuous => f64::NAN,
+            };
+            if spec.observer.is_some() && period.is_nan() {
+                return Err(ctx.err(
+                    "controller",
+                    "observer",
+                    "the observer runs as a digital observer: expected [simulation] control = \"sampled\"",
+                ));
+            }
             let observer = match spec.observer.as_deref() {
                 None => None,
-                Some("lqe-nominal") => Some(ObserverDesign::thesis(p.n_tendons())),
+                Some("lqe-nominal") => {
+                    Some(ObserverGain::Lqe(ObserverDesign::thesis(p.n_tendons())))
+                }
+                Some("lmi") => Some(lmi_observer(spec, p, period, ctx)?),
                 Some(other) => {
                     return Err(ctx.err(
                         "controller",
                         "observer",
-                        format!("unknown observer \"{other}\": expected \"lqe-nominal\""),
+                        format!("unknown observer \"{other}\": expected \"lqe-nominal\" or \"lmi\""),
                     ))
                 }
             };
+            if spec.observer.as_deref() != Some("lmi") {
+                ctx.refuse(
+                    "controller",
+                    &[
+                        ("observer_decay", spec.observer_decay.is_some()),
+                        ("observer_region", spec.observer_region.is_some()),
+                    ],
+                    "it is for observer = \"lmi\"",
+                )?;
+            }
             let slow: ControllerDesign = setup.controller.clone();
             let design = CompositeDesign {
                 slow,
@@ -520,13 +549,6 @@ pub(crate) fn build_plan(
             design
                 .check()
                 .map_err(|e| ctx.synth_at("controller", "fast_gains", e))?;
-            if observer.is_some() && matches!(s.control, agon_plant::sim::ControlMode::Continuous) {
-                return Err(ctx.err(
-                    "controller",
-                    "observer",
-                    "the observer runs as a digital observer: expected [simulation] control = \"sampled\"",
-                ));
-            }
             Ok(Plan::Elastic(Box::new(ElasticSetup {
                 plant: p.clone(),
                 pretension: if pretension_given {
@@ -537,6 +559,7 @@ pub(crate) fn build_plan(
                 motor: setup.motor,
                 design,
                 observer,
+                observer_initial_error: Vec::new(),
                 reference: setup.reference.clone(),
                 q0,
                 qd0,
@@ -554,4 +577,116 @@ pub(crate) fn build_plan(
         )),
         _ => Ok(Plan::Stiff),
     }
+}
+
+/// The decay rate (1/s) an `observer = "lmi"` design certifies when `observer_decay` is
+/// not given. On the thesis rig the LMIs on the 5 x 5 grid of `|x| + |y| <= 0.06` are
+/// feasible up to 64.56 1/s (docs/models.md 4.6); 20 1/s is well inside that, and an
+/// estimation error then falls by `exp(-20 t)` (to 1 % in 0.23 s, a fifth of the thesis
+/// circle's 1.26 s revolution).
+pub const DEFAULT_OBSERVER_DECAY: f64 = 20.0;
+
+/// `observer = "lmi"`: one constant gain `L` with a quadratic certificate `P` at decay
+/// rate `observer_decay` over `|x| + |y| <= observer_region`, by
+/// [`agon_synth::elastic::design_lmi_observer`] (LMIs on its default 5 x 5 grid, then
+/// checked at the polytope's vertices and on a dense grid; docs/models.md 4.6 route (b)).
+/// The decay rate may not exceed `1 / period`: the digital observer's measurement is
+/// refreshed once per control period, so no faster decay is realized.
+fn lmi_observer(
+    spec: &ControllerSpec,
+    plant: &agon_plant::ElasticTendonPositioner,
+    period: f64,
+    ctx: &Ctx<'_>,
+) -> Result<ObserverGain, DesignError> {
+    use agon_synth::elastic::{design_lmi_observer, RobustObserverOptions, WorkspaceRegion};
+    let decay = positive(
+        ctx,
+        "controller",
+        "observer_decay",
+        spec.observer_decay.unwrap_or(DEFAULT_OBSERVER_DECAY),
+    )?;
+    if decay * period > 1.0 {
+        return Err(ctx.err(
+            "controller",
+            "observer_decay",
+            format!(
+                "expected at most 1 / control_period = {} 1/s (the digital observer's measurement is refreshed once per period), got {}",
+                Num(1.0 / period),
+                Num(decay)
+            ),
+        ));
+    }
+    let radius = positive(
+        ctx,
+        "controller",
+        "observer_region",
+        spec.observer_region
+            .unwrap_or(agon_verify::suite::OBSERVER_REGION_RADIUS),
+    )?;
+    let region = WorkspaceRegion::diamond(radius)
+        .map_err(|e| ctx.synth_at("controller", "observer_region", e))?;
+    let lpv = agon_synth::ElasticLpv::new(plant);
+    // The one input the design can refuse is a region that leaves the (convex)
+    // workspace: one of its corners does then.
+    region
+        .vertices()
+        .iter()
+        .try_for_each(|q| lpv.geometry().check_configuration(q))
+        .map_err(|e| {
+            ctx.err(
+                "controller",
+                "observer_region",
+                format!(
+                    "the region |x| + |y| <= {} m leaves the workspace ({e}): expected a smaller observer_region",
+                    Num(radius)
+                ),
+            )
+        })?;
+    let mut o = RobustObserverOptions::new(region);
+    o.decay = Some(decay);
+    let r = design_lmi_observer(&lpv, &o)
+        .map_err(|e| ctx.synth_at("controller", "observer_region", e))?;
+    if r.decay_rate.is_none() {
+        return Err(ctx.err(
+            "controller",
+            "observer_decay",
+            format!(
+                "the LMIs give no constant observer gain certifying decay rate {} 1/s over |x| + |y| <= {} m (Clarabel status {:?}): expected a smaller observer_decay (agon observer --method lmi --region-radius {} gives the largest one)",
+                Num(decay),
+                Num(radius),
+                r.status,
+                Num(radius)
+            ),
+        ));
+    }
+    let vertices = if r.certified {
+        format!(
+            "holds at all {} vertices of the parameter polytope (so on the whole region)",
+            r.vertex_margins.len()
+        )
+    } else {
+        let worst = r
+            .vertex_margins
+            .iter()
+            .copied()
+            .fold(f64::INFINITY, f64::min);
+        format!(
+            "fails at some of the {} vertices of the parameter polytope (smallest margin {:.3e}); its largest eigenvalue on the {}-point check grid is {}",
+            r.vertex_margins.len(),
+            worst,
+            r.grid.points,
+            r.grid
+                .max_certificate_eigenvalue
+                .map_or("not evaluated".to_string(), |e| format!("{e:.3e}"))
+        )
+    };
+    Ok(ObserverGain::Given {
+        l: r.l,
+        about: format!(
+            "lmi: one constant gain with P > 0 certifying decay rate {} 1/s over |x| + |y| <= {} m at the LMIs' grid points; the certificate {vertices}; frozen F(q) - L H has real parts <= {:.4} 1/s on the check grid",
+            Num(decay),
+            Num(radius),
+            r.grid.max_real_part
+        ),
+    })
 }

@@ -36,6 +36,10 @@ pub const DESIGN_PRESETS: &[(&str, &str)] = &[
         include_str!("../../designs/y7-observer.toml"),
     ),
     (
+        "y7-observer-lmi",
+        include_str!("../../designs/y7-observer-lmi.toml"),
+    ),
+    (
         "y8-decentralized",
         include_str!("../../designs/y8-decentralized.toml"),
     ),

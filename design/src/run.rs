@@ -68,14 +68,7 @@ pub fn verify(
     // design's own gain, not a freshly synthesized one.
     let design_gain = match &design.plan {
         Plan::Elastic(s) => match &s.observer {
-            Some(obs) => {
-                let nx = agon_synth::ElasticLpv::new(&s.plant).nx();
-                Some(
-                    agon_synth::ElasticObserver::design(&s.plant, obs, &vec![0.0; nx])?
-                        .gain()
-                        .clone(),
-                )
-            }
+            Some(obs) => Some(obs.gain(&s.plant)?),
             None => None,
         },
         _ => None,

@@ -118,9 +118,17 @@ pub struct ControllerSpec {
     /// `law = "composite"`: how the fast variable's rate is obtained: `total` (the full
     /// rate of `eta = z - zbar`, the default) or `frozen` (`etad = zd`, `zbar` held).
     pub eta_rate: Option<String>,
-    /// `law = "composite"`: `lqe-nominal` puts the thesis's fallback observer (a Kalman
-    /// gain at q = 0 for the LPV model, docs/models.md 2.3) in the loop.
+    /// `law = "composite"`: the observer in the loop (docs/models.md 2.3, 4.6):
+    /// `lqe-nominal` (the thesis's fallback, a Kalman gain at q = 0 for the LPV model) or
+    /// `lmi` (one constant gain with a quadratic certificate over the region
+    /// `|x| + |y| <= observer_region` at decay rate `observer_decay`, by the LMI route).
     pub observer: Option<String>,
+    /// `observer = "lmi"`: the decay rate `alpha` (1/s) the gain must certify,
+    /// `(F(q) - L H)^T P + P (F(q) - L H) <= -2 alpha P` (default 20 1/s).
+    pub observer_decay: Option<f64>,
+    /// `observer = "lmi"`: the region's size `R` (m) of `|x| + |y| <= R` the gain must
+    /// serve (default 0.06 m, the thesis's region, as `agon observer --region-radius`).
+    pub observer_region: Option<f64>,
     /// `law = "decentralized"` (docs/models.md 4.5): the per-motor disturbance observer's
     /// gains `[k1, k2, k3]` (default the thesis's `[100, 3100, -3]`, [Y97 (3.37)-(3.39)]).
     pub observer_gains: Option<Vec<f64>>,

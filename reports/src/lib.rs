@@ -33,6 +33,6 @@ pub use heatmap::{contour_segments, ColorMap, Contour, HeatMap, Segment, NOT_AVA
 pub use index::{html_escape, Figure, Index, Section};
 pub use output::{abandon_staging, write_atomic, Destination, ReportDir, RUN_INFO};
 pub use plot::{LinePlot, LineStyle, PanelPlot, RefLine, Rgb, Series, PALETTE};
-pub use simulation_page::write_simulation;
+pub use simulation_page::{render_simulation_figure, write_simulation};
 pub use table::{format_significant, Cell, Table, DEFAULT_DIGITS};
 pub use workspace_page::{workspace_caption, write_workspace_map};

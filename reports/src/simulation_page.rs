@@ -8,9 +8,69 @@ use agon_verify::{FigureSpec, Simulation};
 use crate::error::ReportError;
 use crate::index::{Index, Section};
 use crate::output::{Destination, ReportDir};
-use crate::plot::{LinePlot, Series};
+use crate::plot::{LinePlot, LineStyle, PanelPlot, Series, PALETTE};
 
-/// Draws one figure from the simulation's table.
+/// A figure of the simulation: one plot, or panels stacked over one time axis.
+enum Drawn {
+    One(LinePlot),
+    Stacked(PanelPlot),
+}
+
+impl Drawn {
+    fn write_png(&self, path: &std::path::Path) -> Result<(), ReportError> {
+        match self {
+            Drawn::One(p) => p.write_png(path),
+            Drawn::Stacked(p) => p.write_png(path),
+        }
+    }
+
+    fn render(&self) -> Result<(u32, u32, Vec<u8>), ReportError> {
+        match self {
+            Drawn::One(p) => {
+                let (w, h) = p.dimensions();
+                Ok((w, h, p.render_rgb()?))
+            }
+            Drawn::Stacked(p) => {
+                let (w, h) = p.dimensions();
+                Ok((w, h, p.render_rgb()?))
+            }
+        }
+    }
+}
+
+/// Renders the figure `file` of a simulation as [`write_simulation`] writes it, into an
+/// RGB buffer: `(width, height, pixels)`, 3 bytes per pixel, row by row.
+///
+/// # Errors
+/// [`ReportError::InvalidInput`] when the simulation has no such figure or a figure
+/// names a missing column; the drawing's errors.
+pub fn render_simulation_figure(
+    sim: &Simulation,
+    file: &str,
+) -> Result<(u32, u32, Vec<u8>), ReportError> {
+    let f =
+        sim.figures.iter().find(|f| f.file == file).ok_or_else(|| {
+            ReportError::invalid("simulation figure", format!("no figure {file}"))
+        })?;
+    draw(sim, f)?.render()
+}
+
+/// Draws one figure (or, for a stacked one, each of its panels) from the table.
+fn draw(sim: &Simulation, f: &FigureSpec) -> Result<Drawn, ReportError> {
+    if f.panels.is_empty() {
+        return figure(sim, f).map(Drawn::One);
+    }
+    let panels = f
+        .panels
+        .iter()
+        .map(|p| figure(sim, p))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(Drawn::Stacked(
+        PanelPlot::stacked(f.title.clone(), panels).x_label(f.x_label.clone()),
+    ))
+}
+
+/// Draws one plot from the simulation's table.
 fn figure(sim: &Simulation, f: &FigureSpec) -> Result<LinePlot, ReportError> {
     let mut plot = LinePlot::new(f.title.clone())
         .x_label(f.x_label.clone())
@@ -25,7 +85,10 @@ fn figure(sim: &Simulation, f: &FigureSpec) -> Result<LinePlot, ReportError> {
         })
     };
     for s in &f.series {
-        let (x, y) = (col(&s.x)?, col(&s.y)?);
+        let (x, mut y) = (col(&s.x)?, col(&s.y)?);
+        if let Some(m) = &s.minus {
+            y.iter_mut().zip(col(m)?).for_each(|(a, b)| *a -= b);
+        }
         let y = if f.log_abs {
             // log10 |y|, with exact zeros left out (no finite logarithm).
             y.iter()
@@ -34,7 +97,14 @@ fn figure(sim: &Simulation, f: &FigureSpec) -> Result<LinePlot, ReportError> {
         } else {
             y
         };
-        plot = plot.series(Series::new(s.name.clone(), x, y));
+        let mut line = Series::new(s.name.clone(), x, y);
+        if s.dashed {
+            line = line.with_style(LineStyle::Dashed);
+        }
+        if let Some(k) = s.color {
+            line = line.with_color(PALETTE[k % PALETTE.len()]);
+        }
+        plot = plot.series(line);
     }
     for (y, label) in &f.hlines {
         plot = plot.hline(*y, label.clone());
@@ -68,7 +138,7 @@ pub fn write_simulation(
         sim.timeseries.columns().join(", ")
     ));
     for f in &sim.figures {
-        let plot = figure(sim, f)?;
+        let plot = draw(sim, f)?;
         dir.write_png_with(&f.file, |p| plot.write_png(p))?;
         section = section.figure(f.file.clone(), f.title.clone());
     }

@@ -243,6 +243,58 @@ fn observer_converges_at_rest() {
         );
     }
     assert_eq!(obs.velocity(), [xh[2], xh[3]]);
+    assert_eq!(obs.tensions(), &xh[8..12]);
+}
+
+/// `with_gain` builds the same observer as `design` when handed the design's own gain
+/// (one construction path): the same poles (those of `lqe` against the eigenvalues of
+/// `F(0) - L H`, to 1e-6 relative) and, from the same start and the same held inputs,
+/// the same estimate to rounding. A gain of the wrong shape or with a NaN is an error.
+#[test]
+fn observer_with_a_given_gain() {
+    let model = ElasticTendonPositioner::thesis_rig();
+    let mut xhat0 = vec![0.0; 12];
+    xhat0[3] = 0.1;
+    xhat0[8..].copy_from_slice(&[5.0; 4]);
+    let mut lqe = ElasticObserver::design(&model, &ObserverDesign::thesis(4), &xhat0).unwrap();
+    let mut given = ElasticObserver::with_gain(&model, lqe.gain(), &xhat0).unwrap();
+    assert_eq!(given.gain(), lqe.gain());
+    let key = |p: &[(f64, f64)]| {
+        let mut v = p.to_vec();
+        v.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+        v
+    };
+    for (a, b) in key(lqe.poles()).iter().zip(key(given.poles())) {
+        let scale = a.0.hypot(a.1);
+        assert!(
+            (a.0 - b.0).hypot(a.1 - b.1) < 1e-6 * scale,
+            "{a:?} vs {b:?}"
+        );
+    }
+    let y = [0.0, 0.0, 5.0, 5.0, 5.0, 5.0];
+    for obs in [&mut lqe, &mut given] {
+        for k in 0..100 {
+            let t = k as f64 * 1e-4;
+            obs.advance_to(t).unwrap();
+            obs.hold(t, &y, [0.0, 0.0], &[0.05; 4]).unwrap();
+        }
+        obs.advance_to(0.01).unwrap();
+    }
+    for (a, b) in lqe.estimate().iter().zip(given.estimate()) {
+        assert!((a - b).abs() <= 1e-12 * a.abs().max(1.0), "{a} vs {b}");
+    }
+    let wrong = nalgebra::DMatrix::<f64>::zeros(12, 5);
+    assert!(matches!(
+        ElasticObserver::with_gain(&model, &wrong, &xhat0),
+        Err(agon_synth::SynthError::DimensionMismatch { .. })
+    ));
+    let mut bad = lqe.gain().clone();
+    bad[(3, 1)] = f64::NAN;
+    assert!(matches!(
+        ElasticObserver::with_gain(&model, &bad, &xhat0),
+        Err(agon_synth::SynthError::NonFinite { .. })
+    ));
+    assert!(ElasticObserver::with_gain(&model, lqe.gain(), &xhat0[..11]).is_err());
 }
 
 /// The controller is a [`Controller`] for the elastic rig's state and writes

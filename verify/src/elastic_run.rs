@@ -1,13 +1,14 @@
 //! Closed-loop runs of the elastic-tendon rig under the composite law (docs/models.md 2.2,
 //! 4.4), optionally with the elastic-case observer in the loop (4.6), and their record.
 
-use agon_plant::sim::{simulate, ControlMode, Method, SimOptions, SimStatus};
+use agon_plant::sim::{simulate, ControlMode, Controller, Method, SimOptions, SimStatus};
 use agon_plant::tendon::ElasticTendonDynamics;
 use agon_plant::{DcMotor, ElasticTendonPositioner, NaturalSystem, PlantError};
 use agon_synth::{
     rest_pretension, CompositeController, CompositeDesign, CompositeLyapunov, ElasticLpv,
     ElasticObserver, ObserverDesign, Reference,
 };
+use nalgebra::DMatrix;
 use serde::Serialize;
 
 use crate::error::{Result, VerifyError};
@@ -35,6 +36,55 @@ pub enum ElasticRow {
     Y7,
 }
 
+/// Where the gain of the observer in an elastic loop comes from (docs/models.md 4.6).
+#[derive(Debug, Clone, PartialEq)]
+pub enum ObserverGain {
+    /// The Kalman-Bucy gain at the design's nominal point ([`ElasticObserver::design`]):
+    /// the thesis's fallback, a design file's `observer = "lqe-nominal"`.
+    Lqe(ObserverDesign),
+    /// A given constant gain ([`ElasticObserver::with_gain`]), e.g. the LMI gain of
+    /// [`agon_synth::elastic::design_lmi_observer`] (`observer = "lmi"`).
+    Given {
+        /// `L` (`(4 + 2 n) x (2 + n)`, SI, states `(q, qd, v, z)`, outputs `(q, z)`).
+        l: DMatrix<f64>,
+        /// Where it came from and what certifies it, in words (for the summary).
+        about: String,
+    },
+}
+
+impl ObserverGain {
+    /// The observer of `plant` with this gain, started at `xhat0` (the LPV state).
+    ///
+    /// # Errors
+    /// The observer's construction errors (shapes, finiteness, the LQE's outcome).
+    pub fn build(&self, plant: &ElasticTendonPositioner, xhat0: &[f64]) -> Result<ElasticObserver> {
+        Ok(match self {
+            ObserverGain::Lqe(d) => ElasticObserver::design(plant, d, xhat0)?,
+            ObserverGain::Given { l, .. } => ElasticObserver::with_gain(plant, l, xhat0)?,
+        })
+    }
+
+    /// The gain `L` for `plant` (the LQE gain is designed here).
+    ///
+    /// # Errors
+    /// As [`ObserverGain::build`].
+    pub fn gain(&self, plant: &ElasticTendonPositioner) -> Result<DMatrix<f64>> {
+        let nx = ElasticLpv::new(plant).nx();
+        Ok(self.build(plant, &vec![0.0; nx])?.gain().clone())
+    }
+
+    /// The gain in words, for the summary.
+    pub fn describe(&self) -> String {
+        match self {
+            ObserverGain::Lqe(d) => format!(
+                "lqe-nominal: the Kalman gain of the LPV model frozen at q = ({}, {}) m (certified only there)",
+                d.nominal[0], d.nominal[1]
+            ),
+            ObserverGain::Given { about, .. } => about.clone(),
+        }
+    }
+}
+
 /// One elastic closed-loop run to simulate: everything [`run_elastic`] needs.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ElasticSetup {
@@ -48,7 +98,11 @@ pub struct ElasticSetup {
     /// The composite design.
     pub design: CompositeDesign,
     /// The observer in the loop, or `None` for full-state feedback.
-    pub observer: Option<ObserverDesign>,
+    pub observer: Option<ObserverGain>,
+    /// With an observer: its initial estimation error `xhat(0) - x(0)` in the LPV
+    /// coordinates `(q, qd, v, z)` (`4 + 2 n` entries, SI); empty: the observer starts
+    /// at the true initial state.
+    pub observer_initial_error: Vec<f64>,
     /// The reference the slow law tracks.
     pub reference: Reference,
     /// Initial workpiece position (m); pulley angles start at 0.
@@ -88,7 +142,8 @@ impl ElasticSetup {
             pretension: Pretension::FromAllocation,
             motor: DcMotor::clifton_jdth_2250(),
             design: CompositeDesign::thesis(row != ElasticRow::Y5)?,
-            observer: (row == ElasticRow::Y7).then(|| ObserverDesign::thesis(n)),
+            observer: (row == ElasticRow::Y7).then(|| ObserverGain::Lqe(ObserverDesign::thesis(n))),
+            observer_initial_error: Vec::new(),
             reference: Reference::circle([0.0, 0.0], 0.04, 5.0, 0.0)?,
             q0: [0.04, 0.0],
             qd0: [0.0, 0.0],
@@ -126,6 +181,57 @@ pub struct ElasticSample {
     /// The composite law's Lyapunov function and its certified derivative at the true
     /// state ([`CompositeController::lyapunov`]).
     pub lyapunov: CompositeLyapunov,
+    /// With an observer in the loop: its estimate at this time.
+    pub estimate: Option<ObserverEstimate>,
+}
+
+/// What the observer estimated at an output time: the estimate the law used at the
+/// last controller call at or before it (the prediction `xhat(t_k)` from `t_{k-1}`;
+/// with the 1e-3 s output step on the 1e-4 s control period, the call at that time).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ObserverEstimate {
+    /// Time of that controller call (s).
+    pub t: f64,
+    /// Estimated workpiece velocity `qd_hat` (m/s).
+    pub qd: [f64; 2],
+    /// Estimated tensions `z_hat` (N) ([`ElasticObserver::tensions`]).
+    pub tensions: Vec<f64>,
+}
+
+/// How far an observer's estimates were from the truth along a run: velocity errors
+/// `|qd_hat - qd|` (m/s, Euclidean) and tension errors `max_i |z_hat_i - f_i|` (N).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct EstimationError {
+    /// Velocity error at the first sample.
+    pub velocity_initial: f64,
+    /// Largest velocity error over the run.
+    pub velocity_peak: f64,
+    /// Largest velocity error over the settled window.
+    pub velocity_settled: f64,
+    /// Velocity error at the last sample.
+    pub velocity_final: f64,
+    /// Tension error at the first sample.
+    pub tension_initial: f64,
+    /// Largest tension error over the run.
+    pub tension_peak: f64,
+    /// Largest tension error over the settled window.
+    pub tension_settled: f64,
+    /// Tension error at the last sample.
+    pub tension_final: f64,
+}
+
+impl ElasticSample {
+    /// `(|qd_hat - qd|, max_i |z_hat_i - f_i|)` with an observer's estimate.
+    pub fn estimation_error(&self) -> Option<(f64, f64)> {
+        let e = self.estimate.as_ref()?;
+        let v = (e.qd[0] - self.qd[0]).hypot(e.qd[1] - self.qd[1]);
+        let f = e
+            .tensions
+            .iter()
+            .zip(&self.tensions)
+            .fold(0.0, |m: f64, (a, b)| m.max((a - b).abs()));
+        Some((v, f))
+    }
 }
 
 /// A tendon going slack or taut during a run.
@@ -180,8 +286,13 @@ pub struct ElasticSummary {
     pub bound_violations: usize,
     /// The pretension the rig started with (N).
     pub pretension: Vec<f64>,
-    /// Estimator poles `(re, im)` at the nominal point, with an observer.
+    /// Estimator poles `(re, im)` at the nominal point, with an observer
+    /// (`F(0) - L H` for a given gain).
     pub observer_poles: Option<Vec<(f64, f64)>>,
+    /// The observer's gain in words ([`ObserverGain::describe`]), with an observer.
+    pub observer: Option<String>,
+    /// How far its estimates were from the truth, with an observer.
+    pub estimation_error: Option<EstimationError>,
     /// `[min, max]` of the composite Lyapunov function `V = V_s + V_f` over the run.
     pub lyapunov_range: [f64; 2],
     /// Largest certified derivative `Vdot_s + Vdot_f` over the samples where the slow
@@ -202,13 +313,25 @@ pub struct ElasticRun {
 }
 
 impl ElasticRun {
+    /// Whether the run had an observer in the loop (its samples carry estimates).
+    pub fn has_estimates(&self) -> bool {
+        self.samples.first().is_some_and(|s| s.estimate.is_some())
+    }
+
     /// Column names of [`ElasticRun::row`]: `t, x, y, xd, yd, T1..Tn, f1..fn, V1..Vn`
-    /// (the `agon simulate` timeseries of a tendon design).
+    /// (the `agon simulate` timeseries of a tendon design; `xd, yd` is the reference
+    /// position, as in every tendon table), and with an observer in the loop also the
+    /// true and estimated workpiece velocity `vx, vy, vx_hat, vy_hat` (m/s) and the
+    /// estimated tensions `f1_hat..fn_hat` (N).
     pub fn columns(&self) -> Vec<String> {
         let n = self.samples.first().map_or(0, |s| s.torques.len());
         let mut c: Vec<String> = ["t", "x", "y", "xd", "yd"].map(String::from).to_vec();
         for p in ["T", "f", "V"] {
             c.extend((1..=n).map(|i| format!("{p}{i}")));
+        }
+        if self.has_estimates() {
+            c.extend(["vx", "vy", "vx_hat", "vy_hat"].map(String::from));
+            c.extend((1..=n).map(|i| format!("f{i}_hat")));
         }
         c
     }
@@ -220,7 +343,96 @@ impl ElasticRun {
         r.extend(&s.torques);
         r.extend(&s.tensions);
         r.extend(&s.voltages);
+        if self.has_estimates() {
+            r.extend(s.qd);
+            match &s.estimate {
+                Some(e) => {
+                    r.extend(e.qd);
+                    r.extend(&e.tensions);
+                }
+                None => r.resize(r.len() + 2 + s.tensions.len(), f64::NAN),
+            }
+        }
         Some(r)
+    }
+}
+
+/// What an observer estimated at the controller calls an output sample can read:
+/// `t, qd_hat, z_hat` per call, in one flat buffer reserved for the whole run. A call
+/// is kept only while it is the last one at or before some output time `k dt` (within
+/// `tol`), so the log holds about one entry per output sample, not one per call.
+struct EstimateLog {
+    buf: Vec<f64>,
+    /// Entries per call: `t`, `qd_hat` (2), `z_hat` (n).
+    stride: usize,
+    /// The output step (s), output times `k dt` from 0.
+    dt: f64,
+    /// Times closer than this coincide (s).
+    tol: f64,
+}
+
+impl EstimateLog {
+    /// The first output time index `k` with `k dt >= t - tol`: two calls with the same
+    /// index have no output time between them that the earlier one could serve.
+    fn next_output(&self, t: f64) -> f64 {
+        ((t - self.tol) / self.dt).ceil()
+    }
+
+    /// Records a call at `t`, replacing the previous entry when no output reads it.
+    fn push(&mut self, t: f64, qd: [f64; 2], z: &[f64]) {
+        let w = self.stride;
+        if let Some(&prev) = self.buf.len().checked_sub(w).and_then(|k| self.buf.get(k)) {
+            if self.next_output(prev) == self.next_output(t) {
+                self.buf.truncate(self.buf.len() - w);
+            }
+        }
+        self.buf.push(t);
+        self.buf.extend(qd);
+        self.buf.extend_from_slice(z);
+    }
+
+    /// The entry of the last call at or before `t` (within `tol`), searched from entry
+    /// `from` on: `(its index, the estimate)`.
+    fn at(&self, t: f64, from: usize) -> (usize, Option<ObserverEstimate>) {
+        let (w, tol) = (self.stride, self.tol);
+        let calls = self.buf.len() / w;
+        let mut k = from;
+        while k + 1 < calls && self.buf[(k + 1) * w] <= t + tol {
+            k += 1;
+        }
+        let e = (k < calls && self.buf[k * w] <= t + tol).then(|| {
+            let r = &self.buf[k * w..(k + 1) * w];
+            ObserverEstimate {
+                t: r[0],
+                qd: [r[1], r[2]],
+                tensions: r[3..].to_vec(),
+            }
+        });
+        (k, e)
+    }
+}
+
+/// The composite controller with its observer's estimate logged at every call.
+struct Recording<'c, 'a> {
+    ctrl: &'c mut CompositeController<'a>,
+    log: EstimateLog,
+}
+
+impl Controller for Recording<'_, '_> {
+    fn nu(&self) -> usize {
+        self.ctrl.nu()
+    }
+
+    fn control(&mut self, t: f64, x: &[f64], u: &mut [f64]) -> agon_plant::Result<()> {
+        self.ctrl.control(t, x, u)?;
+        if let Some(o) = self.ctrl.observer() {
+            self.log.push(t, o.velocity(), o.tensions());
+        }
+        Ok(())
+    }
+
+    fn control_at_output(&mut self, t: f64, x: &[f64], u: &mut [f64]) -> agon_plant::Result<()> {
+        self.ctrl.control_at_output(t, x, u)
     }
 }
 
@@ -262,11 +474,25 @@ pub fn run_elastic(setup: &ElasticSetup) -> Result<ElasticRun> {
     x0[nq..nq + 2].copy_from_slice(&setup.qd0);
     let pretension = plant.tensions(&x0[..nq], &x0[nq..])?;
     let mut ctrl = CompositeController::new(&plant, &stiff, &setup.design, &setup.reference)?;
-    if let Some(od) = &setup.observer {
+    if let Some(og) = &setup.observer {
         let lpv = ElasticLpv::new(&plant);
         let mut xhat0 = vec![0.0; lpv.nx()];
         lpv.state_of(&plant, &x0, &mut xhat0)?;
-        ctrl = ctrl.with_observer(ElasticObserver::design(&plant, od, &xhat0)?);
+        let e = &setup.observer_initial_error;
+        if !e.is_empty() {
+            if e.len() != xhat0.len() || e.iter().any(|v| !v.is_finite()) {
+                return Err(VerifyError::InvalidOption {
+                    what: "observer initial error".into(),
+                    reason: format!(
+                        "expected {} finite numbers (q, qd, v, z) or none, got {} entries",
+                        xhat0.len(),
+                        e.len()
+                    ),
+                });
+            }
+            xhat0.iter_mut().zip(e).for_each(|(x, d)| *x += d);
+        }
+        ctrl = ctrl.with_observer(og.build(&plant, &xhat0)?);
     }
     let observer_poles = ctrl.observer().map(|o| o.poles().to_vec());
     let dynamics = ElasticTendonDynamics { model: &plant };
@@ -280,7 +506,23 @@ pub fn run_elastic(setup: &ElasticSetup) -> Result<ElasticRun> {
     };
     let mut opts = SimOptions::new(0.0, setup.duration, setup.output_step, method);
     opts.control = setup.control;
-    let traj = match simulate(&dynamics, &mut ctrl, &x0, &opts) {
+    // Output and sample times are multiples of their steps: they coincide to rounding.
+    let tol = 1e-9 * setup.duration.abs().max(1.0);
+    let outputs = if setup.observer.is_some() {
+        (setup.duration / setup.output_step).ceil().min(1e6) as usize + 2
+    } else {
+        0
+    };
+    let mut rec = Recording {
+        log: EstimateLog {
+            buf: Vec::with_capacity(outputs * (3 + n)),
+            stride: 3 + n,
+            dt: setup.output_step,
+            tol,
+        },
+        ctrl: &mut ctrl,
+    };
+    let traj = match simulate(&dynamics, &mut rec, &x0, &opts) {
         Ok(traj) => traj,
         Err(e) => {
             return Err(ctrl
@@ -288,6 +530,7 @@ pub fn run_elastic(setup: &ElasticSetup) -> Result<ElasticRun> {
                 .map_or(VerifyError::Plant(e), VerifyError::Synth))
         }
     };
+    let log = rec.log;
     let (completed, end) = match &traj.status {
         SimStatus::Completed => (true, "completed".to_string()),
         SimStatus::StoppedByEvent { name, t, .. } => {
@@ -303,6 +546,7 @@ pub fn run_elastic(setup: &ElasticSetup) -> Result<ElasticRun> {
     // The record: eta from the true state with a full-state copy of the law.
     let mut probe = CompositeController::new(&plant, &stiff, &setup.design, &setup.reference)?;
     let mut samples = Vec::with_capacity(traj.len());
+    let mut call = 0;
     for i in 0..traj.len() {
         let (Some(x), Some(u)) = (traj.x_at(i), traj.u_at(i)) else {
             break;
@@ -311,6 +555,13 @@ pub fn run_elastic(setup: &ElasticSetup) -> Result<ElasticRun> {
             break;
         }
         let t = traj.t[i];
+        let estimate = if setup.observer.is_some() {
+            let (k, e) = log.at(t, call);
+            call = k;
+            e
+        } else {
+            None
+        };
         let (q, qd) = x.split_at(nq);
         let lyapunov = probe.lyapunov(t, x)?;
         let tensions = plant.tensions(q, qd)?;
@@ -335,6 +586,7 @@ pub fn run_elastic(setup: &ElasticSetup) -> Result<ElasticRun> {
             eta: probe.fast_variable().to_vec(),
             radial_error,
             lyapunov,
+            estimate,
         });
     }
     let slack_events = traj
@@ -359,6 +611,7 @@ pub fn run_elastic(setup: &ElasticSetup) -> Result<ElasticRun> {
             bound_violations: violations,
             pretension,
             observer_poles,
+            observer: setup.observer.as_ref().map(ObserverGain::describe),
         },
     );
     Ok(ElasticRun { samples, summary })
@@ -373,6 +626,7 @@ struct SummaryInputs {
     bound_violations: usize,
     pretension: Vec<f64>,
     observer_poles: Option<Vec<(f64, f64)>>,
+    observer: Option<String>,
 }
 
 fn max_abs(v: &[f64]) -> f64 {
@@ -449,6 +703,7 @@ fn summarize(samples: &[ElasticSample], reference: &Reference, i: SummaryInputs)
         }
     }
     let eta_settled = settled.iter().fold(0.0, |m: f64, s| m.max(max_abs(&s.eta)));
+    let estimation_error = estimation_errors(samples, window_start);
     let level = eta_settled + 0.1 * (eta_peak - eta_settled);
     let eta_decay_time = samples
         .iter()
@@ -475,8 +730,37 @@ fn summarize(samples: &[ElasticSample], reference: &Reference, i: SummaryInputs)
         bound_violations: i.bound_violations,
         pretension: i.pretension,
         observer_poles: i.observer_poles,
+        observer: i.observer,
+        estimation_error,
         lyapunov_range,
         lyapunov_vdot_max: vdot_max,
         lyapunov_certified_fraction: certified as f64 / samples.len().max(1) as f64,
     }
+}
+
+/// The estimation errors of a run with an observer (`None` without, or when a sample
+/// has no estimate).
+fn estimation_errors(samples: &[ElasticSample], window_start: f64) -> Option<EstimationError> {
+    let errs: Vec<(f64, f64, f64)> = samples
+        .iter()
+        .map(|s| s.estimation_error().map(|(v, f)| (s.t, v, f)))
+        .collect::<Option<_>>()?;
+    let (first, last) = (errs.first()?, errs.last()?);
+    let peak = |settled: bool| {
+        errs.iter()
+            .filter(|e| !settled || e.0 >= window_start)
+            .fold((0.0, 0.0), |(v, f): (f64, f64), e| (v.max(e.1), f.max(e.2)))
+    };
+    let (vp, fp) = peak(false);
+    let (vs, fs) = peak(true);
+    Some(EstimationError {
+        velocity_initial: first.1,
+        velocity_peak: vp,
+        velocity_settled: vs,
+        velocity_final: last.1,
+        tension_initial: first.2,
+        tension_peak: fp,
+        tension_settled: fs,
+        tension_final: last.2,
+    })
 }

@@ -55,8 +55,8 @@ pub use decentralized_run::{
     DecentralizedSummary,
 };
 pub use elastic_run::{
-    run_elastic, ElasticRow, ElasticRun, ElasticSample, ElasticSetup, ElasticSummary, Pretension,
-    SlackEvent,
+    run_elastic, ElasticRow, ElasticRun, ElasticSample, ElasticSetup, ElasticSummary,
+    EstimationError, ObserverEstimate, ObserverGain, Pretension, SlackEvent,
 };
 pub use error::{Result, VerifyError};
 pub use experiments::{y1_comparison, PaperComparison};

@@ -86,6 +86,48 @@ pub struct SeriesSpec {
     pub y: String,
     /// Its legend.
     pub name: String,
+    /// A column subtracted from `y` (the line is `y - minus`, e.g. an estimation error).
+    pub minus: Option<String>,
+    /// A dashed line (e.g. an estimate beside the solid truth).
+    pub dashed: bool,
+    /// A fixed colour, by index into the report's palette (so that a quantity and its
+    /// estimate share one); `None`: the next colour.
+    pub color: Option<usize>,
+}
+
+impl SeriesSpec {
+    /// Column `y` against column `x`, legend `name`, a solid line in the next colour.
+    pub fn new(x: &str, y: &str, name: &str) -> Self {
+        Self {
+            x: x.into(),
+            y: y.into(),
+            name: name.into(),
+            minus: None,
+            dashed: false,
+            color: None,
+        }
+    }
+
+    /// Draws `y - minus` instead of `y`.
+    #[must_use]
+    pub fn minus(mut self, column: &str) -> Self {
+        self.minus = Some(column.into());
+        self
+    }
+
+    /// As a dashed line.
+    #[must_use]
+    pub fn dashed(mut self) -> Self {
+        self.dashed = true;
+        self
+    }
+
+    /// In palette colour `k`.
+    #[must_use]
+    pub fn color(mut self, k: usize) -> Self {
+        self.color = Some(k);
+        self
+    }
 }
 
 /// A figure drawn from a [`Timeseries`].
@@ -107,6 +149,10 @@ pub struct FigureSpec {
     pub equal_aspect: bool,
     /// Plot `log10 |y|` (an error that spans decades).
     pub log_abs: bool,
+    /// Non-empty: the figure is these panels stacked over one time axis, each drawn as
+    /// a figure of its own (title, y label, lines, reference lines; their `file` unused),
+    /// under this figure's title; this figure's own `series` and `hlines` are then empty.
+    pub panels: Vec<FigureSpec>,
 }
 
 impl FigureSpec {
@@ -119,16 +165,20 @@ impl FigureSpec {
             y_label: y_label.into(),
             series: series
                 .iter()
-                .map(|(c, n)| SeriesSpec {
-                    x: "t".into(),
-                    y: (*c).into(),
-                    name: (*n).into(),
-                })
+                .map(|(c, n)| SeriesSpec::new("t", c, n))
                 .collect(),
             hlines: Vec::new(),
             equal_aspect: false,
             log_abs: false,
+            panels: Vec::new(),
         }
+    }
+
+    /// A figure of `panels` stacked over one time axis, titled `title`.
+    pub fn stacked(file: &str, title: &str, panels: Vec<FigureSpec>) -> Self {
+        let mut f = Self::over_time(file, title, "", &[]);
+        f.panels = panels;
+        f
     }
 
     /// One line per component `prefix1..prefixn` against `t`, legends `what 1..n`.
@@ -142,11 +192,7 @@ impl FigureSpec {
     ) -> Self {
         let mut f = Self::over_time(file, title, y_label, &[]);
         f.series = (1..=n)
-            .map(|i| SeriesSpec {
-                x: "t".into(),
-                y: format!("{prefix}{i}"),
-                name: format!("{what} {i}"),
-            })
+            .map(|i| SeriesSpec::new("t", &format!("{prefix}{i}"), &format!("{what} {i}")))
             .collect();
         f
     }
@@ -318,16 +364,8 @@ pub fn tendon_figures(n: usize, torque_bounds: [f64; 2], voltage_limit: f64) -> 
     path.x_label = "x [m]".into();
     path.equal_aspect = true;
     path.series = vec![
-        SeriesSpec {
-            x: "x".into(),
-            y: "y".into(),
-            name: "workpiece".into(),
-        },
-        SeriesSpec {
-            x: "xd".into(),
-            y: "yd".into(),
-            name: "reference".into(),
-        },
+        SeriesSpec::new("x", "y", "workpiece"),
+        SeriesSpec::new("xd", "yd", "reference"),
     ];
     let mut radial = FigureSpec::over_time(
         "radial-error.png",
@@ -640,12 +678,70 @@ pub fn simulate_elastic(setup: &crate::ElasticSetup) -> Result<Simulation> {
         f.hlines.clear();
     }
     figures.retain(|f| f.file != "radial-error.png");
+    if run.has_estimates() {
+        figures.push(observer_estimates_figure(n));
+    }
     Ok(Simulation {
         kind: "tendon-elastic",
         timeseries: ts,
         summary: m,
         figures,
     })
+}
+
+/// The figure of an elastic run with an observer in the loop: the true workpiece
+/// velocity (solid) against the observer's estimate (dashed, same colour), the
+/// velocity estimation error `qd_hat - qd`, the true tensions against the estimated
+/// `z_hat`, and the tension estimation error `z_hat - f` (columns of
+/// [`crate::ElasticRun::columns`]).
+pub fn observer_estimates_figure(n: usize) -> FigureSpec {
+    let mut vel = FigureSpec::over_time(
+        "",
+        "Workpiece velocity: true (solid) and estimated (dashed)",
+        "velocity [m/s]",
+        &[],
+    );
+    let mut vel_err = FigureSpec::over_time(
+        "",
+        "Velocity estimation error qd_hat - qd",
+        "error [m/s]",
+        &[],
+    );
+    for (k, c) in ["vx", "vy"].iter().enumerate() {
+        let hat = format!("{c}_hat");
+        vel.series.push(SeriesSpec::new("t", c, c).color(k));
+        vel.series
+            .push(SeriesSpec::new("t", &hat, &hat).dashed().color(k));
+        vel_err.series.push(
+            SeriesSpec::new("t", &hat, &format!("{hat} - {c}"))
+                .minus(c)
+                .color(k),
+        );
+    }
+    let mut ten = FigureSpec::over_time(
+        "",
+        "Tendon tensions: true (solid) and estimated (dashed)",
+        "tension [N]",
+        &[],
+    );
+    let mut ten_err =
+        FigureSpec::over_time("", "Tension estimation error z_hat - f", "error [N]", &[]);
+    for i in 1..=n {
+        let (f, hat) = (format!("f{i}"), format!("f{i}_hat"));
+        ten.series.push(SeriesSpec::new("t", &f, &f).color(i - 1));
+        ten.series
+            .push(SeriesSpec::new("t", &hat, &hat).dashed().color(i - 1));
+        ten_err.series.push(
+            SeriesSpec::new("t", &hat, &format!("{hat} - {f}"))
+                .minus(&f)
+                .color(i - 1),
+        );
+    }
+    FigureSpec::stacked(
+        "observer-estimates.png",
+        "Observer estimates against the truth",
+        vec![vel, vel_err, ten, ten_err],
+    )
 }
 
 /// Simulates a law on a serial chain (docs/models.md 4.1-4.2): `t, q1..qn, qd1..qdn,
@@ -694,11 +790,8 @@ pub fn simulate_arm(setup: &crate::ArmSetup) -> Result<Simulation> {
         "y",
         ny,
     );
-    task.series.extend((1..=ny).map(|i| SeriesSpec {
-        x: "t".into(),
-        y: format!("yd{i}"),
-        name: format!("y_d {i}"),
-    }));
+    task.series
+        .extend((1..=ny).map(|i| SeriesSpec::new("t", &format!("yd{i}"), &format!("y_d {i}"))));
     Ok(Simulation {
         kind: "chain",
         timeseries: ts,

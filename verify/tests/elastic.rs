@@ -7,7 +7,7 @@
 
 use agon_plant::sim::ControlMode;
 use agon_synth::EtaRate;
-use agon_verify::{run_elastic, ElasticRow, ElasticRun, ElasticSetup, VerifyError};
+use agon_verify::{run_elastic, ElasticRow, ElasticRun, ElasticSetup, ObserverGain, VerifyError};
 
 fn run(row: ElasticRow, rate: EtaRate) -> ElasticRun {
     let mut s = ElasticSetup::thesis(row).unwrap();
@@ -154,4 +154,125 @@ fn observer_under_continuous_control_is_refused() {
     let e = run_elastic(&s).unwrap_err();
     assert!(matches!(e, VerifyError::Plant(_)), "{e:?}");
     assert!(e.to_string().contains("control_period"), "{e}");
+}
+
+/// Y7 with `observer` in the loop, its velocity estimate started `e0` off.
+fn y7_with(observer: &ObserverGain, e0: [f64; 2]) -> ElasticRun {
+    let mut s = ElasticSetup::thesis(ElasticRow::Y7).unwrap();
+    s.observer = Some(observer.clone());
+    let mut err = vec![0.0; 12];
+    err[2..4].copy_from_slice(&e0);
+    s.observer_initial_error = err;
+    let r = run_elastic(&s).unwrap();
+    assert!(r.summary.completed, "{}", r.summary.end);
+    r
+}
+
+/// The estimates against the truth in Y7, for the thesis's LQE gain at q = 0 and for the
+/// LMI gain (one constant `L` with `P > 0` at decay rate 20 1/s over `|x| + |y| <= 0.06`,
+/// the shipped designs y7-observer and y7-observer-lmi), each started with its velocity
+/// estimate `e0 = (0.05, -0.03)` m/s off (a quarter of the circle's 0.2 m/s speed).
+///
+/// - The record: the first sample's velocity error is `|e0|`.
+/// - Forgotten: the error dynamics `e' = (F(q) - L H) e` do not depend on the torques
+///   (the observer is fed the applied `T`), and the LPV model is exact for this rig
+///   (taut, undamped, frictionless), so the offset run's error differs from the
+///   nominal run's by the decaying transient alone. For the LMI gain it is bounded by
+///   `sqrt(cond P) exp(-alpha t) |e0|`: measured cond P = 4.5e4, so 9e-15 m/s at the
+///   window's start (1.74 s); for the LQE gain the slowest frozen pole is -124 1/s (no
+///   certificate off q = 0). Asserted: the two runs' errors agree within 1e-9 m/s over the
+///   last revolution (rounding through the closed loop; measured 1e-15), and within
+///   1 % of `|e0|` from 0.3 s on (measured 2.6e-3 |e0| at 0.2 s for the LMI gain, whose
+///   slowest frozen pole at q = 0 is -42 1/s).
+/// - The floor both runs share: what the digital observer leaves with `y`, `q` and `T`
+///   held over the 1e-4 s period. Measured over the last revolution: 2.9e-4 m/s and
+///   4.4e-4 N (LQE), 1.1e-3 m/s and 1.6e-3 N (LMI, whose larger gain amplifies the held
+///   measurement's lag). Asserted: under 1 % of the 0.2 m/s speed, and under the 1e-2 N
+///   load-cell resolution the LQE weights assume ([`agon_synth::ObserverWeights::thesis`]).
+#[test]
+fn y7_estimates_converge_for_both_gains() {
+    use agon_synth::elastic::{design_lmi_observer, RobustObserverOptions, WorkspaceRegion};
+    let lpv = agon_synth::ElasticLpv::new(&agon_plant::ElasticTendonPositioner::thesis_rig());
+    let mut o = RobustObserverOptions::new(WorkspaceRegion::diamond(0.06).unwrap());
+    o.decay = Some(20.0);
+    let lmi = design_lmi_observer(&lpv, &o).unwrap();
+    let alpha = lmi.decay_rate.expect("feasible at 20 1/s on the grid");
+    let eig = lmi.p.clone().unwrap().symmetric_eigen().eigenvalues;
+    let cond = eig.max() / eig.min();
+    let gains = [
+        (
+            "lqe-nominal",
+            ObserverGain::Lqe(agon_synth::ObserverDesign::thesis(4)),
+            None,
+        ),
+        (
+            "lmi",
+            ObserverGain::Given {
+                l: lmi.l.clone(),
+                about: "lmi".into(),
+            },
+            Some((alpha, cond)),
+        ),
+    ];
+    let e0 = [0.05, -0.03];
+    let e0n = f64::hypot(e0[0], e0[1]);
+    for (name, gain, cert) in &gains {
+        let nominal = y7_with(gain, [0.0, 0.0]);
+        let off = y7_with(gain, e0);
+        let en = nominal.summary.estimation_error.unwrap();
+        let eo = off.summary.estimation_error.unwrap();
+        assert_eq!(en.velocity_initial, 0.0, "{name}");
+        assert!((eo.velocity_initial - e0n).abs() < 1e-12, "{name}: {eo:?}");
+        let window = off.summary.window[0];
+        if let Some((alpha, cond)) = cert {
+            let bound = cond.sqrt() * (-alpha * window).exp() * e0n;
+            assert!(bound < 1e-12, "{name}: certified bound {bound}");
+        }
+        for (a, b) in off.samples.iter().zip(&nominal.samples) {
+            let d = (a.estimation_error().unwrap().0 - b.estimation_error().unwrap().0).abs();
+            if a.t >= window {
+                assert!(d < 1e-9, "{name}: t = {} differs by {d}", a.t);
+            } else if a.t >= 0.3 {
+                assert!(d < 0.01 * e0n, "{name}: t = {} differs by {d}", a.t);
+            }
+        }
+        for e in [&en, &eo] {
+            assert!(e.velocity_settled < 2e-3, "{name}: {e:?}");
+            assert!(e.velocity_final <= e.velocity_settled, "{name}: {e:?}");
+            assert!(e.tension_settled < 1e-2, "{name}: {e:?}");
+        }
+        assert!(off.summary.observer.as_deref().unwrap().starts_with(name));
+    }
+}
+
+/// With an observer the record carries its estimates and the table the columns
+/// `vx, vy, vx_hat, vy_hat, f1_hat..f4_hat` after the unchanged tendon columns; the
+/// estimated tensions start at the measured ones (the observer starts at the true state).
+#[test]
+fn observer_columns() {
+    let r = run(ElasticRow::Y7, EtaRate::Total);
+    assert!(r.has_estimates());
+    let cols = r.columns();
+    let want: Vec<&str> = vec![
+        "t", "x", "y", "xd", "yd", "T1", "T2", "T3", "T4", "f1", "f2", "f3", "f4", "V1", "V2",
+        "V3", "V4", "vx", "vy", "vx_hat", "vy_hat", "f1_hat", "f2_hat", "f3_hat", "f4_hat",
+    ];
+    assert_eq!(cols, want);
+    let row = r.row(1500).unwrap();
+    assert_eq!(row.len(), cols.len());
+    let s = &r.samples[1500];
+    let e = s.estimate.as_ref().unwrap();
+    assert_eq!(row[17..19], s.qd);
+    assert_eq!(row[19..21], e.qd);
+    assert_eq!(row[21..], e.tensions[..]);
+    // Every sample's estimate is the one of the controller call at its own time (the
+    // 1e-3 s outputs fall on the 1e-4 s control grid).
+    for s in &r.samples {
+        let e = s.estimate.as_ref().unwrap();
+        assert!((e.t - s.t).abs() < 1e-12, "{} vs {}", e.t, s.t);
+    }
+    let first = r.samples[0].estimate.as_ref().unwrap();
+    for (a, b) in first.tensions.iter().zip(&r.samples[0].tensions) {
+        assert!((a - b).abs() < 1e-12, "{a} vs {b}");
+    }
 }

@@ -95,6 +95,11 @@ impl PanelPlot {
 
     size_setter!();
 
+    /// The image size in pixels, `(width, height)`.
+    pub fn dimensions(&self) -> (u32, u32) {
+        (self.width, self.height)
+    }
+
     /// Renders the figure and writes it as a PNG file (atomically).
     ///
     /// # Errors

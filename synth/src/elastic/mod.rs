@@ -8,7 +8,8 @@
 //!   parameter vertices that contains it (the robust observer's vertices).
 //! - [`robust`]: one constant observer gain with a quadratic certificate over a region (the
 //!   LMI route), and the nominal LQG gain checked over the same region.
-//! - [`observer`]: `xhat' = F(q) xhat + L (y - H xhat) + G T` with an LQE gain at `q = 0`.
+//! - [`observer`]: `xhat' = F(q) xhat + L (y - H xhat) + G T` with an LQE gain at `q = 0`
+//!   or a given constant gain (the LMI gain of [`robust`]).
 
 pub mod composite;
 pub mod lpv;

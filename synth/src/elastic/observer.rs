@@ -1,5 +1,6 @@
-//! The elastic-case observer with a nominal-point LQG gain (docs/models.md 4.6,
-//! [Y97 4.3]): the thesis's fallback when the robust (quadratic) design fails.
+//! The elastic-case observer (docs/models.md 4.6, [Y97 4.3]) with a nominal-point LQG
+//! gain (the thesis's fallback when the robust design fails) or a given constant gain
+//! (the LMI route's).
 
 use faer::Mat;
 use nalgebra::{DMatrix, DVector, Vector2};
@@ -68,10 +69,12 @@ impl ObserverDesign {
 /// L = P H^T R_N^-1,   F0 P + P F0^T - P H^T R_N^-1 H P + Q_N = 0,   F0 = F(q_nominal)
 /// ```
 ///
-/// (the Kalman-Bucy gain [`lqe`] at the nominal point, [Y97 4.3]'s LQG fallback). The
-/// error dynamics `e' = (F(q) - L H) e` are certified stable only at `q = q_nominal`
-/// (the poles of the design); elsewhere in the workspace nothing is certified here
-/// (the robust LMI design of docs/models.md 4.6 is a later issue).
+/// (the Kalman-Bucy gain [`lqe`] at the nominal point, [Y97 4.3]'s LQG fallback,
+/// [`ElasticObserver::design`]), or a given constant gain ([`ElasticObserver::with_gain`],
+/// e.g. the LMI gain of [`super::robust::design_lmi_observer`] with its certificate
+/// `(F(q) - L H)^T P + P (F(q) - L H) <= -2 alpha P` over a region, docs/models.md 4.6).
+/// With the LQE gain the error dynamics `e' = (F(q) - L H) e` are certified stable only
+/// at `q = q_nominal` (the poles of the design).
 ///
 /// **As a digital observer.** Between two controller calls at `t_k` and `t_{k+1}` it
 /// integrates its ODE with `q`, `y` and `T` held at their `t_k` values (the zero-order
@@ -115,13 +118,11 @@ impl ElasticObserver {
         xhat0: &[f64],
     ) -> Result<Self> {
         let lpv = ElasticLpv::new(model);
-        let (nx, ny, n) = (lpv.nx(), lpv.ny(), lpv.n_tendons());
-        debug_assert_eq!(nx, 4 + 2 * n);
+        let (nx, ny) = (lpv.nx(), lpv.ny());
         let w = &design.weights;
         for (what, v, len) in [
             ("observer process noise", &w.process, nx),
             ("observer measurement noise", &w.measurement, ny),
-            ("observer initial estimate", &xhat0.to_vec(), nx),
         ] {
             crate::error::check_len(what, v, len)?;
         }
@@ -167,18 +168,63 @@ impl ElasticObserver {
             });
         }
         let l = DMatrix::from_fn(nx, ny, |i, j| sol.l[(i, j)]);
-        let lh = &l * &h;
-        let closed = &f0 - &lh;
+        Self::assemble(model, lpv, l, design.nominal, Some(sol.poles), xhat0)
+    }
+
+    /// The observer of `model` with a given constant gain `L` (`nx x ny`, SI, state
+    /// order `(q, qd, v, z)`, outputs `(q, z)`), e.g. the LMI gain of
+    /// [`super::robust::design_lmi_observer`] (docs/models.md 4.6, route (b)), started at
+    /// `xhat0`. Its [`ElasticObserver::poles`] are the eigenvalues of `F(0) - L H`
+    /// (frozen at `q = 0`); what certifies the gain over a region is the design's
+    /// business, not this constructor's.
+    ///
+    /// # Errors
+    /// [`SynthError::DimensionMismatch`] for a gain of the wrong shape;
+    /// [`SynthError::NonFinite`] for a NaN or infinite entry; a wrong `xhat0` length.
+    pub fn with_gain(
+        model: &ElasticTendonPositioner,
+        gain: &DMatrix<f64>,
+        xhat0: &[f64],
+    ) -> Result<Self> {
+        let lpv = ElasticLpv::new(model);
+        super::lpv::check_shape("observer gain L", gain, lpv.nx(), lpv.ny())?;
+        crate::error::check_len("observer gain L", gain.as_slice(), gain.len())?;
+        Self::assemble(model, lpv, gain.clone(), [0.0, 0.0], None, xhat0)
+    }
+
+    /// The one construction of the observer from its gain `l`: `L H`, the poles at
+    /// `nominal` (given, or the eigenvalues of `F(nominal) - L H`), the RK4 substep bound
+    /// `1.5 / |F(nominal) - L H|_inf`, and the buffers.
+    fn assemble(
+        model: &ElasticTendonPositioner,
+        lpv: ElasticLpv,
+        l: DMatrix<f64>,
+        nominal: [f64; 2],
+        poles: Option<Vec<(f64, f64)>>,
+        xhat0: &[f64],
+    ) -> Result<Self> {
+        let (nx, ny, n) = (lpv.nx(), lpv.ny(), lpv.n_tendons());
+        debug_assert_eq!(nx, 4 + 2 * n);
+        crate::error::check_len("observer initial estimate", xhat0, nx)?;
+        let lh = &l * lpv.h();
+        let closed = lpv.f(&nominal)? - &lh;
         let norm = (0..nx)
             .map(|i| closed.row(i).iter().map(|v| v.abs()).sum::<f64>())
             .fold(0.0, f64::max);
+        let poles = poles.unwrap_or_else(|| {
+            closed
+                .complex_eigenvalues()
+                .iter()
+                .map(|c| (c.re, c.im))
+                .collect()
+        });
         Ok(Self {
             stiffness: model.stiffness,
             g: lpv.g(),
             lpv,
             l,
             lh,
-            poles: sol.poles,
+            poles,
             max_step: 1.5 / norm.max(f64::MIN_POSITIVE),
             xhat: DVector::from_column_slice(xhat0),
             a: DMatrix::zeros(nx, nx),
@@ -187,7 +233,7 @@ impl ElasticObserver {
             tmp: DVector::zeros(nx),
             y: DVector::zeros(ny),
             u: DVector::zeros(n),
-            q: design.nominal,
+            q: nominal,
             t: None,
         })
     }
@@ -207,9 +253,15 @@ impl ElasticObserver {
         self.xhat.as_slice()
     }
 
-    /// The estimated workpiece velocity.
+    /// The estimated workpiece velocity `qd_hat` (m/s).
     pub fn velocity(&self) -> [f64; 2] {
         [self.xhat[2], self.xhat[3]]
+    }
+
+    /// The estimated tensions `z_hat` (N), the last `n` states of `(q, qd, v, z)`
+    /// (docs/models.md 2.3: the LPV state carries the tensions `z = f` themselves).
+    pub fn tensions(&self) -> &[f64] {
+        &self.xhat.as_slice()[4 + self.lpv.n_tendons()..]
     }
 
     /// The estimated tension rates `zd_hat = k (v_hat - W(q)^T qd_hat)` at the

@@ -152,6 +152,102 @@ pub fn cases() -> Vec<Case> {
         .says("controller.observer")
         .says("sampled"),
         Case::new(
+            "plan-observer-unknown",
+            "simulate {dir}/d.toml --out {dir}/s",
+            2,
+        )
+        .file(
+            "d.toml",
+            shipped_design("y7-observer.toml")
+                .replace("observer = \"lqe-nominal\"", "observer = \"kalman\""),
+        )
+        .says("d.toml:")
+        .says("controller.observer")
+        .says("expected \"lqe-nominal\" or \"lmi\"")
+        .leaves_no("s"),
+        Case::new(
+            "plan-observer-decay-negative",
+            "simulate {dir}/d.toml --out {dir}/s",
+            2,
+        )
+        .file(
+            "d.toml",
+            shipped_design("y7-observer-lmi.toml")
+                .replace("observer_decay = 20.0", "observer_decay = -5.0"),
+        )
+        .says("controller.observer_decay")
+        .says("expected a finite number > 0")
+        .leaves_no("s"),
+        Case::new(
+            "plan-observer-decay-nan",
+            "simulate {dir}/d.toml --out {dir}/s",
+            2,
+        )
+        .file(
+            "d.toml",
+            shipped_design("y7-observer-lmi.toml")
+                .replace("observer_decay = 20.0", "observer_decay = nan"),
+        )
+        .says("controller.observer_decay")
+        .says("expected a finite number > 0")
+        .leaves_no("s"),
+        Case::new(
+            "plan-observer-decay-infeasible",
+            "simulate {dir}/d.toml --out {dir}/s",
+            2,
+        )
+        .file(
+            "d.toml",
+            // The grid LMIs of the thesis region are feasible up to 64.56 1/s
+            // (docs/models.md 4.6): 1000 1/s is not.
+            shipped_design("y7-observer-lmi.toml")
+                .replace("observer_decay = 20.0", "observer_decay = 1000.0"),
+        )
+        .says("controller.observer_decay")
+        .says("expected a smaller observer_decay")
+        .leaves_no("s"),
+        Case::new(
+            "plan-observer-decay-above-the-sampling-rate",
+            "simulate {dir}/d.toml --out {dir}/s",
+            2,
+        )
+        .file(
+            "d.toml",
+            shipped_design("y7-observer-lmi.toml")
+                .replace("observer_decay = 20.0", "observer_decay = 1e300"),
+        )
+        .says("controller.observer_decay")
+        .says("expected at most 1 / control_period = 10000 1/s")
+        .leaves_no("s"),
+        Case::new(
+            "plan-observer-region-outside-workspace",
+            "simulate {dir}/d.toml --out {dir}/s",
+            2,
+        )
+        .file(
+            "d.toml",
+            shipped_design("y7-observer-lmi.toml")
+                .replace("observer_region = 0.06", "observer_region = 0.5"),
+        )
+        .says("controller.observer_region")
+        .says("expected a smaller observer_region")
+        .leaves_no("s"),
+        Case::new(
+            "plan-observer-decay-without-lmi",
+            "simulate {dir}/d.toml --out {dir}/s",
+            2,
+        )
+        .file(
+            "d.toml",
+            shipped_design("y7-observer.toml").replace(
+                "observer = \"lqe-nominal\"",
+                "observer = \"lqe-nominal\"\nobserver_decay = 20.0",
+            ),
+        )
+        .says("controller.observer_decay")
+        .says("observer = \"lmi\"")
+        .leaves_no("s"),
+        Case::new(
             "plan-crank-law-without-crank-task",
             "simulate {dir}/d.toml --out {dir}/s",
             2,
