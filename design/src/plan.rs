@@ -644,9 +644,14 @@ fn lmi_observer(
         })?;
     let mut o = RobustObserverOptions::new(region);
     o.decay = Some(decay);
+    // The grid's LMIs only (one solve, about 0.5 s): a design file is read often. The
+    // gain's certificate over the whole region is `agon verify --property
+    // observer-certificate` (a P of its own at the polytope's vertices) or `agon observer
+    // --method lmi` (the vertex LMIs).
+    o.points = agon_synth::elastic::LmiPoints::Grid(5);
     let r = design_lmi_observer(&lpv, &o)
         .map_err(|e| ctx.synth_at("controller", "observer_region", e))?;
-    if r.decay_rate.is_none() {
+    if r.lmi_decay_rate.is_none() {
         return Err(ctx.err(
             "controller",
             "observer_decay",

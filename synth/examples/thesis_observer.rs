@@ -1,6 +1,7 @@
 //! Times the thesis observer's LMI design (docs/models.md 4.6): one feasibility solve at a
 //! given decay rate, then the decay-rate bisection. `cargo run --release -p agon-synth
-//! --example thesis_observer [ALPHA]`.
+//! --example thesis_observer [ALPHA] [feasibility|min-gain] [GRID]` (GRID 0: the
+//! polytope's vertices; `AGON_P_MIN` sets `p_min`).
 
 use std::time::Instant;
 
@@ -29,9 +30,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Some("feasibility") => agon_synth::lmi::GainObjective::Feasibility,
         _ => agon_synth::lmi::GainObjective::MinGain,
     };
+    // AGON_P_MIN: the normalization p_min I <= P <= I (default 1e-6).
+    let p_min: f64 = std::env::var("AGON_P_MIN").map_or(Ok(1e-6), |v| v.parse())?;
     let opts = ObserverLmiOptions {
         alpha,
         objective,
+        p_min,
         ..Default::default()
     };
     let t = Instant::now();

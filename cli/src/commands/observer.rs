@@ -259,7 +259,9 @@ fn robust(args: &ObserverArgs) -> anyhow::Result<Outcome> {
         "decay_rate": obs.decay_rate,
         "lmi_decay_rate": obs.lmi_decay_rate,
         "grid_decay_rate": obs.grid_decay_rate,
-        "region_decay_rate_upper": obs.region_decay_upper,
+        "decay_rate_upper_status": obs.decay_upper_status.map(|s| s.as_str()),
+        "region_decay_rate_upper": obs.region_decay_upper.map(|u| u.0),
+        "region_decay_rate_upper_status": obs.region_decay_upper.map(|u| u.1.as_str()),
         "lmi_points": match obs.points {
             agon_synth::elastic::LmiPoints::Grid(_) => "grid",
             _ => "vertices",

@@ -111,12 +111,19 @@ pub struct RobustObserver {
     /// The smallest decay rate tried at the LMI points and not certified there (the
     /// bracket's upper end).
     pub decay_upper: Option<f64>,
+    /// Clarabel's status at `decay_upper`. Only [`LmiStatus::Infeasible`] proves that no
+    /// `(P, Y)` with `p_min I <= P <= I` (balanced coordinates, so `cond P <= 1 / p_min`
+    /// there) meets the LMIs at that rate; any other status is a numerical stop. The
+    /// observer's error is observable through `H`, so faster rates exist with worse
+    /// conditioned `P`: the largest rate is a statement about that bound.
+    pub decay_upper_status: Option<LmiStatus>,
     /// With a grid stage: the largest rate certified on the grid.
     pub grid_decay_rate: Option<f64>,
-    /// With a grid stage: the smallest rate not certified on the grid. The grid lies in
-    /// the region, so no constant `L` has a quadratic certificate over the region at this
-    /// rate or above: `[decay_rate, region_decay_upper)` brackets the best one.
-    pub region_decay_upper: Option<f64>,
+    /// With a grid stage: the smallest rate not certified on the grid, and the status
+    /// there. The grid lies in the region, so when that status is infeasible no constant
+    /// `L` has a quadratic certificate over the region at this rate with `cond P <= 1 /
+    /// p_min` (balanced coordinates).
+    pub region_decay_upper: Option<(f64, LmiStatus)>,
     /// Where the LMIs of the returned design were imposed.
     pub points: LmiPoints,
     /// Clarabel's status of the design's last solve (the certificate's solve).
@@ -163,19 +170,22 @@ pub fn design_lmi_observer(lpv: &ElasticLpv, o: &RobustObserverOptions) -> Resul
     };
     let h = to_faer(&lpv.h());
     let mut lmi = o.lmi.clone();
-    // (design, certified rate at its points, smallest rate refused there, solves)
-    let stage = |fs: &[Mat<f64>]| -> Result<(QuadraticObserver, Option<f64>, Option<f64>, usize)> {
+    // (design, certified rate at its points, smallest rate refused there with its
+    // status, solves)
+    type Refused = Option<(f64, LmiStatus)>;
+    let stage = |fs: &[Mat<f64>]| -> Result<(QuadraticObserver, Option<f64>, Refused, usize)> {
         match o.decay {
             Some(alpha) => {
                 let mut lmi = o.lmi.clone();
                 lmi.alpha = alpha;
                 let d = crate::lmi::observer_quadratic_stabilization(fs, h.as_ref(), &lmi)?;
                 let ok = d.certified;
-                Ok((d, ok.then_some(alpha), (!ok).then_some(alpha), 1))
+                let refused = (!ok).then_some((alpha, d.status));
+                Ok((d, ok.then_some(alpha), refused, 1))
             }
             None => {
                 let r = max_decay_observer(fs, h.as_ref(), &o.lmi, &o.search)?;
-                Ok((r.design, r.lower, r.upper, r.solves))
+                Ok((r.design, r.lower, r.upper.zip(r.upper_status), r.solves))
             }
         }
     };
@@ -199,14 +209,14 @@ pub fn design_lmi_observer(lpv: &ElasticLpv, o: &RobustObserverOptions) -> Resul
                 }
                 (None, Some(g)) => {
                     lmi.objective = crate::lmi::GainObjective::Feasibility;
-                    let mut solve = |alpha: f64| -> Result<Option<QuadraticObserver>> {
+                    let mut solve = |alpha: f64| -> Result<Result<QuadraticObserver, LmiStatus>> {
                         lmi.alpha = alpha;
                         let d = crate::lmi::observer_quadratic_stabilization(
                             &vertex_fs,
                             h.as_ref(),
                             &lmi,
                         )?;
-                        Ok(d.certified.then_some(d))
+                        Ok(if d.certified { Ok(d) } else { Err(d.status) })
                     };
                     let b = bisect_in(&mut solve, g, ghi, o.vertex_rel_tol)?;
                     match b.design {
@@ -272,7 +282,8 @@ pub fn design_lmi_observer(lpv: &ElasticLpv, o: &RobustObserverOptions) -> Resul
         p,
         decay_rate: region_rate.filter(|_| on_region),
         lmi_decay_rate: lmi_rate,
-        decay_upper: upper,
+        decay_upper: upper.map(|u| u.0),
+        decay_upper_status: upper.map(|u| u.1),
         grid_decay_rate: grid_rates.and_then(|g| g.0),
         region_decay_upper: grid_rates.and_then(|g| g.1),
         points,
@@ -286,27 +297,27 @@ pub fn design_lmi_observer(lpv: &ElasticLpv, o: &RobustObserverOptions) -> Resul
 }
 
 /// The outcome of [`bisect_in`].
-struct Bracketed<T> {
+struct Bracketed<T, S> {
     /// The design at the largest certified rate, and that rate.
     design: Option<(T, f64)>,
-    /// The smallest rate refused.
-    upper: Option<f64>,
+    /// The smallest rate refused, and why (`None` status: the given upper end).
+    upper: Option<(f64, S)>,
     solves: usize,
 }
 
 /// Bisection of a decay rate inside a known bracket: `hint` (a rate certified by LMIs at
-/// a subset of the points) and `upper` (one refused, or none). `solve(alpha)` gives the
-/// design when `alpha` is certified. The first trial is `3/4 hint`; if refused, the
-/// trials halve (down to `1e-3 hint`, then `alpha = 0`, plain quadratic stability); then
-/// doubling (without an upper end, to `4 hint`) and bisection to `upper - lower <= rel_tol
-/// upper` (or `<= 1e-3 hint`). The observer LMIs' feasible rates are an interval [BEFB94 5.1.1], so the
-/// bracket holds.
-fn bisect_in<T>(
-    solve: &mut dyn FnMut(f64) -> Result<Option<T>>,
+/// a subset of the points) and `upper` (one refused there, or none). `solve(alpha)` gives
+/// the design when `alpha` is certified, else why not. The first trial is `3/4 hint`; if
+/// refused, the trials halve (down to `1e-3 hint`, then `alpha = 0`, plain quadratic
+/// stability); then doubling (without an upper end, to `4 hint`) and bisection to `upper -
+/// lower <= rel_tol upper` (or `<= 1e-3 hint`). The observer LMIs' feasible rates are an
+/// interval [BEFB94 5.1.1], so the bracket holds.
+fn bisect_in<T, S: Copy>(
+    solve: &mut dyn FnMut(f64) -> Result<std::result::Result<T, S>>,
     hint: f64,
-    upper: Option<f64>,
+    upper: Option<(f64, S)>,
     rel_tol: f64,
-) -> Result<Bracketed<T>> {
+) -> Result<Bracketed<T, S>> {
     let mut out = Bracketed {
         design: None,
         upper,
@@ -317,9 +328,9 @@ fn bisect_in<T>(
     while out.design.is_none() {
         out.solves += 1;
         match solve(trial)? {
-            Some(d) => out.design = Some((d, trial)),
-            None => {
-                out.upper = Some(trial);
+            Ok(d) => out.design = Some((d, trial)),
+            Err(why) => {
+                out.upper = Some((trial, why));
                 if trial == 0.0 {
                     return Ok(out);
                 }
@@ -331,10 +342,10 @@ fn bisect_in<T>(
             }
         }
     }
-    let cap = upper.unwrap_or(4.0 * hint.max(1.0));
+    let cap = upper.map_or(4.0 * hint.max(1.0), |u| u.0);
     loop {
         let lo = out.design.as_ref().map_or(0.0, |(_, a)| *a);
-        let hi = out.upper.unwrap_or(cap);
+        let hi = out.upper.map_or(cap, |u| u.0);
         if hi - lo <= rel_tol * hi || hi - lo <= 1e-3 * hint || lo >= cap {
             return Ok(out);
         }
@@ -345,8 +356,8 @@ fn bisect_in<T>(
         };
         out.solves += 1;
         match solve(mid)? {
-            Some(d) => out.design = Some((d, mid)),
-            None => out.upper = Some(mid),
+            Ok(d) => out.design = Some((d, mid)),
+            Err(why) => out.upper = Some((mid, why)),
         }
     }
 }
@@ -416,6 +427,7 @@ pub fn check_fixed_gain(
         decay_rate: r.lower.filter(|_| r.design.certified),
         lmi_decay_rate: r.lower.filter(|_| r.design.certified),
         decay_upper: r.upper,
+        decay_upper_status: r.upper_status,
         grid_decay_rate: None,
         region_decay_upper: None,
         points: LmiPoints::Vertices,
@@ -487,9 +499,9 @@ mod tests {
     /// The bracket logic on a known feasible interval `[0, 10]` (the threshold stands in
     /// for the LMIs' largest certified rate).
     fn run(hint: f64, upper: Option<f64>, threshold: f64) -> (Option<f64>, Option<f64>, usize) {
-        let mut solve = |a: f64| Ok((a <= threshold).then_some(()));
-        let b = bisect_in(&mut solve, hint, upper, 1e-2).unwrap();
-        (b.design.map(|d| d.1), b.upper, b.solves)
+        let mut solve = |a: f64| Ok(if a <= threshold { Ok(()) } else { Err(()) });
+        let b = bisect_in(&mut solve, hint, upper.map(|u| (u, ())), 1e-2).unwrap();
+        (b.design.map(|d| d.1), b.upper.map(|u| u.0), b.solves)
     }
 
     #[test]
