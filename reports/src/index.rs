@@ -107,7 +107,8 @@ figcaption{color:#555;font-size:.95em}\
 table{border-collapse:collapse;margin:1em 0}\
 caption{font-weight:bold;text-align:left;padding-bottom:.3em}\
 th,td{border:1px solid #ccc;padding:.25em .6em}th{background:#f3f3f3}\
-td.num{text-align:right;font-variant-numeric:tabular-nums}";
+td.num{text-align:right;font-variant-numeric:tabular-nums}\
+p.broken{color:#a00;font-weight:bold}";
 
 impl Index {
     /// An index with no sections.
@@ -150,11 +151,41 @@ impl Index {
         out
     }
 
-    /// The HTML page: self-contained (inline CSS, no scripts or external resources),
-    /// images referenced by their relative paths, every text HTML-escaped.
+    /// The HTML page: self-contained (inline CSS and one inline script, no external
+    /// resources), images referenced by their relative paths with `alt` = caption,
+    /// every text HTML-escaped. Without the image files at hand the `<img>` tags carry
+    /// no `width`/`height`; [`Index::to_html_in`] (used by [`Index::write_to`] and
+    /// [`Index::write_into`]) adds them from the PNGs.
     pub fn to_html(&self) -> String {
+        self.html(&[])
+    }
+
+    /// As [`Index::to_html`], with every `<img>` given `width` and `height` equal to
+    /// the pixel size of its PNG under `dir`, read from the file's IHDR chunk (the
+    /// file is the one source of truth for its size; PNG 1.2 spec, sec. 11.2.2: the
+    /// 8-byte signature, then IHDR's length, type, width and height as big-endian
+    /// u32s).
+    ///
+    /// # Errors
+    ///
+    /// [`ReportError::Io`] if a figure's file cannot be read;
+    /// [`ReportError::InvalidInput`] if it is not a PNG (an index must not reference
+    /// an image that is not there).
+    pub fn to_html_in(&self, dir: impl AsRef<Path>) -> Result<String, ReportError> {
+        let dir = dir.as_ref();
+        let mut sizes = Vec::new();
+        for f in self.sections.iter().flat_map(|s| &s.figures) {
+            sizes.push(png_size(&dir.join(&f.file))?);
+        }
+        Ok(self.html(&sizes))
+    }
+
+    /// The page; `sizes[k]` is the pixel size of the k-th figure (all sections, in
+    /// order), none when `sizes` is shorter.
+    fn html(&self, sizes: &[(u32, u32)]) -> String {
         let mut out = String::new();
         let title = html_escape(&self.title);
+        let mut k = 0;
         let _ = write!(
             out,
             "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n\
@@ -168,42 +199,105 @@ impl Index {
             }
             for f in &s.figures {
                 let caption = html_escape(&f.caption);
+                let dims = sizes
+                    .get(k)
+                    .map(|(w, h)| format!(" width=\"{w}\" height=\"{h}\""))
+                    .unwrap_or_default();
                 let _ = writeln!(
                     out,
-                    "<figure>\n<img src=\"{}\" alt=\"{caption}\">\n<figcaption>{caption}</figcaption>\n</figure>",
+                    "<figure>\n<img src=\"{}\"{dims} alt=\"{caption}\">\n<figcaption>{caption}</figcaption>\n</figure>",
                     html_escape(&url_path(&f.file))
                 );
+                k += 1;
             }
             for t in &s.tables {
                 table_html(&mut out, t);
             }
             out.push_str("</section>\n");
         }
+        let _ = writeln!(out, "<script>{IMAGE_CHECK}</script>");
         out.push_str("</body>\n</html>\n");
         out
     }
 
-    /// Writes `index.md` and `index.html` into a report being staged.
+    /// Writes `index.md` and `index.html` into a report being staged, after its
+    /// figures (their sizes go into the HTML, see [`Index::to_html_in`]).
     ///
     /// # Errors
     ///
-    /// [`ReportError::Io`] if writing fails.
+    /// [`ReportError::Io`] if writing fails or a figure cannot be read;
+    /// [`ReportError::InvalidInput`] if a figure is not a PNG.
     pub fn write_to(&self, dir: &ReportDir) -> Result<(), ReportError> {
+        // Through `write_png_with`, whose errors name the user's path, not the staging one.
+        dir.write_png_with("index.html", |path| {
+            let html = self.to_html_in(path.parent().unwrap_or(Path::new(".")))?;
+            std::fs::write(path, html).map_err(|e| ReportError::io(path, e))
+        })?;
         dir.write("index.md", self.to_markdown().as_bytes())?;
-        dir.write("index.html", self.to_html().as_bytes())?;
         Ok(())
     }
 
-    /// Writes `index.md` and `index.html` into an existing directory, each atomically.
+    /// Writes `index.md` and `index.html` into an existing directory that holds the
+    /// figures, each atomically.
     ///
     /// # Errors
     ///
-    /// [`ReportError::Io`] if writing fails.
+    /// As [`Index::write_to`].
     pub fn write_into(&self, dir: impl AsRef<Path>) -> Result<(), ReportError> {
         let dir = dir.as_ref();
+        let html = self.to_html_in(dir)?;
         write_atomic(dir.join("index.md"), self.to_markdown().as_bytes())?;
-        write_atomic(dir.join("index.html"), self.to_html().as_bytes())
+        write_atomic(dir.join("index.html"), html.as_bytes())
     }
+}
+
+/// The page's one script. After `load` it marks `<body>` with `data-images-ok="N/M"`
+/// (N of the M images decoded: `complete && naturalWidth > 0`, the HTML standard's
+/// "completely available" state) and `data-broken` (the broken ones' `src`, space
+/// separated: the paths are percent-encoded, so they hold no space), and names them
+/// in a paragraph at the top. It fetches nothing; without JavaScript the page is the
+/// same but for these marks.
+const IMAGE_CHECK: &str = "addEventListener(\"load\",function(){\
+var im=document.images,bad=[],ok=0,i;\
+for(i=0;i<im.length;i++){if(im[i].complete&&im[i].naturalWidth>0){ok++}else{bad.push(im[i].getAttribute(\"src\"))}}\
+var b=document.body;b.setAttribute(\"data-images-ok\",ok+\"/\"+im.length);\
+b.setAttribute(\"data-broken\",bad.join(\" \"));\
+if(bad.length){var p=document.createElement(\"p\");p.className=\"broken\";\
+p.textContent=bad.length+\" of \"+im.length+\" figures did not load: \"+bad.join(\", \");\
+b.insertBefore(p,b.firstChild)}});";
+
+/// The width and height of the PNG at `path`, from its IHDR chunk.
+fn png_size(path: &Path) -> Result<(u32, u32), ReportError> {
+    use std::io::Read as _;
+    const SIGNATURE: [u8; 8] = [0x89, b'P', b'N', b'G', b'\r', b'\n', 0x1a, b'\n'];
+    let mut head = [0u8; 24];
+    std::fs::File::open(path)
+        .and_then(|mut f| f.read_exact(&mut head))
+        .map_err(|e| match e.kind() {
+            std::io::ErrorKind::UnexpectedEof => ReportError::invalid(
+                "figure",
+                format!("{} is too short to be a PNG", path.display()),
+            ),
+            _ => ReportError::io(path, e),
+        })?;
+    let be = |i: usize| u32::from_be_bytes([head[i], head[i + 1], head[i + 2], head[i + 3]]);
+    if head[..8] != SIGNATURE || &head[12..16] != b"IHDR" || be(8) != 13 {
+        return Err(ReportError::invalid(
+            "figure",
+            format!(
+                "{} is not a PNG (no PNG signature and IHDR chunk)",
+                path.display()
+            ),
+        ));
+    }
+    let (w, h) = (be(16), be(20));
+    if w == 0 || h == 0 {
+        return Err(ReportError::invalid(
+            "figure",
+            format!("{} has a zero size ({w} x {h})", path.display()),
+        ));
+    }
+    Ok((w, h))
 }
 
 fn table_html(out: &mut String, t: &Table) {

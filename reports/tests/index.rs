@@ -53,9 +53,24 @@ fn html_escapes_everything_and_is_self_contained() {
     assert!(html.contains("<td>q1 &amp; q2</td><td class=\"num\">12.5</td>"));
     // No unescaped user text and nothing fetched from elsewhere.
     assert!(!html.contains("<report>") && !html.contains("<q>") && !html.contains("<K>"));
-    for external in ["http:", "https:", "<script", "<link", "@import", "//"] {
+    for external in [
+        "http:",
+        "https:",
+        "<script ",
+        "<link",
+        "@import",
+        "//",
+        "fetch(",
+        "XMLHttpRequest",
+    ] {
         assert!(!html.contains(external), "found {external}");
     }
+    // One inline script (the image check), no script loaded from a file.
+    assert_eq!(html.matches("<script").count(), 1);
+    assert_eq!(html.matches("<script>").count(), 1);
+    assert!(html.contains("data-images-ok") && html.contains("naturalWidth"));
+    // Without the files at hand, no sizes.
+    assert!(!html.contains(" width=\""));
     assert_eq!(html_escape("a<b>&\"'"), "a&lt;b&gt;&amp;&quot;&#39;");
 }
 
@@ -119,5 +134,22 @@ fn whole_report_is_staged_and_committed() {
         ]
     );
     let html = std::fs::read_to_string(out.join("index.html")).unwrap();
-    assert!(html.contains("src=\"step.png\""));
+    // The sizes the plots were given (`.size(400, 260)`, `.size(300, 200)`), read back
+    // from the PNGs.
+    assert!(html.contains("<img src=\"step.png\" width=\"400\" height=\"260\" alt=\"Step\">"));
+    assert!(html.contains("<img src=\"margin.png\" width=\"300\" height=\"200\" alt=\"Margin\">"));
+}
+
+#[test]
+fn an_index_never_references_a_missing_or_non_png_figure() {
+    let parent = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("agon-reports-index-bad");
+    let _ = std::fs::remove_dir_all(&parent);
+    std::fs::create_dir_all(&parent).unwrap();
+    let index = Index::new("Report").section(Section::new("Figures").figure("f.png", "F"));
+    let missing = index.write_into(&parent).unwrap_err().to_string();
+    assert!(missing.contains("f.png"), "{missing}");
+    std::fs::write(parent.join("f.png"), b"GIF89a, not a PNG at all.").unwrap();
+    let not_png = index.write_into(&parent).unwrap_err().to_string();
+    assert!(not_png.contains("not a PNG"), "{not_png}");
+    assert!(!parent.join("index.html").exists() && !parent.join("index.md").exists());
 }
