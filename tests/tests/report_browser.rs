@@ -110,6 +110,13 @@ fn image_marks(bin: &Path, work: &Path, page: &Path, tag: &str) -> (String, Stri
     (ok, broken)
 }
 
+/// Writes a line to the process's standard error directly: the test harness captures
+/// `println!`/`eprintln!` of passing tests, and a skip must show in `cargo test`.
+fn say(line: &str) {
+    use std::io::Write as _;
+    let _ = writeln!(std::io::stderr(), "report_browser: {line}");
+}
+
 /// Copies the folder `from` (files and subfolders) to `to`.
 fn copy_dir(from: &Path, to: &Path) {
     std::fs::create_dir_all(to).unwrap();
@@ -129,7 +136,7 @@ fn the_default_report_renders_in_chromium_with_every_image() {
     let bin = match chromium() {
         Ok(b) => b,
         Err(why) => {
-            println!("skipped: {why}");
+            say(&format!("skipped: {why}"));
             return;
         }
     };
@@ -173,14 +180,14 @@ fn the_default_report_renders_in_chromium_with_every_image() {
         ],
     );
     let png = Png::read(&shot).unwrap();
-    println!(
+    say(&format!(
         "chromium {}: {ok} images loaded; screenshot {} x {}, luma variance {:.0}, ink {:.1} %",
         bin.display(),
         png.width,
         png.height,
         png.variance(),
         100.0 * png.ink_fraction()
-    );
+    ));
     if let Some(why) = png.blank_reason() {
         panic!("the rendered page {}: {why}", shot.display());
     }
