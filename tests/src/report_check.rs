@@ -413,7 +413,7 @@ pub fn check_figures(dir: &Path) -> Result<Vec<CheckedFigure>, Vec<String>> {
             ));
             continue;
         }
-        if tag.alt.as_deref().map_or(true, str::is_empty) {
+        if !matches!(tag.alt.as_deref(), Some(a) if !a.is_empty()) {
             problems.push(format!("<img src={src:?}>: no alt text"));
         }
         let path = dir.join(&rel);
