@@ -209,4 +209,6 @@ fn the_default_report_renders_in_chromium_with_every_image() {
         "broken figures must count as broken"
     );
     assert_eq!(broken, format!("{first} {last}"));
+    // Kept for inspection when a check fails.
+    let _ = std::fs::remove_dir_all(&work);
 }

@@ -236,6 +236,8 @@ fn the_default_report_is_complete_and_holds_the_librarys_numbers() {
         &mut problems,
     );
     assert!(problems.is_empty(), "{}", problems.join("\n"));
+    // Kept for inspection when a check fails.
+    let _ = std::fs::remove_dir_all(dir.parent().unwrap());
 }
 
 #[test]
@@ -268,6 +270,8 @@ fn a_decentralized_report_is_complete_and_holds_the_librarys_numbers() {
         same_column(&csv, file, name, &want, &mut problems);
     }
     assert!(problems.is_empty(), "{}", problems.join("\n"));
+    // Kept for inspection when a check fails.
+    let _ = std::fs::remove_dir_all(dir.parent().unwrap());
 }
 
 /// Copies the folder `from` (files and subfolders) to `to`.
