@@ -565,3 +565,266 @@ fn reproduce_json_has_the_contract_keys() {
         .unwrap()
         .contains("| Y1 |"));
 }
+
+/// `agon observer ARGS --json` on the elastic rig: exit 0 (a design without a
+/// certificate is an answer, not an error) and the JSON.
+fn observer_json(args: &[&str]) -> serde_json::Value {
+    let mut all = vec!["observer"];
+    all.extend_from_slice(args);
+    all.push("--json");
+    let o = agon(&all);
+    assert_eq!(o.status.code(), Some(0), "{args:?}: {}", stderr(&o));
+    serde_json::from_slice(&o.stdout).unwrap()
+}
+
+/// `v[key]` as an `r x c` matrix (rows of numbers).
+fn json_matrix(v: &serde_json::Value, key: &str, r: usize, c: usize) -> nalgebra::DMatrix<f64> {
+    let rows = v[key]
+        .as_array()
+        .unwrap_or_else(|| panic!("{key} is not an array: {}", v[key]));
+    assert_eq!(rows.len(), r, "{key}: rows");
+    for row in rows {
+        assert_eq!(row.as_array().map(Vec::len), Some(c), "{key}: columns");
+    }
+    nalgebra::DMatrix::from_fn(r, c, |i, j| rows[i][j].as_f64().unwrap())
+}
+
+/// The keys every elastic method prints (README, `agon observer`; the issue's CLI
+/// contract: `L` 12 x 6 and `P` 12 x 12 in SI, the state and output orders spelled as
+/// the issue spells them), returned as `(L, P)`.
+fn gain_contract(
+    v: &serde_json::Value,
+    method: &str,
+) -> (nalgebra::DMatrix<f64>, Option<nalgebra::DMatrix<f64>>) {
+    assert_eq!(v["method"], method);
+    assert_eq!(
+        v["state_order"],
+        serde_json::json!(["x", "y", "xd", "yd", "v1", "v2", "v3", "v4", "z1", "z2", "z3", "z4"])
+    );
+    assert_eq!(
+        v["output_order"],
+        serde_json::json!(["x", "y", "z1", "z2", "z3", "z4"])
+    );
+    for key in [
+        "design",
+        "region",
+        "decay_rate",
+        "decay_rate_upper",
+        "certified",
+        "solver_status",
+        "vertices",
+        "min_vertex_margin",
+        "check_grid_points",
+        "worst_certificate_eigenvalue",
+        "worst_certificate_eigenvalue_at",
+        "max_frozen_real_part",
+        "max_frozen_real_part_at",
+        "polytope_spans_rad",
+        "polytope_bulges",
+    ] {
+        assert!(v.get(key).is_some(), "{method}: missing key {key}");
+    }
+    assert!(v["certified"].is_boolean() && v["solver_status"].is_string());
+    let l = json_matrix(v, "L", 12, 6);
+    let p = (!v["P"].is_null()).then(|| json_matrix(v, "P", 12, 12));
+    (l, p)
+}
+
+/// The points of the binary's 121 x 121 check grid over the bounding box of
+/// `|x| + |y| <= 0.06` with indices `(kx, ky)`, by the same formula (so the reported
+/// grid maximum bounds the certificate there), and the region's vertices.
+fn check_grid_points() -> Vec<[f64; 2]> {
+    let at = |k: u32| -0.06 + 0.12 * f64::from(k) / 120.0;
+    let mut pts: Vec<[f64; 2]> = [(60, 60), (90, 90), (30, 60), (40, 95), (70, 35), (100, 60)]
+        .iter()
+        .map(|&(kx, ky)| [at(kx), at(ky)])
+        .collect();
+    pts.extend([[0.06, 0.0], [0.0, 0.06], [-0.06, 0.0], [0.0, -0.06]]);
+    pts
+}
+
+/// `lambda_max((F(q) - L H)^T P + P (F(q) - L H) + 2 alpha P)` formed here from the
+/// printed `L`, `P`, `alpha` and `F(q)`, `H` of the LPV model (docs/models.md 2.3), with a
+/// rounding tolerance `1e-12 (|A| |P| + alpha |P|)` (Frobenius norms) for comparisons.
+fn certificate_at(
+    l: &nalgebra::DMatrix<f64>,
+    p: &nalgebra::DMatrix<f64>,
+    alpha: f64,
+    q: [f64; 2],
+) -> (f64, f64) {
+    let lpv =
+        agon_synth::elastic::ElasticLpv::new(&agon_plant::ElasticTendonPositioner::thesis_rig());
+    let a = lpv.f(&q).unwrap() - l * lpv.h();
+    let m = a.transpose() * p + p * &a + p * (2.0 * alpha);
+    let m = (&m + m.transpose()) * 0.5;
+    let tol = 1e-12 * (a.norm() * p.norm() + alpha * p.norm());
+    (m.symmetric_eigenvalues().max(), tol)
+}
+
+/// The printed check against the certificate formed here: at the reported worst grid
+/// point the value is the reported one, at the other grid points and the vertices it is
+/// no larger. Returns the largest value found.
+fn recheck_grid(
+    v: &serde_json::Value,
+    l: &nalgebra::DMatrix<f64>,
+    p: &nalgebra::DMatrix<f64>,
+) -> f64 {
+    let alpha = v["decay_rate"].as_f64().unwrap();
+    let worst = v["worst_certificate_eigenvalue"].as_f64().unwrap();
+    let at = &v["worst_certificate_eigenvalue_at"];
+    let at = [at[0].as_f64().unwrap(), at[1].as_f64().unwrap()];
+    let (here, tol) = certificate_at(l, p, alpha, at);
+    assert!(
+        (here - worst).abs() <= tol,
+        "at {at:?}: {here} vs printed {worst}"
+    );
+    let mut largest = here;
+    for q in check_grid_points() {
+        let (lm, tol) = certificate_at(l, p, alpha, q);
+        assert!(
+            lm <= worst + tol,
+            "{q:?}: {lm} above the printed grid maximum {worst}"
+        );
+        largest = largest.max(lm);
+    }
+    largest
+}
+
+/// `--method lmi --decay 20`: one LMI solve on the 5 x 5 grid (13 points of the region,
+/// the default of `synth::elastic::RobustObserverOptions`). The LMIs hold at those
+/// points by construction (the origin, the vertices, (0.03, 0.03) and (-0.03, 0) are
+/// among them), so the certificate formed here is negative there; `certified` means
+/// every vertex of the parameter polytope holds too.
+#[test]
+fn observer_lmi_json_has_the_contract_and_its_certificate_checks_out() {
+    let v = observer_json(&["--method", "lmi", "--decay", "20"]);
+    let (l, p) = gain_contract(&v, "lmi");
+    let p = p.expect("one feasible LMI solve at 20 1/s");
+    assert_eq!(v["lmi_solves"], 1);
+    assert_eq!(v["decay_rate"], 20.0);
+    assert_eq!(v["vertices"], 81);
+    let min_vertex = v["min_vertex_margin"].as_f64().unwrap();
+    assert_eq!(v["certified"].as_bool(), Some(min_vertex > 0.0), "{v}");
+    assert!(recheck_grid(&v, &l, &p) < 0.0);
+    for q in [
+        [0.0, 0.0],
+        [0.06, 0.0],
+        [0.0, -0.06],
+        [0.03, 0.03],
+        [-0.03, 0.0],
+    ] {
+        let (lm, _) = certificate_at(&l, &p, 20.0, q);
+        assert!(lm < 0.0, "LMI point {q:?}: {lm}");
+    }
+}
+
+/// `--method lqg-nominal --decay 20`: the thesis's Kalman gain at `q = 0` and one
+/// fixed-gain LMI solve (a common `P` at the 81 polytope vertices) at 20 1/s.
+#[test]
+fn observer_lqg_nominal_json_has_the_contract() {
+    let v = observer_json(&["--method", "lqg-nominal", "--decay", "20"]);
+    let (l, p) = gain_contract(&v, "lqg-nominal");
+    assert_eq!(v["lmi_solves"], 1);
+    let min_vertex = v["min_vertex_margin"].as_f64();
+    assert_eq!(
+        v["certified"].as_bool(),
+        Some(p.is_some() && min_vertex.is_some_and(|m| m > 0.0)),
+        "{v}"
+    );
+    // every frozen F(q) - L0 H is stable on the grid (synth/tests/robust_observer.rs)
+    assert!(v["max_frozen_real_part"].as_f64().unwrap() < 0.0);
+    if let Some(p) = p {
+        assert!(recheck_grid(&v, &l, &p) < 0.0);
+    }
+}
+
+/// `--method riccati`: the Petersen-Hollot gamma-search on the structured cover
+/// certifies a constant gain over the region (as `thesis_observer_by_the_riccati_route`
+/// in synth/tests/robust.rs asserts for the same cover and weights). The certificate
+/// covers the whole region, so the certificate formed here is negative at the grid points
+/// and at points off the grid too.
+#[test]
+fn observer_riccati_json_has_the_contract_and_its_certificate_checks_out() {
+    let v = observer_json(&["--method", "riccati"]);
+    let (l, p) = gain_contract(&v, "riccati");
+    for key in [
+        "gamma",
+        "gamma_admissible",
+        "gamma_classes",
+        "gamma_scan_range",
+        "gamma_scan_points",
+        "gamma_evaluations",
+        "riccati_certificate",
+        "decay_shift",
+        "cover",
+        "weights",
+    ] {
+        assert!(v.get(key).is_some(), "riccati: missing key {key}");
+    }
+    let classes = v["gamma_classes"].as_array().unwrap();
+    let points: u64 = classes.iter().map(|c| c["points"].as_u64().unwrap()).sum();
+    assert_eq!(Some(points), v["gamma_scan_points"].as_u64());
+    assert!(classes
+        .iter()
+        .all(|c| c["class"].is_string() && c.get("evidence").is_some()));
+    let cover = &v["cover"];
+    assert!(cover["rho"].as_f64().unwrap() >= cover["grid_max"].as_f64().unwrap());
+    assert_eq!(v["certified"], true, "{v}");
+    assert_eq!(v["solver_status"], "solved");
+    let p = p.expect("certified: P");
+    let alpha = v["decay_rate"].as_f64().unwrap();
+    assert!(alpha > 0.0);
+    // gamma lies in an admissible interval
+    let gamma = v["gamma"].as_f64().unwrap();
+    assert!(v["gamma_admissible"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|iv| { iv["lo"].as_f64().unwrap() <= gamma && gamma <= iv["hi"].as_f64().unwrap() }));
+    assert!(recheck_grid(&v, &l, &p) < 0.0);
+    for q in [
+        [0.0123, -0.0311],
+        [-0.0457, 0.0101],
+        [0.0299, 0.0299],
+        [-0.001, -0.058],
+    ] {
+        let (lm, _) = certificate_at(&l, &p, alpha, q);
+        assert!(lm < 0.0, "{q:?}: {lm}");
+    }
+}
+
+/// `agon verify --model thesis-rig-elastic --property observer-certificate`: the LMI
+/// gain of the default bisection (19 LMI solves: about 40 s in a debug build, no smaller
+/// option exists) checked at 10 000 Sobol points of the region and the 81 polytope
+/// vertices. Exit 1 exactly when the property fails, and a failing vertex fails it.
+#[test]
+fn verify_observer_certificate_reports_the_sample_and_the_vertices() {
+    let o = agon(&[
+        "verify",
+        "--model",
+        "thesis-rig-elastic",
+        "--property",
+        "observer-certificate",
+        "--json",
+    ]);
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap_or_else(|e| {
+        panic!("{e}: {}", stderr(&o));
+    });
+    let props = v["properties"].as_array().unwrap();
+    assert_eq!(props.len(), 1, "{v}");
+    let r = &props[0];
+    assert_eq!(r["property"], "observer-certificate");
+    let status = r["status"].as_str().unwrap();
+    assert_eq!(o.status.code(), Some(i32::from(status == "fails")), "{v}");
+    let d = &r["details"];
+    assert_eq!(d["polytope_vertices"], 81);
+    assert!(d["decay_rate"].as_f64().unwrap() > 0.0);
+    // far denser than the 13 LMI points (the issue asks for at least 10 times)
+    assert!(r["samples"].as_u64().unwrap() >= 130);
+    if d["worst_vertex_eigenvalue"].as_f64().unwrap() >= 0.0 {
+        assert_eq!(status, "fails", "{v}");
+    }
+    let q = &r["counterexample"]["point"]["q"];
+    let (x, y) = (q[0].as_f64().unwrap(), q[1].as_f64().unwrap());
+    assert!(x.abs() + y.abs() <= 0.06 + 1e-12, "{q}");
+}

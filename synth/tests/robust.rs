@@ -540,3 +540,108 @@ fn thesis_observer_by_the_riccati_route() {
     assert_eq!(s_n.dual.runs.len(), 1, "{:?}", s_n.dual.runs);
     assert_eq!(s_n.dual.runs[0].kind, GammaClassKind::ImaginaryAxis);
 }
+
+/// [`agon_synth::robust::elastic_riccati_observer`] with a required decay rate
+/// `alpha0 = 20` 1/s: the route on `F(0) + alpha0 I` (the shifted error `e exp(alpha0 t)`)
+/// gives a gain whose certificate `(F(q) - L H)^T X + X (F(q) - L H) + 2 alpha X <= 0`
+/// holds with `alpha >= alpha0` over the whole region. Checked here, independently of the
+/// function's own 121 x 121 grid, on a 23 x 23 grid in the rotated coordinates (so off
+/// that grid), with `F(q)` from the LPV model.
+#[test]
+fn elastic_riccati_observer_meets_a_required_decay_rate() {
+    use agon_synth::robust::{
+        elastic_riccati_observer, ElasticRiccatiOptions, RiccatiObserverStatus,
+    };
+    let model = ElasticTendonPositioner::thesis_rig();
+    let o = ElasticRiccatiOptions {
+        decay: 20.0,
+        ..ElasticRiccatiOptions::default()
+    };
+    let r = elastic_riccati_observer(&model, &o).unwrap();
+    assert_eq!(
+        r.status,
+        RiccatiObserverStatus::Certified,
+        "{:?}",
+        r.search.dual.runs
+    );
+    let alpha = r.decay_rate.unwrap();
+    assert!(alpha >= 20.0, "{alpha}");
+    assert_eq!(r.vertex_margins.len(), 81);
+    let grid = r.grid.unwrap();
+    assert!(grid.max_certificate_eigenvalue.unwrap() < 0.0);
+    let (l, x) = (r.l.unwrap(), r.p.unwrap());
+    let lpv = ElasticLpv::new(&model);
+    let h = lpv.h();
+    let n = 23;
+    for iu in 0..n {
+        for iw in 0..n {
+            let u = -HALF_WIDTH + 2.0 * HALF_WIDTH * f64::from(iu) / f64::from(n - 1);
+            let w = -HALF_WIDTH + 2.0 * HALF_WIDTH * f64::from(iw) / f64::from(n - 1);
+            let q = [0.5 * (u + w), 0.5 * (u - w)];
+            let a = lpv.f(&q).unwrap() - &l * &h;
+            let m = a.transpose() * &x + &x * &a + &x * (2.0 * alpha);
+            let lmax = ((&m + m.transpose()) * 0.5).symmetric_eigenvalues().max();
+            assert!(lmax < 0.0, "{q:?}: {lmax}");
+        }
+    }
+}
+
+/// With `Q = R = I` and the block weight `1e4` (the qd-row block carried by `D`), the
+/// structured cover finds no admissible `gamma` (as the doc comment of
+/// [`thesis_observer_by_the_riccati_route`] records): an outcome with the per-`gamma`
+/// evidence, not an error, and no gain. Bad options are errors naming the option.
+#[test]
+fn elastic_riccati_observer_without_an_admissible_gamma_and_bad_options() {
+    use agon_synth::robust::{
+        elastic_riccati_observer, ElasticRiccatiOptions, RiccatiObserverStatus,
+    };
+    let model = ElasticTendonPositioner::thesis_rig();
+    let o = ElasticRiccatiOptions {
+        q_weight: 1.0,
+        r_weight: 1.0,
+        block_weight: 1e4,
+        ..ElasticRiccatiOptions::default()
+    };
+    let r = elastic_riccati_observer(&model, &o).unwrap();
+    assert_eq!(r.status, RiccatiObserverStatus::NoAdmissibleGamma);
+    assert!(r.l.is_none() && r.p.is_none() && r.grid.is_none() && r.decay_rate.is_none());
+    let runs = &r.search.dual.runs;
+    assert!(
+        !runs.is_empty()
+            && runs
+                .iter()
+                .all(|run| run.kind != GammaClassKind::Admissible)
+    );
+    assert_eq!(
+        runs.iter().map(|run| run.points).sum::<usize>(),
+        r.search.dual.scan.len()
+    );
+    for (what, bad) in [
+        (
+            "radius",
+            ElasticRiccatiOptions {
+                radius: 0.0,
+                ..ElasticRiccatiOptions::default()
+            },
+        ),
+        (
+            "decay",
+            ElasticRiccatiOptions {
+                decay: -1.0,
+                ..ElasticRiccatiOptions::default()
+            },
+        ),
+        (
+            "r_weight",
+            ElasticRiccatiOptions {
+                r_weight: f64::NAN,
+                ..ElasticRiccatiOptions::default()
+            },
+        ),
+    ] {
+        match elastic_riccati_observer(&model, &bad) {
+            Err(SynthError::OutOfRange { what: w, .. }) => assert_eq!(w, what),
+            other => panic!("{what}: {other:?}"),
+        }
+    }
+}

@@ -232,15 +232,28 @@ pub fn certificate_lambda_max(a: &DMatrix<f64>, p: &DMatrix<f64>, alpha: f64) ->
     ((&m + m.transpose()) * 0.5).symmetric_eigenvalues().max()
 }
 
-/// The frozen-`q` eigenvalues and, with `(P, alpha)`, the certificate's largest
-/// eigenvalue over a `count x count` grid of the region.
-fn grid_check(
+/// The check of a constant gain `l` on a grid of the region, independent of how `l` and
+/// `P` were found: at the region's points of a `count x count` grid over its bounding
+/// box and at its vertices, with `F(q)` built by [`ElasticLpv`] itself, the largest real
+/// part of the eigenvalues of `F(q) - L H` (frozen `q`) and, with `cert = (P, alpha)`,
+/// the largest `lambda_max((F(q) - L H)^T P + P (F(q) - L H) + 2 alpha P)`
+/// ([`certificate_lambda_max`]; negative at every point: the quadratic certificate of
+/// docs/models.md 4.6 holds there), each with the point where it is attained.
+///
+/// # Errors
+/// `l` not `nx x ny` or `P` not `nx x nx`; a grid point outside the workspace (the
+/// model's error).
+pub fn grid_check(
     lpv: &ElasticLpv,
     region: &WorkspaceRegion,
     count: usize,
     l: &DMatrix<f64>,
     cert: Option<(&DMatrix<f64>, f64)>,
 ) -> Result<GridCheck> {
+    super::lpv::check_shape("L", l, lpv.nx(), lpv.ny())?;
+    if let Some((p, _)) = cert {
+        super::lpv::check_shape("P", p, lpv.nx(), lpv.nx())?;
+    }
     let lh = l * lpv.h();
     let mut f = DMatrix::zeros(lpv.nx(), lpv.nx());
     let mut out = GridCheck {

@@ -36,7 +36,9 @@
 //!
 //! Files: `gamma.rs` (the search, the certificate), `scaling.rs` (diagonal state
 //! balancing before the search), `elastic.rs` (the elastic rig's `F(q) - F(q0)` as
-//! `D Delta E`).
+//! `D Delta E`), `elastic_observer.rs` (the elastic rig's observer gain on that cover,
+//! checked as the LMI route's, [`elastic_riccati_observer`]; `agon observer --method
+//! riccati`).
 //!
 //! # References
 //! - [PH86] I. R. Petersen, C. V. Hollot, "A Riccati equation approach to the
@@ -46,10 +48,14 @@
 //! - [Y97] D. Yang, thesis, 1997, (4.34)-(4.45) (docs/models.md 4.6).
 
 mod elastic;
+mod elastic_observer;
 mod gamma;
 mod scaling;
 
 pub use elastic::{elastic_delta, elastic_uncertainty, ElasticUncertainty};
+pub use elastic_observer::{
+    elastic_riccati_observer, ElasticRiccatiObserver, ElasticRiccatiOptions, RiccatiObserverStatus,
+};
 pub use gamma::{
     riccati_quadratic_observer, riccati_quadratic_stabilization, Certificate, GammaClass,
     GammaClassKind, GammaInterval, GammaPoint, GammaRun, GammaSearch, GammaSearchOptions,

@@ -154,6 +154,50 @@ pub fn cases() -> Vec<Case> {
             2,
         )
         .says("--format"),
+        // observer on the elastic rig (lmi, riccati, lqg-nominal): the flags are checked
+        // before any synthesis.
+        Case::new(
+            "observer-negative-decay",
+            "observer --method lmi --decay -1",
+            2,
+        )
+        .says("--decay")
+        .says(">= 0")
+        .never("unexpected argument"),
+        Case::new(
+            "observer-nan-decay",
+            "observer --method riccati --decay nan",
+            2,
+        )
+        .says("--decay")
+        .says("finite"),
+        Case::new(
+            "observer-zero-region",
+            "observer --method riccati --region-radius 0",
+            2,
+        )
+        .says("--region-radius")
+        .says("positive, finite"),
+        Case::new(
+            "observer-nan-region",
+            "observer --method lmi --region-radius NaN",
+            2,
+        )
+        .says("--region-radius")
+        .says("positive, finite"),
+        Case::new(
+            "observer-negative-region",
+            "observer --method lqg-nominal --region-radius -0.06",
+            2,
+        )
+        .says("--region-radius")
+        .never("unexpected argument"),
+        Case::new(
+            "observer-region-past-the-passage-points",
+            "observer --method riccati --region-radius 0.09",
+            2,
+        )
+        .says("--region-radius"),
         // plant eval.
         Case::new(
             "eval-ok",

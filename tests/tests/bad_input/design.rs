@@ -336,6 +336,11 @@ pub fn cases() -> Vec<Case> {
             .file("d.toml", s_with("rotor_inertia = 1e-6", "rotor_inertia = 0.0"))
             .says("d.toml:15:")
             .says("plant.rotor_inertia"),
+        Case::new("observer-riccati-stiff-design", "observer --method riccati --design {dir}/d.toml", 2)
+            .file("d.toml", short_rig())
+            .says("d.toml")
+            .says("--method riccati")
+            .says("kind = \"tendon-elastic\""),
         Case::new("allocate-pp-three-numbers", "allocate --design {dir}/d.toml --q 0,0 --force 0,0", 2)
             .file("d.toml", s_with("[0.08, 0.0],", "[0.08, 0.0, 1.0],"))
             .says("d.toml:12:")

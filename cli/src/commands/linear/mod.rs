@@ -7,7 +7,7 @@ mod output;
 mod placed;
 mod problem;
 mod solve;
-mod status;
+pub(crate) mod status;
 
 use std::path::PathBuf;
 use std::time::Instant;

@@ -17,7 +17,7 @@ pub(super) fn num(x: f64) -> String {
 }
 
 /// The stable kebab-case word of a Riccati outcome and a sentence with its evidence.
-pub(super) fn riccati_status(s: &agon_synth::riccati::RiccatiStatus) -> (&'static str, String) {
+pub(crate) fn riccati_status(s: &agon_synth::riccati::RiccatiStatus) -> (&'static str, String) {
     use agon_synth::riccati::RiccatiStatus as S;
     match s {
         S::Ok => ("ok", "stabilizing solution, residual below 1e-8".into()),
