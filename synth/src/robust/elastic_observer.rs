@@ -109,11 +109,11 @@ pub struct ElasticRiccatiObserver {
 /// `L` and `X > 0` with
 ///
 /// ```text
-/// (F(0) + alpha0 I - L H)^T X + X (F(0) + alpha0 I - L H) + X D D^T X / gamma
-///     + gamma E^T E <= -2 alpha X
+/// (F(0) + alpha0 I - L H)^T X + X (F(0) + alpha0 I - L H) + gamma X D D^T X
+///     + E^T E / gamma <= -2 alpha X
 /// ```
 ///
-/// and since `X D Delta E + E^T Delta^T D^T X <= X D D^T X / gamma + gamma E^T E` for
+/// and since `X D Delta E + E^T Delta^T D^T X <= gamma X D D^T X + E^T E / gamma` for
 /// `|Delta| <= 1` ([PH86] Lemma 3.1),
 ///
 /// ```text
