@@ -794,9 +794,11 @@ fn observer_riccati_json_has_the_contract_and_its_certificate_checks_out() {
 }
 
 /// `agon verify --model thesis-rig-elastic --property observer-certificate`: the LMI
-/// gain of the default bisection (19 LMI solves: about 40 s in a debug build, no smaller
-/// option exists) checked at 10 000 Sobol points of the region and the 81 polytope
-/// vertices. Exit 1 exactly when the property fails, and a failing vertex fails it.
+/// gain checked at 10 000 Sobol points of the region and the 81 polytope vertices. The
+/// default designs the gain by a bisection of 19 LMI solves (about 40 s in a debug
+/// build), so this runs `--observer-decay 20`: one solve, the gain of `agon observer
+/// --method lmi --decay 20`, whose vertex margins the verify run must reproduce. Exit 1
+/// exactly when the property fails, and a failing vertex fails it.
 #[test]
 fn verify_observer_certificate_reports_the_sample_and_the_vertices() {
     let o = agon(&[
@@ -805,6 +807,8 @@ fn verify_observer_certificate_reports_the_sample_and_the_vertices() {
         "thesis-rig-elastic",
         "--property",
         "observer-certificate",
+        "--observer-decay",
+        "20",
         "--json",
     ]);
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap_or_else(|e| {
@@ -827,4 +831,24 @@ fn verify_observer_certificate_reports_the_sample_and_the_vertices() {
     let q = &r["counterexample"]["point"]["q"];
     let (x, y) = (q[0].as_f64().unwrap(), q[1].as_f64().unwrap());
     assert!(x.abs() + y.abs() <= 0.06 + 1e-12, "{q}");
+    // the same gain as agon observer's: the same decay rate and worst vertex
+    let obs = observer_json(&["--method", "lmi", "--decay", "20"]);
+    assert_eq!(d["decay_rate"], obs["decay_rate"]);
+    let worst_vertex = d["worst_vertex_eigenvalue"].as_f64().unwrap();
+    let min_margin = obs["min_vertex_margin"].as_f64().unwrap();
+    assert!(
+        (worst_vertex + min_margin).abs() <= 1e-9 * min_margin.abs(),
+        "{worst_vertex} vs {min_margin}"
+    );
+    // observer-certificate checks a synthesized gain only when given explicitly, and the
+    // decay option only with it
+    let o = agon(&[
+        "verify",
+        "--model",
+        "thesis-rig-elastic",
+        "--observer-decay",
+        "20",
+    ]);
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(stderr(&o).contains("--observer-decay"));
 }

@@ -55,6 +55,10 @@ pub struct SuiteOptions {
     /// Also compute each sampled property's margin map on this `nx x ny` grid (the
     /// minimum over 64 draws of the other coordinates per grid point).
     pub map: Option<(usize, usize)>,
+    /// `observer-certificate` with the LMI gain: designed at this decay rate (1/s, one
+    /// LMI solve) instead of the largest rate the LMIs certify (a bisection, about 20
+    /// solves). `None`: the largest.
+    pub observer_decay: Option<f64>,
 }
 
 impl std::fmt::Debug for SuiteOptions {
@@ -67,6 +71,7 @@ impl std::fmt::Debug for SuiteOptions {
             .field("progress", &self.progress.is_some())
             .field("map", &self.map)
             .field("lyapunov_runs", &self.lyapunov_runs)
+            .field("observer_decay", &self.observer_decay)
             .finish()
     }
 }
@@ -81,6 +86,7 @@ impl Default for SuiteOptions {
             progress: None,
             map: None,
             lyapunov_runs: 4,
+            observer_decay: None,
         }
     }
 }
@@ -268,8 +274,12 @@ fn verify_model_unchecked(plant: &PlantModel, o: &SuiteOptions) -> Result<Vec<Pr
         if o.only.iter().any(|n| n == "observer-certificate") {
             let region = observer_region(o.region.as_deref())?;
             out.push(
-                crate::property::observer_certificate::verify_observer_certificate(
-                    rig, &region, None, &o.sample,
+                crate::property::observer_certificate::verify_observer_certificate_at(
+                    rig,
+                    &region,
+                    None,
+                    o.observer_decay,
+                    &o.sample,
                 )?,
             );
         }

@@ -29,6 +29,18 @@ pub enum Method {
     LqgNominal,
 }
 
+impl Method {
+    /// The method's name on the command line and in the JSON.
+    fn word(self) -> &'static str {
+        match self {
+            Method::Decentralized => "decentralized",
+            Method::Lmi => "lmi",
+            Method::Riccati => "riccati",
+            Method::LqgNominal => "lqg-nominal",
+        }
+    }
+}
+
 /// Arguments of `agon observer`.
 #[derive(Debug, Args)]
 pub struct ObserverArgs {
@@ -142,7 +154,7 @@ pub fn run(args: &ObserverArgs) -> anyhow::Result<Outcome> {
         .map(|i| vec![i.to_string(), num(g.k1), num(g.k2), num(g.k3)])
         .collect();
     let value = json!({
-        "method": "decentralized",
+        "method": args.method.word(),
         "design": design.name,
         "r": r,
         "J": j,
@@ -176,11 +188,7 @@ fn robust(args: &ObserverArgs) -> anyhow::Result<Outcome> {
         check_fixed_gain, design_lmi_observer, ElasticLpv, ObserverDesign, RobustObserverOptions,
         WorkspaceRegion,
     };
-    let method = match args.method {
-        Method::Lmi => "lmi",
-        Method::Riccati => "riccati",
-        Method::LqgNominal | Method::Decentralized => "lqg-nominal",
-    };
+    let method = args.method.word();
     let (name, rig) = match args.design.as_deref() {
         None => (
             "thesis rig, elastic tendons".to_string(),
@@ -308,9 +316,11 @@ fn riccati(
     let mut classes = Vec::with_capacity(dual.runs.len());
     let mut first = 0;
     for run in &dual.runs {
-        let points = &dual.scan[first..first + run.points];
+        let points = dual.scan.get(first..first + run.points).unwrap_or_default();
         first += run.points;
-        let mid = &points[points.len() / 2];
+        let Some(mid) = points.get(points.len() / 2) else {
+            continue;
+        };
         classes.push(json!({
             "class": gamma_class_word(&mid.class),
             "gamma_lo": 1.0 / run.gamma_hi,
@@ -376,7 +386,7 @@ fn riccati(
     emit_gain(
         args,
         &GainTable {
-            method: "riccati",
+            method: args.method.word(),
             design: name,
             region,
             n_tendons: rig.geometry.n_tendons(),
@@ -411,7 +421,7 @@ fn gamma_class_word(c: &agon_synth::robust::GammaClass) -> &'static str {
 /// What the elastic rig's observer methods (lmi, lqg-nominal, riccati) print: the gain,
 /// its certificate and the checks, in the units of the unscaled model.
 struct GainTable<'a> {
-    method: &'a str,
+    method: &'static str,
     design: &'a str,
     region: &'a agon_synth::elastic::WorkspaceRegion,
     n_tendons: usize,

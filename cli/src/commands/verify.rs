@@ -63,6 +63,10 @@ pub struct VerifyArgs {
     /// With --certify --property mass-matrix: also prove lambda_min(M) >= this (kg m^2).
     #[arg(long, value_name = "F")]
     lambda_min: Option<f64>,
+    /// With --property observer-certificate and the LMI gain: design it at this decay
+    /// rate (1/s, one LMI solve) instead of the largest rate certified (a bisection).
+    #[arg(long, value_name = "A")]
+    observer_decay: Option<f64>,
     /// With --certify: most boxes enclosed before the verdict is undecided.
     #[arg(long, default_value_t = 200_000)]
     max_boxes: usize,
@@ -86,6 +90,14 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<Outcome> {
         .is_some_and(|t| t.as_os_str() == "check-certificate")
     {
         return super::verify_certify::check(&args.targets[1..], args.json);
+    }
+    if let Some(a) = args.observer_decay {
+        if !(a.is_finite() && a >= 0.0) {
+            anyhow::bail!("--observer-decay: expected a finite decay rate >= 0 (1/s), got {a}");
+        }
+        if args.certify {
+            anyhow::bail!("--observer-decay: not with --certify (the proof is for the gain of the largest certified rate)");
+        }
     }
     if args.certify {
         return certify(args);
@@ -149,6 +161,14 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<Outcome> {
         Subject::Design(d) => d.verify.clone(),
         Subject::Model(_) => agon_design::VerifyDesign::default(),
     };
+    let observer = |n: &str| n == "observer-certificate";
+    let checks_observer = match &args.property {
+        Some(p) => observer(p),
+        None => dv.properties.iter().any(|n| observer(n)),
+    };
+    if args.observer_decay.is_some() && !checks_observer {
+        anyhow::bail!("--observer-decay: only with --property observer-certificate (or a design whose [verify] properties list it)");
+    }
     let bar = progress_bar();
     let opts = agon_verify::SuiteOptions {
         sample: agon_verify::SampleOptions {
@@ -168,6 +188,7 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<Outcome> {
         qd_max: args.qd_max.or(dv.qd_max).unwrap_or(0.5),
         map: args.heatmaps.as_ref().map(|_| (61, 61)),
         lyapunov_runs: 4,
+        observer_decay: args.observer_decay,
         progress: bar
             .clone()
             .map(|b| std::sync::Arc::new(move |k: u64| b.inc(k)) as agon_verify::suite::Progress),

@@ -108,6 +108,35 @@ pub fn cases() -> Vec<Case> {
         .says("d.toml:4")
         .says("controller.wn"),
         Case::new("verify-zero-threads", "verify --threads 0 --samples 10", 2).says("--threads"),
+        Case::new(
+            "verify-negative-observer-decay",
+            "verify --model thesis-rig-elastic --property observer-certificate --observer-decay -1",
+            2,
+        )
+        .says("--observer-decay")
+        .says(">= 0")
+        .never("unexpected argument"),
+        Case::new(
+            "verify-observer-decay-nan",
+            "verify --model thesis-rig-elastic --property observer-certificate --observer-decay NaN",
+            2,
+        )
+        .says("--observer-decay")
+        .says("finite"),
+        Case::new(
+            "verify-observer-decay-without-the-property",
+            "verify --model thesis-rig-elastic --property mass-matrix --observer-decay 20",
+            2,
+        )
+        .says("--observer-decay")
+        .says("observer-certificate"),
+        Case::new(
+            "verify-observer-decay-with-certify",
+            "verify --model thesis-rig-elastic --property observer-certificate --certify --observer-decay 20",
+            2,
+        )
+        .says("--observer-decay")
+        .says("--certify"),
         Case::new("verify-merge-no-files", "verify merge", 2).says("verify merge"),
         Case::new("verify-merge-missing-file", "verify merge {dir}/s0.json", 2).says("s0.json"),
         Case::new("verify-merge-not-json", "verify merge {dir}/s0.json", 2)

@@ -297,9 +297,34 @@ pub fn verify_observer_certificate(
     gain: Option<&DMatrix<f64>>,
     sample: &super::SampleOptions,
 ) -> Result<super::PropertyReport> {
+    verify_observer_certificate_at(rig, region, gain, None, sample)
+}
+
+/// [`verify_observer_certificate`] with the LMI gain (`gain = None`) designed at the decay
+/// rate `decay` (one LMI solve, `synth::elastic::RobustObserverOptions::decay`) instead
+/// of the largest rate the LMIs certify; `decay` is not used with a given gain.
+///
+/// # Errors
+/// As [`verify_observer_certificate`]; a `decay` that is negative or not finite.
+pub fn verify_observer_certificate_at(
+    rig: &agon_plant::ElasticTendonPositioner,
+    region: &WorkspaceRegion,
+    gain: Option<&DMatrix<f64>>,
+    decay: Option<f64>,
+    sample: &super::SampleOptions,
+) -> Result<super::PropertyReport> {
     use agon_synth::elastic::{check_fixed_gain, design_lmi_observer, RobustObserverOptions};
+    if let Some(a) = decay {
+        if !(a.is_finite() && a >= 0.0) {
+            return Err(VerifyError::InvalidOption {
+                what: "observer decay rate".into(),
+                reason: format!("expected a finite decay rate >= 0 (1/s), got {a}"),
+            });
+        }
+    }
     let lpv = ElasticLpv::new(rig);
-    let o = RobustObserverOptions::new(region.clone());
+    let mut o = RobustObserverOptions::new(region.clone());
+    o.decay = decay;
     let (source, obs) = match gain {
         Some(l) => ("the design's gain", check_fixed_gain(&lpv, l, &o)?),
         None => (
