@@ -14,8 +14,8 @@
 //!
 //! Each design's outcome is printed before it is timed. Every group runs flat with a
 //! measurement time below ten designs' time, so that each of the 10 samples is one
-//! design (criterion then says the target time was exceeded): one bisection takes about
-//! 17 s, so the whole run stays under about 5 min.
+//! design (criterion then warns that the target time is too short): one bisection takes
+//! 13 to 17 s, so the whole run stays under about 5 min.
 
 use std::time::Duration;
 
@@ -43,7 +43,7 @@ fn bench_lmi(c: &mut Criterion) {
     group.warm_up_time(Duration::from_secs(1));
     for (name, decay, seconds) in [
         ("grid5_decay20", Some(20.0), 6),
-        ("grid5_bisection", None, 150),
+        ("grid5_bisection", None, 60),
     ] {
         let o = options(decay);
         let d = design_lmi_observer(&lpv, &o).expect("the thesis design");
@@ -81,7 +81,7 @@ fn bench_riccati(c: &mut Criterion) {
     group.sample_size(10);
     group.sampling_mode(SamplingMode::Flat);
     group.warm_up_time(Duration::from_secs(1));
-    group.measurement_time(Duration::from_secs(6));
+    group.measurement_time(Duration::from_secs(3));
     group.bench_function("structured", |b| {
         b.iter(|| elastic_riccati_observer(&model, &o))
     });
