@@ -669,7 +669,11 @@ fn recheck_grid(
     l: &nalgebra::DMatrix<f64>,
     p: &nalgebra::DMatrix<f64>,
 ) -> f64 {
-    let alpha = v["decay_rate"].as_f64().unwrap();
+    // The grid check is at the rate certified over the region, else at the LMIs' own.
+    let alpha = v["decay_rate"]
+        .as_f64()
+        .or(v["lmi_decay_rate"].as_f64())
+        .unwrap();
     let worst = v["worst_certificate_eigenvalue"].as_f64().unwrap();
     let at = &v["worst_certificate_eigenvalue_at"];
     let at = [at[0].as_f64().unwrap(), at[1].as_f64().unwrap()];
@@ -690,18 +694,23 @@ fn recheck_grid(
     largest
 }
 
-/// `--method lmi --decay 20`: one LMI solve on the 5 x 5 grid (13 points of the region,
-/// the default of `synth::elastic::RobustObserverOptions`). The LMIs hold at those
+/// `--method lmi --decay 20 --lmi-points grid`: one LMI solve on the 5 x 5 grid (13
+/// points of the region; the default adds the polytope's vertices). The LMIs hold at those
 /// points by construction (the origin, the vertices, (0.03, 0.03) and (-0.03, 0) are
 /// among them), so the certificate formed here is negative there; `certified` means
 /// every vertex of the parameter polytope holds too.
 #[test]
 fn observer_lmi_json_has_the_contract_and_its_certificate_checks_out() {
-    let v = observer_json(&["--method", "lmi", "--decay", "20"]);
+    let v = observer_json(&["--method", "lmi", "--decay", "20", "--lmi-points", "grid"]);
     let (l, p) = gain_contract(&v, "lmi");
     let p = p.expect("one feasible LMI solve at 20 1/s");
     assert_eq!(v["lmi_solves"], 1);
-    assert_eq!(v["decay_rate"], 20.0);
+    assert_eq!(v["lmi_points"], "grid");
+    assert_eq!(v["lmi_decay_rate"], 20.0);
+    // decay_rate is the rate certified over the whole region: 20 exactly when every
+    // vertex holds at 20, else none (a required rate).
+    let certified = v["certified"].as_bool().unwrap();
+    assert_eq!(v["decay_rate"].as_f64(), certified.then_some(20.0), "{v}");
     assert_eq!(v["vertices"], 81);
     let min_vertex = v["min_vertex_margin"].as_f64().unwrap();
     assert_eq!(v["certified"].as_bool(), Some(min_vertex > 0.0), "{v}");
@@ -832,8 +841,8 @@ fn verify_observer_certificate_reports_the_sample_and_the_vertices() {
     let (x, y) = (q[0].as_f64().unwrap(), q[1].as_f64().unwrap());
     assert!(x.abs() + y.abs() <= 0.06 + 1e-12, "{q}");
     // the same gain as agon observer's: the same decay rate and worst vertex
-    let obs = observer_json(&["--method", "lmi", "--decay", "20"]);
-    assert_eq!(d["decay_rate"], obs["decay_rate"]);
+    let obs = observer_json(&["--method", "lmi", "--decay", "20", "--lmi-points", "grid"]);
+    assert_eq!(d["decay_rate"], obs["lmi_decay_rate"]);
     let worst_vertex = d["worst_vertex_eigenvalue"].as_f64().unwrap();
     let min_margin = obs["min_vertex_margin"].as_f64().unwrap();
     assert!(

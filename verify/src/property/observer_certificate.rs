@@ -325,6 +325,11 @@ pub fn verify_observer_certificate_at(
     let lpv = ElasticLpv::new(rig);
     let mut o = RobustObserverOptions::new(region.clone());
     o.decay = decay;
+    if decay.is_some() {
+        // A given rate: the grid's LMIs alone (one solve); this property then checks
+        // that design's P at the polytope's vertices itself.
+        o.points = agon_synth::elastic::LmiPoints::Grid(5);
+    }
     let (source, obs) = match gain {
         Some(l) => ("the design's gain", check_fixed_gain(&lpv, l, &o)?),
         None => (
