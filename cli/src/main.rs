@@ -2,7 +2,8 @@
 //!
 //! A thin front end: it parses arguments, loads design files, calls the library
 //! crates and maps outcomes to exit codes (0 = all checked holds, 1 = a property
-//! fails, 2 = bad input or internal error).
+//! fails, 2 = bad input or internal error, 3 = `agon report` wrote its folder but a
+//! stage of it failed).
 
 use std::process::ExitCode;
 
@@ -12,6 +13,10 @@ mod commands;
 
 /// Exit code for bad input or an internal error.
 const EXIT_BAD_INPUT: u8 = 2;
+
+/// Exit code of `agon report` when a stage failed: the folder was written, with the
+/// failed stage's section saying why.
+const EXIT_STAGE_FAILED: u8 = 3;
 
 #[derive(Debug, Parser)]
 #[command(
@@ -88,6 +93,8 @@ pub enum Outcome {
     Ok,
     /// A property fails; the counterexample was printed.
     PropertyFails,
+    /// A stage of a report failed (exit 3); the report says which and why.
+    StageFailed,
 }
 
 /// The argument list with every `--flag -3` (a value that is a negative number or a
@@ -230,6 +237,7 @@ fn main() -> ExitCode {
     match result {
         Ok(Outcome::Ok) => ExitCode::SUCCESS,
         Ok(Outcome::PropertyFails) => ExitCode::from(1),
+        Ok(Outcome::StageFailed) => ExitCode::from(EXIT_STAGE_FAILED),
         Err(e) => {
             eprintln!("agon: error: {}", one_line(&e));
             ExitCode::from(EXIT_BAD_INPUT)

@@ -24,15 +24,20 @@ mod output;
 mod plot;
 mod simulation_page;
 mod table;
+mod table_files;
 mod workspace_page;
 
-pub use design_report::{write_design_report, DesignReport};
+pub use design_report::{
+    comparison_section, plant_section, stiff_run_sections, workspace_map_section,
+    write_design_report, DesignReport,
+};
 pub use error::{io_cause, ReportError};
 pub use font::{ensure_fonts, FONT_FAMILY};
 pub use heatmap::{contour_segments, ColorMap, Contour, HeatMap, Segment, NOT_AVAILABLE};
 pub use index::{html_escape, Figure, Index, Section};
-pub use output::{abandon_staging, write_atomic, Destination, ReportDir, RUN_INFO};
+pub use output::{abandon_staging, utc_now, write_atomic, Destination, ReportDir, RUN_INFO};
 pub use plot::{LinePlot, LineStyle, PanelPlot, RefLine, Rgb, Series, PALETTE};
-pub use simulation_page::{render_simulation_figure, write_simulation};
+pub use simulation_page::{render_simulation_figure, simulation_section, write_simulation};
 pub use table::{format_significant, Cell, Table, DEFAULT_DIGITS};
+pub use table_files::{table_slug, write_section_tables};
 pub use workspace_page::{workspace_caption, write_workspace_map};

@@ -112,18 +112,18 @@ fn figure(sim: &Simulation, f: &FigureSpec) -> Result<LinePlot, ReportError> {
     Ok(plot)
 }
 
-/// Writes the simulation of design `name` (read from `source`) into `out`, replaced
-/// whole on success; returns the final path.
+/// Writes a simulation's `timeseries.csv`, `summary.json` (with the design's `name`
+/// and `source`) and one PNG per figure into `dir`; returns the "Run" section that
+/// shows them.
 ///
 /// # Errors
 /// [`ReportError`] for I/O or drawing failures, or a figure naming a missing column.
-pub fn write_simulation(
-    out: &Destination,
+pub fn simulation_section(
+    dir: &ReportDir,
     name: &str,
     source: &str,
     sim: &Simulation,
-) -> Result<PathBuf, ReportError> {
-    let dir = ReportDir::create(out)?;
+) -> Result<Section, ReportError> {
     dir.write("timeseries.csv", sim.timeseries.to_csv().as_bytes())?;
     let mut summary = sim.summary.clone();
     summary.insert("design".into(), name.into());
@@ -142,6 +142,22 @@ pub fn write_simulation(
         dir.write_png_with(&f.file, |p| plot.write_png(p))?;
         section = section.figure(f.file.clone(), f.title.clone());
     }
+    Ok(section)
+}
+
+/// Writes the simulation of design `name` (read from `source`) into `out`, replaced
+/// whole on success; returns the final path.
+///
+/// # Errors
+/// [`ReportError`] for I/O or drawing failures, or a figure naming a missing column.
+pub fn write_simulation(
+    out: &Destination,
+    name: &str,
+    source: &str,
+    sim: &Simulation,
+) -> Result<PathBuf, ReportError> {
+    let dir = ReportDir::create(out)?;
+    let section = simulation_section(&dir, name, source, sim)?;
     Index::new(format!("agon simulate: {name}"))
         .section(Section::new("Design").paragraph(format!("Design file: {source}.")))
         .section(section)

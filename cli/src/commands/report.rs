@@ -1,9 +1,25 @@
-//! `agon report`: run a design and write its report folder.
+//! `agon report`: run a design through the report's stages and write its folder.
+//!
+//! The report is a list of stages, each producing sections of the index or an error:
+//! `plant` (the design's parameters), `simulation` (the closed-loop runs, their
+//! figures and checked properties), `workspace` (the wrench-feasible map, tendon rigs
+//! with a `[workspace]` request) and `reproduction` (the papers' rows for the design).
+//! Synthesis (gain tables, pole maps) and verification (verdicts with margin maps) get
+//! their own stages between `plant` and `simulation` when they are written; a stage
+//! that does not apply to a plan is not run. A stage that fails becomes a section
+//! "<stage>: failed" with its error; the other stages stay, the folder is still written
+//! (replaced whole) and the command exits 3. The title block (first section) and
+//! `run-info.json` say which design (path and SHA-256 of its text), toolkit version,
+//! date, seed and each stage's wall time; nothing else in the folder depends on the
+//! clock, so two runs of one design give byte-identical tables and figures.
 
 use std::path::PathBuf;
+use std::time::Instant;
 
 use anyhow::Context;
 use clap::Args;
+
+use agon_reports::{ReportDir, Section};
 
 use crate::Outcome;
 
@@ -22,43 +38,283 @@ pub struct ReportArgs {
     force: bool,
 }
 
-/// Runs the command: simulate, check, write. Exit 1 when a checked property fails.
+/// A stage of the report, in the order the index shows them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Stage {
+    /// The design's parameters.
+    Plant,
+    /// The closed-loop runs: figures, data files, checked properties.
+    Simulation,
+    /// The wrench-feasible workspace map.
+    Workspace,
+    /// The papers' claims against our runs.
+    Reproduction,
+}
+
+impl Stage {
+    fn name(self) -> &'static str {
+        match self {
+            Stage::Plant => "plant",
+            Stage::Simulation => "simulation",
+            Stage::Workspace => "workspace",
+            Stage::Reproduction => "reproduction",
+        }
+    }
+
+    /// The stages that apply to `design`'s plan, in order.
+    fn for_design(design: &agon_design::Design) -> Vec<Stage> {
+        if matches!(design.plan, agon_design::Plan::Stiff) {
+            vec![
+                Stage::Plant,
+                Stage::Simulation,
+                Stage::Workspace,
+                Stage::Reproduction,
+            ]
+        } else {
+            vec![Stage::Plant, Stage::Simulation]
+        }
+    }
+}
+
+/// What the stages share: the design, the folder being staged, and the stiff rig's
+/// review (its runs feed the simulation and reproduction stages).
+struct Shared<'a> {
+    design: &'a agon_design::Design,
+    dir: &'a ReportDir,
+    comparisons: Option<Vec<agon_verify::PaperComparison>>,
+    /// Whether the design's own run satisfies every checked property.
+    properties_hold: bool,
+    /// Lines for standard output.
+    text: String,
+}
+
+/// Runs the command: every stage, then the title block, tables and index. Exit 1 when
+/// a checked property fails, 3 when a stage failed (its section says why).
 pub fn run(args: &ReportArgs) -> anyhow::Result<Outcome> {
     let dest = agon_reports::Destination::new(&args.out, args.force)
         .map_err(|e| anyhow::anyhow!("--out {e}"))?;
     let design = super::read_design(args.design.as_deref())?;
-    if !matches!(design.plan, agon_design::Plan::Stiff) {
-        // Decentralized control, the elastic rig's composite law and the chains'
-        // laws: their run's samples, summary and figures (the design review of a
-        // stiff rig, with its workspace map and paper rows, is the stiff plan's).
-        let sim = agon_design::simulate(&design)
-            .with_context(|| format!("invalid design {}", design.source))?;
-        let dir = agon_reports::write_simulation(&dest, &design.name, &design.source, &sim)?;
-        super::out(&format!(
-            "design {} ({}): {}
-report written to {}
-",
-            design.name,
-            design.source,
-            design.plan.name(),
-            dir.display()
-        ))?;
-        return Ok(Outcome::Ok);
-    }
-    let review = agon_verify::review(&design.setup)
-        .with_context(|| format!("invalid design {}", design.source))?;
-    let workspace = super::workspace_map(&design)?.map(|map| {
-        let caption = agon_reports::workspace_caption(&design);
-        (map, caption)
-    });
-    let report = agon_reports::DesignReport {
+    let text = design_text(args.design.as_deref())?;
+    let dir = ReportDir::create(&dest)?;
+    let stages = Stage::for_design(&design);
+    let bar = progress_bar(stages.len());
+    let mut cx = Shared {
         design: &design,
-        main: review.main,
-        extra: review.extra,
-        comparisons: review.comparisons,
-        workspace,
+        dir: &dir,
+        comparisons: None,
+        properties_hold: true,
+        text: format!("design {} ({})\n", design.name, design.source),
     };
-    let dir = agon_reports::write_design_report(&dest, &report)?;
+    let mut sections = Vec::new();
+    let mut times: Vec<(&'static str, f64, bool)> = Vec::new();
+    for stage in stages {
+        if let Some(b) = &bar {
+            b.set_message(stage.name());
+        }
+        let t0 = Instant::now();
+        let result = run_stage(stage, &mut cx);
+        let ok = result.is_ok();
+        match result {
+            Ok(s) => sections.extend(s),
+            Err(e) => {
+                let msg = format!("{e:#}");
+                eprintln!("agon: stage {} failed: {msg}", stage.name());
+                sections.push(
+                    Section::new(format!("{}: failed", stage.name()))
+                        .paragraph(format!("The {} stage failed: {msg}", stage.name())),
+                );
+            }
+        }
+        times.push((stage.name(), t0.elapsed().as_secs_f64(), ok));
+        if let Some(b) = &bar {
+            b.inc(1);
+        }
+    }
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    agon_reports::write_section_tables(&dir, &mut sections)?;
+    let seed = design
+        .verify
+        .seed
+        .unwrap_or(agon_verify::SampleOptions::default().seed);
+    let info = RunInfo {
+        design_file: design.source.clone(),
+        sha256: sha256_hex(text.as_bytes()),
+        version: env!("CARGO_PKG_VERSION"),
+        written_utc: agon_reports::utc_now(),
+        seed,
+        stages: times,
+    };
+    let mut index = agon_reports::Index::new(format!("agon design report: {}", design.name))
+        .section(info.title_section());
+    for s in sections {
+        index = index.section(s);
+    }
+    index.write_to(&dir)?;
+    dir.write(agon_reports::RUN_INFO, info.json().as_bytes())?;
+    let failed: Vec<&str> = info.stages.iter().filter(|s| !s.2).map(|s| s.0).collect();
+    let properties_hold = cx.properties_hold;
+    let mut out = cx.text;
+    let path = dir.commit()?;
+    if !failed.is_empty() {
+        out.push_str(&format!("failed stages: {}\n", failed.join(", ")));
+    }
+    out.push_str(&format!("report written to {}\n", path.display()));
+    super::out(&out)?;
+    Ok(if !failed.is_empty() {
+        Outcome::StageFailed
+    } else if properties_hold {
+        Outcome::Ok
+    } else {
+        Outcome::PropertyFails
+    })
+}
+
+/// The design file's text (the built-in thesis rig's for no file), for its digest.
+fn design_text(path: Option<&std::path::Path>) -> anyhow::Result<String> {
+    match path {
+        Some(p) => std::fs::read_to_string(p).with_context(|| format!("{}", p.display())),
+        None => Ok(agon_design::THESIS_RIG_TOML.to_string()),
+    }
+}
+
+/// SHA-256 (FIPS 180-4) of `bytes`, as 64 lower-case hex digits.
+fn sha256_hex(bytes: &[u8]) -> String {
+    use sha2::Digest;
+    sha2::Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+/// What the title block and `run-info.json` say about the run.
+struct RunInfo {
+    design_file: String,
+    sha256: String,
+    version: &'static str,
+    written_utc: String,
+    seed: u64,
+    /// (stage, wall time in s, whether it succeeded).
+    stages: Vec<(&'static str, f64, bool)>,
+}
+
+/// The title block's line with the date; the only other line that changes between
+/// two runs of one design is [`TIMES_PREFIX`]'s.
+pub const DATE_PREFIX: &str = "Date (UTC): ";
+/// The title block's line with the stages' wall times.
+pub const TIMES_PREFIX: &str = "Stage wall times: ";
+
+impl RunInfo {
+    fn title_section(&self) -> Section {
+        let times: Vec<String> = self
+            .stages
+            .iter()
+            .map(|(name, t, ok)| format!("{name} {t:.3} s{}", if *ok { "" } else { " (failed)" }))
+            .collect();
+        Section::new("Title")
+            .paragraph(format!("Design file: {}", self.design_file))
+            .paragraph(format!("SHA-256 of the design text: {}", self.sha256))
+            .paragraph(format!("Toolkit: agon {}", self.version))
+            .paragraph(format!("Seed of the samplers: {}", self.seed))
+            .paragraph(format!("{DATE_PREFIX}{}", self.written_utc))
+            .paragraph(format!("{TIMES_PREFIX}{}", times.join(", ")))
+    }
+
+    fn json(&self) -> String {
+        let stages: Vec<serde_json::Value> = self
+            .stages
+            .iter()
+            .map(|(name, t, ok)| serde_json::json!({ "stage": name, "wall_time_s": t, "ok": ok }))
+            .collect();
+        let info = serde_json::json!({
+            "tool": "agon",
+            "version": self.version,
+            "written_utc": self.written_utc,
+            "design_file": self.design_file,
+            "design_sha256": self.sha256,
+            "seed": self.seed,
+            "stages": stages,
+        });
+        format!("{info:#}\n")
+    }
+}
+
+/// A bar on stderr, one tick per stage, only when stderr is a terminal.
+fn progress_bar(len: usize) -> Option<indicatif::ProgressBar> {
+    use std::io::IsTerminal;
+    if !std::io::stderr().is_terminal() {
+        return None;
+    }
+    let b = indicatif::ProgressBar::new(len as u64);
+    if let Ok(style) = indicatif::ProgressStyle::with_template("{bar:30} {pos}/{len} {msg}") {
+        b.set_style(style);
+    }
+    Some(b)
+}
+
+fn run_stage(stage: Stage, cx: &mut Shared<'_>) -> anyhow::Result<Vec<Section>> {
+    let design = cx.design;
+    match stage {
+        Stage::Plant => Ok(vec![agon_reports::plant_section(design)?]),
+        Stage::Simulation if matches!(design.plan, agon_design::Plan::Stiff) => {
+            let review = agon_verify::review(&design.setup)
+                .with_context(|| format!("invalid design {}", design.source))?;
+            let report = agon_reports::DesignReport {
+                design,
+                main: review.main,
+                extra: review.extra,
+                comparisons: review.comparisons,
+                workspace: None,
+            };
+            let sections = agon_reports::stiff_run_sections(cx.dir, &report)?;
+            cx.properties_hold = report.main.check.all_hold();
+            cx.text.push_str(&scenario_lines(&report));
+            cx.comparisons = Some(report.comparisons);
+            Ok(sections)
+        }
+        Stage::Simulation => {
+            // Decentralized control, the elastic rig's composite law and the chains'
+            // laws: their run's samples, summary and figures.
+            let sim = agon_design::simulate(design)
+                .with_context(|| format!("invalid design {}", design.source))?;
+            cx.text.push_str(&format!("plan: {}\n", design.plan.name()));
+            Ok(vec![agon_reports::simulation_section(
+                cx.dir,
+                &design.name,
+                &design.source,
+                &sim,
+            )?])
+        }
+        Stage::Workspace => match super::workspace_map(design)? {
+            Some(map) => Ok(vec![agon_reports::workspace_map_section(
+                cx.dir,
+                &map,
+                &agon_reports::workspace_caption(design),
+            )?]),
+            None => Ok(Vec::new()),
+        },
+        Stage::Reproduction => {
+            let comparisons = cx
+                .comparisons
+                .as_ref()
+                .context("the paper's rows need the simulation stage's runs, which failed")?;
+            let mut lines = String::from("paper vs ours:\n");
+            for c in comparisons {
+                let mark = if c.agrees { "agrees" } else { "differs" };
+                lines.push_str(&format!(
+                    "  {} {}: paper \"{}\", ours {} ({mark})\n",
+                    c.id, c.quantity, c.paper, c.ours
+                ));
+            }
+            cx.text.push_str(&lines);
+            Ok(vec![agon_reports::comparison_section(comparisons)?])
+        }
+    }
+}
+
+/// The stdout lines of a stiff design's runs: end, figures of merit, properties.
+fn scenario_lines(report: &agon_reports::DesignReport<'_>) -> String {
     let mut text = String::new();
     macro_rules! line {
         ($($t:tt)*) => {{
@@ -66,7 +322,6 @@ report written to {}
             text.push('\n');
         }};
     }
-    line!("design {} ({})", design.name, design.source);
     for sc in std::iter::once(&report.main).chain(&report.extra) {
         let s = &sc.check.summary;
         line!("{}: {}", sc.title, sc.run.end.reason);
@@ -104,22 +359,5 @@ report written to {}
             }
         }
     }
-    line!("paper vs ours:");
-    for c in &report.comparisons {
-        let mark = if c.agrees { "agrees" } else { "differs" };
-        line!(
-            "  {} {}: paper \"{}\", ours {} ({mark})",
-            c.id,
-            c.quantity,
-            c.paper,
-            c.ours
-        );
-    }
-    line!("report written to {}", dir.display());
-    super::out(&text)?;
-    Ok(if report.main.check.all_hold() {
-        Outcome::Ok
-    } else {
-        Outcome::PropertyFails
-    })
+    text
 }

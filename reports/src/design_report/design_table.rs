@@ -8,6 +8,79 @@ use super::Design;
 use crate::error::ReportError;
 use crate::table::{Cell, Table};
 
+/// The link table of a chain: per joint its kind, axis, placement and the mass,
+/// centre of mass and principal-axes inertia diagonal of the link it carries.
+pub(super) fn link_table(chain: &agon_plant::SerialChain) -> Result<Table, ReportError> {
+    let v3 = |v: &nalgebra::Vector3<f64>| format!("({}, {}, {})", v.x, v.y, v.z);
+    let rows = chain
+        .joints()
+        .iter()
+        .zip(chain.links())
+        .map(|(j, l)| {
+            vec![
+                Cell::from(j.name.as_str()),
+                Cell::from(match j.kind {
+                    agon_plant::chain::JointKind::Revolute => "revolute [rad]",
+                    agon_plant::chain::JointKind::Prismatic => "prismatic [m]",
+                }),
+                Cell::Text(v3(&j.axis)),
+                Cell::Text(v3(&j.translation)),
+                Cell::from(l.name.as_str()),
+                Cell::from(l.mass),
+                Cell::Text(v3(&l.com)),
+                Cell::Text(format!(
+                    "({}, {}, {})",
+                    l.inertia[(0, 0)],
+                    l.inertia[(1, 1)],
+                    l.inertia[(2, 2)]
+                )),
+            ]
+        })
+        .collect();
+    Table::from_rows(
+        "Links",
+        [
+            "joint",
+            "kind",
+            "axis",
+            "origin in parent [m]",
+            "link",
+            "mass [kg]",
+            "centre of mass [m]",
+            "inertia diagonal [kg m^2]",
+        ],
+        rows,
+    )
+}
+
+/// The table of a chain design: plant, law and gains, start, reference, integrator.
+pub(super) fn arm_table(arm: &agon_design::plan::ArmPlan) -> Result<Table, ReportError> {
+    let mut rows: Vec<Vec<Cell>> = Vec::new();
+    let mut push = |k: &str, v: String| rows.push(vec![Cell::from(k), Cell::Text(v)]);
+    push(
+        "plant",
+        format!("serial chain, {} joints", arm.chain.joints().len()),
+    );
+    push("law", format!("{:?}", arm.law));
+    push("gains", format!("{:?}", arm.gains));
+    if let Some(d) = &arm.diagonal {
+        push("diagonal gains", format!("{d:?}"));
+    }
+    push("reference", format!("{:?}", arm.reference));
+    push(
+        "initial state",
+        format!("q0 = {:?}, qd0 = {:?}", arm.q0, arm.qd0),
+    );
+    push(
+        "integrator",
+        format!(
+            "{:?}, {:?}, output every {} s, {} s",
+            arm.integrator, arm.control, arm.output_step, arm.duration
+        ),
+    );
+    Table::from_rows("Design", ["item", "value"], rows)
+}
+
 pub(super) fn design_table(design: &Design) -> Result<Table, ReportError> {
     let mut rows: Vec<Vec<Cell>> = Vec::new();
     let mut push = |k: &str, v: String| rows.push(vec![Cell::from(k), Cell::Text(v)]);

@@ -52,35 +52,65 @@ fn scenario_json(sc: &Scenario) -> serde_json::Value {
     })
 }
 
-/// Writes the report folder `out`: `index.md`, `index.html`, `summary.json`,
-/// `summary.md`, `samples.csv` and the figures `path.png`, `radial_error.png`,
-/// `torques.png`, `tensions.png`, `voltages.png` of the main scenario, and the
-/// same figures prefixed by each extra scenario's slug. Everything is staged and
-/// swapped in at the end, so a failure leaves no partial folder and an old report intact.
+/// The plant section of a design: its description, the design file and the design
+/// table (plant, law and gains, allocation, bounds, motor, reference, start, integrator).
+///
+/// # Errors
+/// [`ReportError::Synth`] when the design's law cannot be built for its plant.
+pub fn plant_section(design: &Design) -> Result<Section, ReportError> {
+    if let agon_design::Plan::Arm(arm) = &design.plan {
+        return Ok(Section::new("Plant")
+            .paragraph(design.description.clone())
+            .paragraph(format!("Design file: {}.", design.source))
+            .table(design_table::arm_table(arm)?)
+            .table(design_table::link_table(&arm.chain)?));
+    }
+    Ok(Section::new("Plant")
+        .paragraph(design.description.clone())
+        .paragraph(format!("Design file: {}.", design.source))
+        .table(design_table(design)?))
+}
+
+/// The "paper vs ours" section: the papers' claims for this design against our runs.
+///
+/// # Errors
+/// [`ReportError::InvalidInput`] for a malformed row.
+pub fn comparison_section(comparisons: &[PaperComparison]) -> Result<Section, ReportError> {
+    Ok(Section::new("Paper vs ours")
+        .paragraph("Claims of the papers (docs/experiments.md in the agon repository) for this design, against our runs.")
+        .table(comparison_table(comparisons)?))
+}
+
+/// The wrench-feasible workspace section: draws `workspace.png`, writes
+/// `workspace.csv` into `dir` and returns the section (`what` says what the map shows).
+///
+/// # Errors
+/// Drawing and I/O failures.
+pub fn workspace_map_section(
+    dir: &ReportDir,
+    map: &agon_synth::WrenchFeasibleMap,
+    what: &str,
+) -> Result<Section, ReportError> {
+    workspace_section(dir, map, what)
+}
+
+/// The runs of a stiff design's review: one section per scenario (its figures `path.png`,
+/// `radial_error.png`, `torques.png`, `tensions.png`, `voltages.png`, prefixed by the
+/// scenario's slug for the extra ones, and its samples file), `summary.md`,
+/// `summary.json` and the section that says what the data files hold.
 ///
 /// # Errors
 /// [`ReportError`] for I/O or drawing failures, or a scenario without samples.
-pub fn write_design_report(
-    out: &Destination,
+pub fn stiff_run_sections(
+    dir: &ReportDir,
     report: &DesignReport<'_>,
-) -> Result<PathBuf, ReportError> {
-    let dir = ReportDir::create(out)?;
+) -> Result<Vec<Section>, ReportError> {
     let design_t = design_table(report.design)?;
     let comparisons = comparison_table(&report.comparisons)?;
-    let mut index = Index::new(format!("agon design report: {}", report.design.name)).section(
-        Section::new("Design")
-            .paragraph(report.design.description.clone())
-            .paragraph(format!("Design file: {}.", report.design.source))
-            .table(design_t.clone()),
-    );
-    index = index.section(
-        Section::new("Paper vs ours")
-            .paragraph("Claims of the papers (docs/experiments.md in the agon repository) for this design, against our runs below.")
-            .table(comparisons.clone()),
-    );
+    let mut sections = Vec::new();
     let mut md = format!("{}\n\n", design_t.to_markdown());
     for sc in std::iter::once(&report.main).chain(&report.extra) {
-        index = index.section(scenario_section(&dir, report.design, sc)?);
+        sections.push(scenario_section(dir, report.design, sc)?);
         md.push_str(&format!(
             "{}\n\n{}\n\n",
             summary_table(sc)?.to_markdown(),
@@ -89,9 +119,6 @@ pub fn write_design_report(
     }
     md.push_str(&comparisons.to_markdown());
     dir.write("summary.md", md.as_bytes())?;
-    if let Some((map, what)) = &report.workspace {
-        index = index.section(workspace_section(&dir, map, what)?);
-    }
     let main = &report.main;
     let json = serde_json::json!({
         "design": report.design.name,
@@ -110,9 +137,39 @@ pub fn write_design_report(
         reason: e.to_string(),
     })?;
     dir.write("summary.json", text.as_bytes())?;
-    index = index.section(Section::new("Data").paragraph(
+    sections.push(Section::new("Data").paragraph(
         "samples.csv (and <scenario>-samples.csv) hold every output sample: time, state, reference, errors, torques, tensions, voltages. summary.json holds the figures of merit and checked properties of every scenario.",
     ));
+    Ok(sections)
+}
+
+/// Writes the report folder `out`: `index.md`, `index.html`, `summary.json`,
+/// `summary.md`, `samples.csv` and the figures `path.png`, `radial_error.png`,
+/// `torques.png`, `tensions.png`, `voltages.png` of the main scenario, and the
+/// same figures prefixed by each extra scenario's slug. Everything is staged and
+/// swapped in at the end, so a failure leaves no partial folder and an old report intact.
+///
+/// # Errors
+/// [`ReportError`] for I/O or drawing failures, or a scenario without samples.
+pub fn write_design_report(
+    out: &Destination,
+    report: &DesignReport<'_>,
+) -> Result<PathBuf, ReportError> {
+    let dir = ReportDir::create(out)?;
+    let mut index = Index::new(format!("agon design report: {}", report.design.name))
+        .section(plant_section(report.design)?)
+        .section(comparison_section(&report.comparisons)?);
+    let mut runs = stiff_run_sections(&dir, report)?;
+    let data = runs.pop();
+    for s in runs {
+        index = index.section(s);
+    }
+    if let Some((map, what)) = &report.workspace {
+        index = index.section(workspace_section(&dir, map, what)?);
+    }
+    if let Some(data) = data {
+        index = index.section(data);
+    }
     index.write_to(&dir)?;
     dir.commit()
 }

@@ -29,4 +29,4 @@ pub use atomic::write_atomic;
 pub use destination::{Destination, RUN_INFO};
 pub(crate) use names::temp_sibling;
 pub use registry::abandon_staging;
-pub use report_dir::ReportDir;
+pub use report_dir::{utc_now, ReportDir};

@@ -176,13 +176,10 @@ impl ReportDir {
     pub fn commit(mut self) -> Result<PathBuf, ReportError> {
         let marker = self.staging.join(RUN_INFO);
         if !marker.exists() {
-            let now = std::time::SystemTime::now()
-                .duration_since(std::time::UNIX_EPOCH)
-                .map_or(0, |d| d.as_secs());
             let info = serde_json::json!({
                 "tool": "agon",
                 "version": env!("CARGO_PKG_VERSION"),
-                "written_utc": utc_timestamp(now),
+                "written_utc": utc_now(),
             });
             let text = format!("{info:#}\n");
             self.write(RUN_INFO, text.as_bytes())?;
@@ -224,6 +221,15 @@ impl Drop for ReportDir {
             unregister(&mut guard, &self.staging);
         }
     }
+}
+
+/// The current time (UTC) as `YYYY-MM-DDTHH:MM:SSZ`, as `run-info.json`'s
+/// `written_utc` gives it (the Unix epoch if the clock is before it).
+pub fn utc_now() -> String {
+    let now = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs());
+    utc_timestamp(now)
 }
 
 /// Seconds since the Unix epoch as `YYYY-MM-DDTHH:MM:SSZ` (proleptic Gregorian, UTC;
