@@ -15,12 +15,15 @@ const MAX_SLUG: usize = 40;
 ///
 /// ```
 /// assert_eq!(agon_reports::table_slug("Paper vs ours"), "paper-vs-ours");
-/// assert_eq!(agon_reports::table_slug("Summary: step (4 cm)"), "summary-step-4-cm");
+/// assert_eq!(agon_reports::table_slug("Summary: step"), "summary-step");
+/// assert_eq!(agon_reports::table_slug("Checked properties (worst sample)"), "checked-properties");
 /// assert_eq!(agon_reports::table_slug("  "), "table");
 /// ```
 pub fn table_slug(title: &str) -> String {
-    let mut out = String::with_capacity(title.len());
-    for c in title.chars() {
+    // A parenthesized explanation is not part of the name.
+    let name = title.split('(').next().unwrap_or(title);
+    let mut out = String::with_capacity(name.len());
+    for c in name.chars() {
         if c.is_ascii_alphanumeric() {
             out.push(c.to_ascii_lowercase());
         } else if !out.is_empty() && !out.ends_with('-') {

@@ -256,7 +256,20 @@ fn progress_bar(len: usize) -> Option<indicatif::ProgressBar> {
 fn run_stage(stage: Stage, cx: &mut Shared<'_>) -> anyhow::Result<Vec<Section>> {
     let design = cx.design;
     match stage {
-        Stage::Plant => Ok(vec![agon_reports::plant_section(design)?]),
+        Stage::Plant => {
+            // The map only outlines the region here; the workspace stage draws it whole
+            // and reports its error, so a map that fails leaves the drawing without it.
+            let map = if matches!(design.plan, agon_design::Plan::Arm(_)) {
+                None
+            } else {
+                super::workspace_map(design).ok().flatten()
+            };
+            Ok(vec![agon_reports::plant_section(
+                cx.dir,
+                design,
+                map.as_ref(),
+            )?])
+        }
         Stage::Simulation if matches!(design.plan, agon_design::Plan::Stiff) => {
             let review = agon_verify::review(&design.setup)
                 .with_context(|| format!("invalid design {}", design.source))?;

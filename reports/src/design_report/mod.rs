@@ -6,6 +6,7 @@
 //! - `workspace.rs`: the wrench-feasible workspace map.
 
 mod design_table;
+mod plant_drawing;
 mod scenario;
 mod tables;
 mod workspace;
@@ -52,23 +53,52 @@ fn scenario_json(sc: &Scenario) -> serde_json::Value {
     })
 }
 
-/// The plant section of a design: its description, the design file and the design
-/// table (plant, law and gains, allocation, bounds, motor, reference, start, integrator).
+/// The plant section of a design: its description, the design file, the design table
+/// (plant, law and gains, allocation, bounds, motor, reference, start, integrator; for a
+/// chain also the link table) and the drawing `plant.png`: a tendon rig's passage
+/// points, tendons at the start and, given its workspace `map`, the outline of the
+/// wrench-feasible region; a chain's links at the start with its reach.
 ///
 /// # Errors
-/// [`ReportError::Synth`] when the design's law cannot be built for its plant.
-pub fn plant_section(design: &Design) -> Result<Section, ReportError> {
-    if let agon_design::Plan::Arm(arm) = &design.plan {
-        return Ok(Section::new("Plant")
-            .paragraph(design.description.clone())
-            .paragraph(format!("Design file: {}.", design.source))
-            .table(design_table::arm_table(arm)?)
-            .table(design_table::link_table(&arm.chain)?));
-    }
-    Ok(Section::new("Plant")
+/// [`ReportError::Synth`] when the design's law cannot be built for its plant; drawing
+/// and I/O failures.
+pub fn plant_section(
+    dir: &ReportDir,
+    design: &Design,
+    map: Option<&agon_synth::WrenchFeasibleMap>,
+) -> Result<Section, ReportError> {
+    let section = Section::new("Plant")
         .paragraph(design.description.clone())
-        .paragraph(format!("Design file: {}.", design.source))
-        .table(design_table(design)?))
+        .paragraph(format!("Design file: {}.", design.source));
+    if let agon_design::Plan::Arm(arm) = &design.plan {
+        plant_drawing::chain_drawing(dir, &arm.chain, &arm.output, &arm.q0)?;
+        return Ok(section
+            .table(design_table::arm_table(arm)?)
+            .table(design_table::link_table(&arm.chain)?)
+            .figure(
+                plant_drawing::PLANT_PNG,
+                "The chain's links at the start q0 (joint origins and the tip of the output map), projected on the plane it spreads most in, with the reach circle about the first joint.",
+            ));
+    }
+    let section = section.table(design_table(design)?);
+    let geometry = match &design.setup.plant {
+        agon_plant::PlantModel::TendonStiff(p) => Some(&p.geometry),
+        agon_plant::PlantModel::TendonElastic(p) => Some(&p.geometry),
+        agon_plant::PlantModel::Chain { .. } => None,
+    };
+    let (Some(g), [x0, y0, ..]) = (geometry, design.setup.q0.as_slice()) else {
+        return Ok(section);
+    };
+    let points: Vec<[f64; 2]> = g.passage_points().iter().map(|b| [b.x, b.y]).collect();
+    plant_drawing::tendon_rig_drawing(dir, &points, [*x0, *y0], map)?;
+    Ok(section.figure(
+        plant_drawing::PLANT_PNG,
+        if map.is_some() {
+            "The rig: passage points b_i, the tendons from the workpiece at the start q0, and the boundary of the wrench-feasible region (margin 0, as in workspace.png)."
+        } else {
+            "The rig: passage points b_i and the tendons from the workpiece at the start q0."
+        },
+    ))
 }
 
 /// The "paper vs ours" section: the papers' claims for this design against our runs.
@@ -157,7 +187,11 @@ pub fn write_design_report(
 ) -> Result<PathBuf, ReportError> {
     let dir = ReportDir::create(out)?;
     let mut index = Index::new(format!("agon design report: {}", report.design.name))
-        .section(plant_section(report.design)?)
+        .section(plant_section(
+            &dir,
+            report.design,
+            report.workspace.as_ref().map(|w| &w.0),
+        )?)
         .section(comparison_section(&report.comparisons)?);
     let mut runs = stiff_run_sections(&dir, report)?;
     let data = runs.pop();
