@@ -312,6 +312,10 @@ fn run_stage(stage: Stage, cx: &mut Shared<'_>) -> anyhow::Result<Vec<Section>> 
                 .comparisons
                 .as_ref()
                 .context("the paper's rows need the simulation stage's runs, which failed")?;
+            if comparisons.is_empty() {
+                // No row of the papers is computed from this design's runs.
+                return Ok(Vec::new());
+            }
             let mut lines = String::from("paper vs ours:\n");
             for c in comparisons {
                 let mark = if c.agrees { "agrees" } else { "differs" };
