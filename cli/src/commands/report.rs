@@ -36,6 +36,10 @@ pub struct ReportArgs {
     /// Also replace a non-empty folder that agon did not write (never a file or device).
     #[arg(long)]
     force: bool,
+    /// Report every shipped design (designs/, one sub-folder each) and the whole
+    /// paper-vs-ours table of `agon reproduce` in the top index.
+    #[arg(long, conflicts_with = "design")]
+    all: bool,
 }
 
 /// A stage of the report, in the order the index shows them.
@@ -61,9 +65,12 @@ impl Stage {
         }
     }
 
-    /// The stages that apply to `design`'s plan, in order.
-    fn for_design(design: &agon_design::Design) -> Vec<Stage> {
-        if matches!(design.plan, agon_design::Plan::Stiff) {
+    /// The stages that apply to `design`'s plan, in order (`rows`: the papers' rows
+    /// are known, so every plan gets a reproduction stage).
+    fn for_design(design: &agon_design::Design, rows: bool) -> Vec<Stage> {
+        if rows && !matches!(design.plan, agon_design::Plan::Stiff) {
+            vec![Stage::Plant, Stage::Simulation, Stage::Reproduction]
+        } else if matches!(design.plan, agon_design::Plan::Stiff) {
             vec![
                 Stage::Plant,
                 Stage::Simulation,
@@ -82,10 +89,34 @@ struct Shared<'a> {
     design: &'a agon_design::Design,
     dir: &'a ReportDir,
     comparisons: Option<Vec<agon_verify::PaperComparison>>,
+    /// The rows of `agon reproduce` (with `--all`), of every design.
+    rows: Option<&'a [agon_verify::ReproRow]>,
     /// Whether the design's own run satisfies every checked property.
     properties_hold: bool,
     /// Lines for standard output.
     text: String,
+}
+
+/// What one design's report came to.
+struct Written {
+    /// Names of the stages that failed.
+    failed: Vec<&'static str>,
+    /// Whether every checked property of the design's own run holds.
+    properties_hold: bool,
+    /// Lines for standard output.
+    text: String,
+}
+
+impl Written {
+    fn outcome(&self) -> Outcome {
+        if !self.failed.is_empty() {
+            Outcome::StageFailed
+        } else if self.properties_hold {
+            Outcome::Ok
+        } else {
+            Outcome::PropertyFails
+        }
+    }
 }
 
 /// Runs the command: every stage, then the title block, tables and index. Exit 1 when
@@ -93,15 +124,144 @@ struct Shared<'a> {
 pub fn run(args: &ReportArgs) -> anyhow::Result<Outcome> {
     let dest = agon_reports::Destination::new(&args.out, args.force)
         .map_err(|e| anyhow::anyhow!("--out {e}"))?;
+    if args.all {
+        return run_all(&dest);
+    }
     let design = super::read_design(args.design.as_deref())?;
     let text = design_text(args.design.as_deref())?;
     let dir = ReportDir::create(&dest)?;
-    let stages = Stage::for_design(&design);
+    let written = write_report(&dir, &design, &text, None)?;
+    let path = dir.commit()?;
+    let mut out = written.text.clone();
+    if !written.failed.is_empty() {
+        out.push_str(&format!("failed stages: {}\n", written.failed.join(", ")));
+    }
+    out.push_str(&format!("report written to {}\n", path.display()));
+    super::out(&out)?;
+    Ok(written.outcome())
+}
+
+/// `--all`: the rows of `agon reproduce`, then one report per shipped design in its
+/// own sub-folder (each with the rows that come from it), and a top index with the
+/// whole table; the whole folder is replaced at once.
+fn run_all(dest: &agon_reports::Destination) -> anyhow::Result<Outcome> {
+    let rows = agon_design::reproduce::reproduce(&|id| {
+        if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+            eprint!("\rreproducing {id}...   ");
+        }
+    })?;
+    if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+        eprint!("\r                      \r");
+    }
+    let dir = ReportDir::create(dest)?;
+    let mut designs = Vec::new();
+    let mut worst = Outcome::Ok;
+    let mut out = String::new();
+    for (name, text) in agon_design::DESIGN_PRESETS {
+        let design = agon_design::reproduce::shipped(name)?;
+        // A sub-folder staged and committed inside the top folder's staging folder.
+        let sub = agon_reports::Destination::new(dir.path().join(name), false)
+            .map_err(|e| anyhow::anyhow!("{name}: {e}"))?;
+        let subdir = ReportDir::create(&sub)?;
+        let written = write_report(&subdir, &design, text, Some(&rows))?;
+        subdir.commit()?;
+        let status = if !written.failed.is_empty() {
+            format!("failed stages: {}", written.failed.join(", "))
+        } else if written.properties_hold {
+            "ok".to_string()
+        } else {
+            "a checked property fails".to_string()
+        };
+        out.push_str(&format!("{name}: {status}\n"));
+        worst = match (worst, written.outcome()) {
+            (Outcome::StageFailed, _) | (_, Outcome::StageFailed) => Outcome::StageFailed,
+            (Outcome::PropertyFails, _) | (_, Outcome::PropertyFails) => Outcome::PropertyFails,
+            _ => Outcome::Ok,
+        };
+        designs.push(vec![
+            agon_reports::Cell::from(*name),
+            agon_reports::Cell::Text(format!("{name}/index.html")),
+            agon_reports::Cell::Text(status),
+        ]);
+    }
+    let mut sections = vec![
+        Section::new("Designs")
+            .paragraph("One report per shipped design (designs/ in the agon repository), each in its own folder.")
+            .table(agon_reports::Table::from_rows(
+                "Shipped designs",
+                ["design", "report", "status"],
+                designs,
+            )?),
+        Section::new("Reproduction")
+            .paragraph("Every row of docs/experiments.md from the shipped designs, as agon reproduce gives it: the paper's claim beside ours; expected = false where our model cannot give the paper's result and the note says why.")
+            .table(repro_table(
+                "Paper vs ours: every experiment",
+                &rows.iter().collect::<Vec<_>>(),
+            )?),
+    ];
+    agon_reports::write_section_tables(&dir, &mut sections)?;
+    let mut index = agon_reports::Index::new("agon design reports: every shipped design");
+    for s in sections {
+        index = index.section(s);
+    }
+    index.write_to(&dir)?;
+    let path = dir.commit()?;
+    out.push_str(&format!("reports written to {}\n", path.display()));
+    super::out(&out)?;
+    Ok(worst)
+}
+
+/// The rows of `agon reproduce` as a table.
+fn repro_table(
+    title: &str,
+    rows: &[&agon_verify::ReproRow],
+) -> anyhow::Result<agon_reports::Table> {
+    use agon_reports::Cell;
+    let cells = rows
+        .iter()
+        .map(|r| {
+            vec![
+                Cell::from(r.id.as_str()),
+                Cell::from(r.claim.as_str()),
+                Cell::from(r.paper.as_str()),
+                Cell::from(r.ours.as_str()),
+                Cell::from(if r.holds { "yes" } else { "no" }),
+                Cell::from(if r.expected { "yes" } else { "no" }),
+                Cell::from(r.design.as_str()),
+                Cell::from(r.note.as_str()),
+            ]
+        })
+        .collect();
+    Ok(agon_reports::Table::from_rows(
+        title,
+        [
+            "id", "claim", "paper", "ours", "holds", "expected", "design", "note",
+        ],
+        cells,
+    )?)
+}
+
+/// Whether row `r` is computed from design `name` (its `design` field lists the
+/// shipped designs, comma-separated).
+fn row_of(r: &agon_verify::ReproRow, name: &str) -> bool {
+    r.design.split(',').any(|d| d.trim() == name)
+}
+
+/// Runs every stage of `design` into `dir` (not committed) and writes its title block,
+/// tables, index and `run-info.json`.
+fn write_report(
+    dir: &ReportDir,
+    design: &agon_design::Design,
+    text: &str,
+    rows: Option<&[agon_verify::ReproRow]>,
+) -> anyhow::Result<Written> {
+    let stages = Stage::for_design(design, rows.is_some());
     let bar = progress_bar(stages.len());
     let mut cx = Shared {
-        design: &design,
-        dir: &dir,
+        design,
+        dir,
         comparisons: None,
+        rows,
         properties_hold: true,
         text: format!("design {} ({})\n", design.name, design.source),
     };
@@ -133,7 +293,7 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<Outcome> {
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    agon_reports::write_section_tables(&dir, &mut sections)?;
+    agon_reports::write_section_tables(dir, &mut sections)?;
     let seed = design
         .verify
         .seed
@@ -151,23 +311,13 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<Outcome> {
     for s in sections {
         index = index.section(s);
     }
-    index.write_to(&dir)?;
+    index.write_to(dir)?;
     dir.write(agon_reports::RUN_INFO, info.json().as_bytes())?;
-    let failed: Vec<&str> = info.stages.iter().filter(|s| !s.2).map(|s| s.0).collect();
-    let properties_hold = cx.properties_hold;
-    let mut out = cx.text;
-    let path = dir.commit()?;
-    if !failed.is_empty() {
-        out.push_str(&format!("failed stages: {}\n", failed.join(", ")));
-    }
-    out.push_str(&format!("report written to {}\n", path.display()));
-    super::out(&out)?;
-    Ok(if !failed.is_empty() {
-        Outcome::StageFailed
-    } else if properties_hold {
-        Outcome::Ok
-    } else {
-        Outcome::PropertyFails
+    let failed: Vec<&'static str> = info.stages.iter().filter(|s| !s.2).map(|s| s.0).collect();
+    Ok(Written {
+        failed,
+        properties_hold: cx.properties_hold,
+        text: cx.text,
     })
 }
 
@@ -307,6 +457,25 @@ fn run_stage(stage: Stage, cx: &mut Shared<'_>) -> anyhow::Result<Vec<Section>> 
             )?]),
             None => Ok(Vec::new()),
         },
+        Stage::Reproduction if cx.rows.is_some() => {
+            let rows: Vec<&agon_verify::ReproRow> = cx
+                .rows
+                .unwrap_or_default()
+                .iter()
+                .filter(|r| row_of(r, &design.name))
+                .collect();
+            let mut sections = Vec::new();
+            if !rows.is_empty() {
+                sections.push(Section::new("Reproduction")
+                    .paragraph("The rows of agon reproduce (docs/experiments.md) computed from this design: the paper's claim beside ours.")
+                    .table(repro_table("Paper vs ours: agon reproduce", &rows)?));
+            }
+            // A stiff rig's own Y1 comparisons of its runs, as without --all.
+            if let Some(c) = cx.comparisons.as_ref().filter(|c| !c.is_empty()) {
+                sections.push(agon_reports::comparison_section(c)?);
+            }
+            Ok(sections)
+        }
         Stage::Reproduction => {
             let comparisons = cx
                 .comparisons
@@ -377,4 +546,44 @@ fn scenario_lines(report: &agon_reports::DesignReport<'_>) -> String {
         }
     }
     text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// FIPS 180-2, appendix B.1: SHA-256("abc").
+    #[test]
+    fn the_digest_is_sha256() {
+        assert_eq!(
+            sha256_hex(b"abc"),
+            "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad"
+        );
+    }
+
+    /// A row lists its designs comma-separated; a design's report takes the rows that
+    /// name it exactly (y1-thesis-bias is not y1-thesis-bias-2, nor a prefix match).
+    #[test]
+    fn a_design_takes_the_rows_that_name_it() {
+        let row = |design: &str| agon_verify::ReproRow {
+            id: "Y1".into(),
+            claim: String::new(),
+            paper: String::new(),
+            ours: String::new(),
+            holds: true,
+            expected: true,
+            design: design.into(),
+            note: String::new(),
+        };
+        assert!(row_of(
+            &row("y1-thesis-bias, y1-computed-torque"),
+            "y1-computed-torque"
+        ));
+        assert!(row_of(&row("y13-step"), "y13-step"));
+        assert!(!row_of(&row("y13-step"), "y1"));
+        assert!(!row_of(
+            &row("(built in: the ta81-arm preset)"),
+            "t1-task-pd"
+        ));
+    }
 }
