@@ -805,3 +805,22 @@ mod tests {
         assert_eq!(Csv::parse("a\n1").unwrap().rows, [["1"]]);
     }
 }
+
+/// Copies the folder `from` (files and subfolders) to `to`: a report to damage in a
+/// test.
+///
+/// # Panics
+///
+/// On any I/O error (a test helper).
+pub fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap() {
+        let e = e.unwrap();
+        let (src, dst) = (e.path(), to.join(e.file_name()));
+        if src.is_dir() {
+            copy_dir(&src, &dst);
+        } else {
+            std::fs::copy(&src, &dst).unwrap();
+        }
+    }
+}

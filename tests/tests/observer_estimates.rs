@@ -9,6 +9,7 @@ use std::path::Path;
 use agon_design::{Design, Plan};
 use agon_reports::{render_simulation_figure, PALETTE};
 use agon_tests::cli::{run_in, scratch, shipped_design};
+use agon_tests::report_check::Png;
 use agon_verify::ObserverGain;
 
 fn design_path(name: &str) -> String {
@@ -21,16 +22,6 @@ fn design_path(name: &str) -> String {
 
 /// The columns every elastic run writes (an interface: unchanged by the observer's).
 const TENDON_COLUMNS: &str = "t,x,y,xd,yd,T1,T2,T3,T4,f1,f2,f3,f4,V1,V2,V3,V4";
-
-/// Width and height from the IHDR chunk, after checking the PNG signature.
-fn png_size(bytes: &[u8]) -> (u32, u32) {
-    assert!(bytes.len() > 33, "too short for a PNG");
-    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "PNG signature");
-    assert_eq!(&bytes[12..16], b"IHDR");
-    let w = u32::from_be_bytes([bytes[16], bytes[17], bytes[18], bytes[19]]);
-    let h = u32::from_be_bytes([bytes[20], bytes[21], bytes[22], bytes[23]]);
-    (w, h)
-}
 
 /// `observer = "lmi"` in a design file designs the LMI gain when the file is read (a
 /// given gain in the plan, 12 x 6, with what certifies it), and `agon simulate` and
@@ -75,7 +66,8 @@ fn lmi_design_writes_the_estimates_and_their_figure() {
         );
         let png = std::fs::read(dir.join("observer-estimates.png")).unwrap();
         // Four stacked panels of 220 px under a 40 px title, 800 px wide.
-        assert_eq!(png_size(&png), (800, 920));
+        let decoded = Png::decode(&png[..]).unwrap();
+        assert_eq!((decoded.width, decoded.height), (800, 920));
         // A blank image of that size compresses to a few kB; 18 lines, axes and text
         // make it far larger.
         assert!(

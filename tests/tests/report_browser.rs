@@ -19,7 +19,7 @@ use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
 use agon_tests::cli::{run_in, scratch};
-use agon_tests::report_check::{img_tags, percent_decode, tag_attr, Png};
+use agon_tests::report_check::{copy_dir, img_tags, percent_decode, tag_attr, Png};
 
 /// Chromium's executable, or why there is none.
 fn chromium() -> Result<PathBuf, String> {
@@ -115,20 +115,6 @@ fn image_marks(bin: &Path, work: &Path, page: &Path, tag: &str) -> (String, Stri
 fn say(line: &str) {
     use std::io::Write as _;
     let _ = writeln!(std::io::stderr(), "report_browser: {line}");
-}
-
-/// Copies the folder `from` (files and subfolders) to `to`.
-fn copy_dir(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).unwrap();
-    for e in std::fs::read_dir(from).unwrap() {
-        let e = e.unwrap();
-        let (src, dst) = (e.path(), to.join(e.file_name()));
-        if src.is_dir() {
-            copy_dir(&src, &dst);
-        } else {
-            std::fs::copy(&src, &dst).unwrap();
-        }
-    }
 }
 
 #[test]

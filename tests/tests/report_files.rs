@@ -17,8 +17,8 @@ use std::path::{Path, PathBuf};
 
 use agon_tests::cli::{run_in, scratch};
 use agon_tests::report_check::{
-    check_figures, check_tables, img_tags, md_images, percent_decode, read_json, table_file,
-    CheckedFigure, Csv,
+    check_figures, check_tables, copy_dir, img_tags, md_images, percent_decode, read_json,
+    table_file, CheckedFigure, Csv,
 };
 use serde_json::Value;
 
@@ -272,20 +272,6 @@ fn a_decentralized_report_is_complete_and_holds_the_librarys_numbers() {
     assert!(problems.is_empty(), "{}", problems.join("\n"));
     // Kept for inspection when a check fails.
     let _ = std::fs::remove_dir_all(dir.parent().unwrap());
-}
-
-/// Copies the folder `from` (files and subfolders) to `to`.
-fn copy_dir(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).unwrap();
-    for e in std::fs::read_dir(from).unwrap() {
-        let e = e.unwrap();
-        let (src, dst) = (e.path(), to.join(e.file_name()));
-        if src.is_dir() {
-            copy_dir(&src, &dst);
-        } else {
-            std::fs::copy(&src, &dst).unwrap();
-        }
-    }
 }
 
 /// The checks are not vacuous: on a copy of a good report with one figure missing,
