@@ -679,6 +679,25 @@ pub fn table_file(dir: &Path, name: &str) -> PathBuf {
     }
 }
 
+/// Copies the folder `from` (files and subfolders) to `to`: a report to damage in a
+/// test.
+///
+/// # Panics
+///
+/// On any I/O error (a test helper).
+pub fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap() {
+        let e = e.unwrap();
+        let (src, dst) = (e.path(), to.join(e.file_name()));
+        if src.is_dir() {
+            copy_dir(&src, &dst);
+        } else {
+            std::fs::copy(&src, &dst).unwrap();
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
@@ -803,24 +822,5 @@ mod tests {
         assert!(Csv::parse("a\nx\"y\n").is_err());
         // Without a final line end.
         assert_eq!(Csv::parse("a\n1").unwrap().rows, [["1"]]);
-    }
-}
-
-/// Copies the folder `from` (files and subfolders) to `to`: a report to damage in a
-/// test.
-///
-/// # Panics
-///
-/// On any I/O error (a test helper).
-pub fn copy_dir(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).unwrap();
-    for e in std::fs::read_dir(from).unwrap() {
-        let e = e.unwrap();
-        let (src, dst) = (e.path(), to.join(e.file_name()));
-        if src.is_dir() {
-            copy_dir(&src, &dst);
-        } else {
-            std::fs::copy(&src, &dst).unwrap();
-        }
     }
 }
