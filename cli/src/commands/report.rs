@@ -145,14 +145,7 @@ pub fn run(args: &ReportArgs) -> anyhow::Result<Outcome> {
 /// own sub-folder (each with the rows that come from it), and a top index with the
 /// whole table; the whole folder is replaced at once.
 fn run_all(dest: &agon_reports::Destination) -> anyhow::Result<Outcome> {
-    let rows = agon_design::reproduce::reproduce(&|id| {
-        if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
-            eprint!("\rreproducing {id}...   ");
-        }
-    })?;
-    if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
-        eprint!("\r                      \r");
-    }
+    let rows = super::reproduce::reproduce_with_progress()?;
     let dir = ReportDir::create(dest)?;
     let mut designs = Vec::new();
     let mut worst = Outcome::Ok;

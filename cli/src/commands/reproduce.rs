@@ -32,14 +32,7 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<Outcome> {
         ),
         None => None,
     };
-    let rows = agon_design::reproduce::reproduce(&|id| {
-        if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
-            eprint!("\rreproducing {id}...   ");
-        }
-    })?;
-    if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
-        eprint!("\r                      \r");
-    }
+    let rows = reproduce_with_progress()?;
     let json = serde_json::to_string_pretty(&serde_json::json!({ "rows": rows }))?;
     let md = format!(
         "# Paper vs ours\n\nEvery row of docs/experiments.md, from the shipped designs under designs/.\n\n{}",
@@ -61,4 +54,18 @@ pub fn run(args: &ReproduceArgs) -> anyhow::Result<Outcome> {
     } else {
         Outcome::PropertyFails
     })
+}
+
+/// Every row of `agon reproduce`, naming each experiment on stderr while it runs when
+/// stderr is a terminal (shared by `agon reproduce` and `agon report --all`).
+pub(crate) fn reproduce_with_progress() -> anyhow::Result<Vec<agon_verify::ReproRow>> {
+    let rows = agon_design::reproduce::reproduce(&|id| {
+        if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+            eprint!("\rreproducing {id}...   ");
+        }
+    })?;
+    if std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+        eprint!("\r                      \r");
+    }
+    Ok(rows)
 }
