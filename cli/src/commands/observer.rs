@@ -88,6 +88,17 @@ pub struct ObserverArgs {
     json: bool,
 }
 
+impl ObserverArgs {
+    /// The output format, `--json` being `--format json`.
+    fn table_format(&self) -> TableFormat {
+        if self.json {
+            TableFormat::Json
+        } else {
+            self.format
+        }
+    }
+}
+
 /// Parses `-20`, `-3+4i`, `-3-4i` (also with `j`).
 fn parse_pole(s: &str) -> anyhow::Result<(f64, f64)> {
     let t = s.trim();
@@ -182,11 +193,7 @@ pub fn run(args: &ObserverArgs) -> anyhow::Result<Outcome> {
         "pole_error": g.max_pole_error,
         "closed_form_discrepancy": g.closed_form_discrepancy,
     });
-    let format = if args.json {
-        TableFormat::Json
-    } else {
-        args.format
-    };
+    let format = args.table_format();
     emit(
         &format!(
             "Decentralized disturbance observer, s^3 + k1 s^2 + k2 s - (r/J) k3 (r = {r} m, J = {j} kg m^2) [Y97 (3.37)-(3.39)]"
@@ -538,11 +545,7 @@ fn emit_gain(
             t.status
         ),
     };
-    let format = if args.json {
-        TableFormat::Json
-    } else {
-        args.format
-    };
+    let format = args.table_format();
     emit(
         &format!(
             "Observer gain L ({}, {}): {verdict}; xhat' = F(q) xhat + L (y - H xhat) + G T (docs/models.md 4.6)",

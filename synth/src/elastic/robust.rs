@@ -247,11 +247,11 @@ pub fn design_lmi_observer(lpv: &ElasticLpv, o: &RobustObserverOptions) -> Resul
     let lmi_rate = lower.filter(|_| design.certified);
     // The rate the same (L, P) certifies at the polytope's vertices (SI): with vertex
     // LMIs it is the LMIs' own rate; after grid LMIs it may be lower (or none).
-    let vertex_matrices = poly.vertex_matrices();
+    // F_j - L H at the vertices, formed once for the rate and the margins.
+    let lh = &l * lpv.h();
+    let closed: Vec<DMatrix<f64>> = poly.vertex_matrices().iter().map(|f| f - &lh).collect();
     let region_rate = match (&p, lmi_rate) {
         (Some(p), Some(alpha)) => {
-            let closed: Vec<DMatrix<f64>> =
-                vertex_matrices.iter().map(|f| f - &l * lpv.h()).collect();
             match vertex_decay_rate(&closed, p) {
                 // The LMIs' rate holds at every vertex.
                 Some(v) if v > alpha => Some(alpha),
@@ -270,9 +270,9 @@ pub fn design_lmi_observer(lpv: &ElasticLpv, o: &RobustObserverOptions) -> Resul
     // The certificate at the polytope's vertices (SI) at the certified rate: all
     // positive means it holds on the whole region.
     let vertex_margins: Vec<f64> = match (&p, cert_alpha) {
-        (Some(p), Some(alpha)) => vertex_matrices
+        (Some(p), Some(alpha)) => closed
             .iter()
-            .map(|f| -certificate_lambda_max(&(f - &l * lpv.h()), p, alpha))
+            .map(|a| -certificate_lambda_max(a, p, alpha))
             .collect(),
         _ => Vec::new(),
     };
