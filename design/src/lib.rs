@@ -28,6 +28,7 @@ mod run;
 pub mod schema;
 mod setup;
 mod spans;
+pub mod synthesis;
 
 pub use design::{Design, THESIS_RIG_TOML};
 pub use error::{DesignError, Location};
@@ -43,3 +44,4 @@ pub use schema::{
 pub use setup::{
     VerifyDesign, WorkspaceDesign, MAX_SIM_SAMPLES, MAX_SIM_STEPS, MAX_VERIFY_SAMPLES,
 };
+pub use synthesis::{synthesis, Synthesis};

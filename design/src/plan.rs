@@ -685,7 +685,14 @@ fn lmi_observer(
                 .map_or("not evaluated".to_string(), |e| format!("{e:.3e}"))
         )
     };
+    let certificate = r.p.clone().map(|p| agon_verify::ObserverCertificate {
+        p,
+        decay,
+        region_radius: radius,
+        points: "the 5 x 5 grid of the region".into(),
+    });
     Ok(ObserverGain::Given {
+        certificate,
         l: r.l,
         about: format!(
             "lmi: one constant gain with P > 0 certifying decay rate {} 1/s over |x| + |y| <= {} m at the LMIs' grid points; the certificate {vertices}; frozen F(q) - L H has real parts <= {:.4} 1/s on the check grid",

@@ -47,6 +47,7 @@ pub mod error;
 pub mod gains;
 pub mod laws;
 pub(crate) mod linalg;
+pub mod linearize;
 pub mod lmi;
 pub mod lqr;
 pub mod lyapunov;

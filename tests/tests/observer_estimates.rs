@@ -32,7 +32,7 @@ fn lmi_design_writes_the_estimates_and_their_figure() {
     let Plan::Elastic(s) = &design.plan else {
         panic!("an elastic plan")
     };
-    let Some(ObserverGain::Given { l, about }) = &s.observer else {
+    let Some(ObserverGain::Given { l, about, .. }) = &s.observer else {
         panic!("a given (LMI) gain: {:?}", s.observer)
     };
     assert_eq!(l.shape(), (12, 6));

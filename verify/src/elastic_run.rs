@@ -49,7 +49,26 @@ pub enum ObserverGain {
         l: DMatrix<f64>,
         /// Where it came from and what certifies it, in words (for the summary).
         about: String,
+        /// The quadratic certificate the gain was designed with, when there is one.
+        certificate: Option<ObserverCertificate>,
     },
+}
+
+/// The quadratic certificate of an LMI observer design: `P > 0` with
+/// `(F(q) - L H)^T P + P (F(q) - L H) <= -2 alpha P` imposed at the design's LMI points of
+/// the region `|x| + |y| <= region_radius` (docs/models.md 4.6). Whether it holds on the
+/// whole region is a separate check (`agon_synth::elastic::robust::vertex_decay_rate` at
+/// the parameter polytope's vertices).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ObserverCertificate {
+    /// `P` (`nx x nx`, SI).
+    pub p: DMatrix<f64>,
+    /// The decay rate `alpha` (1/s) the LMIs imposed.
+    pub decay: f64,
+    /// The region's size `R` (m).
+    pub region_radius: f64,
+    /// Where the LMIs were imposed, in words (e.g. "the 5 x 5 grid").
+    pub points: String,
 }
 
 impl ObserverGain {

@@ -56,7 +56,7 @@ pub use decentralized_run::{
 };
 pub use elastic_run::{
     run_elastic, ElasticRow, ElasticRun, ElasticSample, ElasticSetup, ElasticSummary,
-    EstimationError, ObserverEstimate, ObserverGain, Pretension, SlackEvent,
+    EstimationError, ObserverCertificate, ObserverEstimate, ObserverGain, Pretension, SlackEvent,
 };
 pub use error::{Result, VerifyError};
 pub use experiments::{y1_comparison, PaperComparison};

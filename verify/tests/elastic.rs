@@ -210,6 +210,7 @@ fn y7_estimates_converge_for_both_gains() {
             ObserverGain::Given {
                 l: lmi.l.clone(),
                 about: "lmi".into(),
+                certificate: None,
             },
             Some((alpha, cond)),
         ),

@@ -1,12 +1,11 @@
 //! `agon report`: run a design through the report's stages and write its folder.
 //!
 //! The report is a list of stages, each producing sections of the index or an error:
-//! `plant` (the design's parameters), `simulation` (the closed-loop runs, their
-//! figures and checked properties), `workspace` (the wrench-feasible map, tendon rigs
-//! with a `[workspace]` request) and `reproduction` (the papers' rows for the design).
-//! Synthesis (gain tables, pole maps) and verification (verdicts with margin maps) get
-//! their own stages between `plant` and `simulation` when they are written; a stage
-//! that does not apply to a plan is not run. A stage that fails becomes a section
+//! `plant` (the design's parameters), `synthesis` (gain tables, the observer and its
+//! certificate, pole maps: `agon_design::synthesis`), `simulation` (the closed-loop
+//! runs, their figures and checked properties), `workspace` (the wrench-feasible map,
+//! tendon rigs with a `[workspace]` request) and `reproduction` (the papers' rows for
+//! the design); a stage that does not apply to a plan is not run. A stage that fails becomes a section
 //! "<stage>: failed" with its error; the other stages stay, the folder is still written
 //! (replaced whole) and the command exits 3. The title block (first section) and
 //! `run-info.json` say which design (path and SHA-256 of its text), toolkit version,
@@ -47,6 +46,8 @@ pub struct ReportArgs {
 enum Stage {
     /// The design's parameters.
     Plant,
+    /// Its gains and pole maps.
+    Synthesis,
     /// The closed-loop runs: figures, data files, checked properties.
     Simulation,
     /// The wrench-feasible workspace map.
@@ -59,6 +60,7 @@ impl Stage {
     fn name(self) -> &'static str {
         match self {
             Stage::Plant => "plant",
+            Stage::Synthesis => "synthesis",
             Stage::Simulation => "simulation",
             Stage::Workspace => "workspace",
             Stage::Reproduction => "reproduction",
@@ -69,16 +71,22 @@ impl Stage {
     /// are known, so every plan gets a reproduction stage).
     fn for_design(design: &agon_design::Design, rows: bool) -> Vec<Stage> {
         if rows && !matches!(design.plan, agon_design::Plan::Stiff) {
-            vec![Stage::Plant, Stage::Simulation, Stage::Reproduction]
+            vec![
+                Stage::Plant,
+                Stage::Synthesis,
+                Stage::Simulation,
+                Stage::Reproduction,
+            ]
         } else if matches!(design.plan, agon_design::Plan::Stiff) {
             vec![
                 Stage::Plant,
+                Stage::Synthesis,
                 Stage::Simulation,
                 Stage::Workspace,
                 Stage::Reproduction,
             ]
         } else {
-            vec![Stage::Plant, Stage::Simulation]
+            vec![Stage::Plant, Stage::Synthesis, Stage::Simulation]
         }
     }
 }
@@ -412,6 +420,11 @@ fn run_stage(stage: Stage, cx: &mut Shared<'_>) -> anyhow::Result<Vec<Section>> 
                 design,
                 map.as_ref(),
             )?])
+        }
+        Stage::Synthesis => {
+            let s = agon_design::synthesis(design)
+                .with_context(|| format!("invalid design {}", design.source))?;
+            Ok(vec![agon_reports::synthesis_section(cx.dir, &s)?])
         }
         Stage::Simulation if matches!(design.plan, agon_design::Plan::Stiff) => {
             let review = agon_verify::review(&design.setup)

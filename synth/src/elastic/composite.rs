@@ -137,6 +137,47 @@ impl CompositeDesign {
     }
 }
 
+/// The poles of the fast (boundary-layer) loop frozen at `q`: with `T_f` of
+/// [`FastGains`] the boundary layer `eps^2 etadd + A(q) eta = D T_f` becomes
+///
+/// ```text
+/// eps^2 etadd + K_2 eps etad + (A(q) + K_1 I) eta = 0,   A(q) = W(q)^T W(q) / m + (r^2 / J) I
+/// ```
+///
+/// ([Y97 3.1.2], docs/models.md 2.2 and 4.4), whose poles are the eigenvalues of
+/// `[[0, I], [-(A + K_1 I) / eps^2, -(K_2 / eps) I]]` (`2 n`, `eps = 1 / sqrt(k)`): for each
+/// eigenvalue `a_i` of `A(q)`, the roots of `eps^2 s^2 + K_2 eps s + a_i + K_1`.
+/// Sorted as [`crate::linearize::poles`].
+///
+/// # Errors
+/// A `q` outside the workspace; non-positive gains.
+pub fn boundary_layer_poles(
+    model: &ElasticTendonPositioner,
+    fast: &FastGains,
+    q: [f64; 2],
+) -> Result<Vec<(f64, f64)>> {
+    check_positive("controller.fast.k1", fast.k1)?;
+    check_positive("controller.fast.k2", fast.k2)?;
+    let w = model.geometry.structure_matrix(&q)?;
+    let n = model.n_tendons();
+    let p = &model.params;
+    let eps = 1.0 / model.stiffness.sqrt();
+    let mut a = w.transpose() * &w / p.mass;
+    for i in 0..n {
+        a[(i, i)] += p.pulley_radius * p.pulley_radius / p.rotor_inertia;
+    }
+    let mut f = DMatrix::zeros(2 * n, 2 * n);
+    for i in 0..n {
+        f[(i, n + i)] = 1.0;
+        f[(n + i, n + i)] = -fast.k2 / eps;
+        for j in 0..n {
+            let kron = if i == j { fast.k1 } else { 0.0 };
+            f[(n + i, j)] = -(a[(i, j)] + kron) / (eps * eps);
+        }
+    }
+    crate::linearize::poles("fast loop", &f)
+}
+
 /// The tensions the slow design's allocation holds the rig at, at rest at `q0`:
 /// `f = T_0 / r` with `T_0` the allocation of the zero wrench at `q0`
 /// (`T_0 = (I - B^+ B) N` for the bias method [Y97 (3.6)], the QP's own answer
@@ -697,5 +738,42 @@ impl agon_plant::sim::Controller for CompositeController<'_> {
                 "the composite law, its allocation or its observer",
             ),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// At the centre of the thesis rig (k = 1000 N/m, m = 0.01 kg, r = 0.01 m,
+    /// J = 1e-6 kg m^2 [Y97 5.1]) the tendons run along +-x and +-y, so `W W^T = 2 I`
+    /// and `A = W^T W / m + (r^2 / J) I` has eigenvalues 300 (twice) and 100 (twice);
+    /// with the thesis's `K_1 = 50`, `K_2 = 15` each gives the roots of
+    /// `eps^2 s^2 + 15 eps s + a + 50` (docs/models.md 4.4).
+    #[test]
+    fn boundary_layer_poles_at_the_centre() {
+        let rig = ElasticTendonPositioner::thesis_rig();
+        let p = boundary_layer_poles(&rig, &FastGains::THESIS, [0.0, 0.0]).unwrap();
+        assert_eq!(p.len(), 8);
+        let eps = 1.0 / 1000f64.sqrt();
+        let mut want = Vec::new();
+        for a in [300.0, 300.0, 100.0, 100.0] {
+            let c: f64 = a + 50.0;
+            let disc = 15.0f64 * 15.0 - 4.0 * c;
+            assert!(disc < 0.0);
+            let (re, im) = (-15.0 / (2.0 * eps), (-disc).sqrt() / (2.0 * eps));
+            want.push((re, -im));
+            want.push((re, im));
+        }
+        // Equal real parts: compare in the order of the imaginary parts.
+        let by_im = |a: &(f64, f64), b: &(f64, f64)| a.1.total_cmp(&b.1);
+        want.sort_by(by_im);
+        let mut p = p;
+        p.sort_by(by_im);
+        for (got, w) in p.iter().zip(&want) {
+            assert!((got.0 - w.0).abs() < 1e-8 * w.0.abs(), "{p:?} vs {want:?}");
+            assert!((got.1 - w.1).abs() < 1e-8 * w.1.abs(), "{p:?} vs {want:?}");
+        }
+        assert!(boundary_layer_poles(&rig, &FastGains { k1: 0.0, k2: 1.0 }, [0.0, 0.0]).is_err());
     }
 }

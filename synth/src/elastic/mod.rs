@@ -18,13 +18,13 @@ pub mod polytope;
 pub mod robust;
 
 pub use composite::{
-    rest_pretension, CompositeController, CompositeDesign, CompositeLyapunov, EtaRate, FastGains,
-    SlidingMode,
+    boundary_layer_poles, rest_pretension, CompositeController, CompositeDesign, CompositeLyapunov,
+    EtaRate, FastGains, SlidingMode,
 };
 pub use lpv::ElasticLpv;
 pub use observer::{ElasticObserver, ObserverDesign, ObserverWeights};
 pub use polytope::{LpvPolytope, TendonArc, Tightness, WorkspaceRegion};
 pub use robust::{
-    certificate_lambda_max, check_fixed_gain, design_lmi_observer, vertex_decay_rate, GridCheck,
-    LmiPoints, RobustObserver, RobustObserverOptions,
+    certificate_lambda_max, check_fixed_gain, design_lmi_observer, grid_check, vertex_decay_rate,
+    GridCheck, LmiPoints, RobustObserver, RobustObserverOptions,
 };
