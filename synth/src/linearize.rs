@@ -24,7 +24,7 @@
 //! actuators produce `w` exactly (for a tendon rig: an allocation inside its bounds).
 //!
 //! # References
-//! docs/models.md 1, 4.1-4.3; [K87] 6; [Y97] (3.3); H. Khalil, *Nonlinear Systems*, 3rd
+//! docs/models.md 1, 4.1-4.3, 5.7; [K87] 6; [Y97] (3.3); H. Khalil, *Nonlinear Systems*, 3rd
 //! ed., Prentice Hall 2002, Theorem 4.7 (Lyapunov's indirect method: the rest point is
 //! exponentially stable when every eigenvalue of the linearization has a negative real
 //! part).
