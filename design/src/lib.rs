@@ -41,5 +41,6 @@ pub use schema::{
     TrajectorySpec, VerifySpec, WorkspaceSpec,
 };
 pub use setup::{
-    VerifyDesign, WorkspaceDesign, MAX_SIM_SAMPLES, MAX_SIM_STEPS, MAX_VERIFY_SAMPLES,
+    VerifyDesign, WorkspaceDesign, DEFAULT_VERIFY_QD_MAX, MAX_SIM_SAMPLES, MAX_SIM_STEPS,
+    MAX_VERIFY_SAMPLES,
 };

@@ -523,6 +523,33 @@ pub struct VerifyDesign {
     pub region: Option<Vec<f64>>,
 }
 
+impl VerifyDesign {
+    /// The options `agon verify DESIGN` runs with no flag given: this table's samples
+    /// (else 10 000), seed (else 1), sampler (else scrambled Sobol), region (else the
+    /// plant's whole configuration box) and `qd_max` (else 0.5), its properties (else
+    /// every one that applies), no margin maps. `agon report`'s verification stage
+    /// starts from the same options, so its verdicts are `agon verify`'s.
+    pub fn suite_options(&self) -> agon_verify::SuiteOptions {
+        let d = agon_verify::SampleOptions::default();
+        agon_verify::SuiteOptions {
+            sample: agon_verify::SampleOptions {
+                samples: self.samples.unwrap_or(d.samples),
+                seed: self.seed.unwrap_or(d.seed),
+                sampler: self.sampler.unwrap_or(d.sampler),
+                ..d
+            },
+            only: self.properties.clone(),
+            region: self.region.clone(),
+            qd_max: self.qd_max.unwrap_or(DEFAULT_VERIFY_QD_MAX),
+            ..agon_verify::SuiteOptions::default()
+        }
+    }
+}
+
+/// Largest sampled speed per coordinate when neither `[verify] qd_max` nor `--qd-max`
+/// says (m/s or rad/s).
+pub const DEFAULT_VERIFY_QD_MAX: f64 = 0.5;
+
 /// Most points per property a design may ask for (about an hour for the slowest
 /// property, the static Clarabel allocation, on one core).
 pub const MAX_VERIFY_SAMPLES: u64 = 100_000_000;

@@ -25,6 +25,7 @@ mod plot;
 mod simulation_page;
 mod table;
 mod table_files;
+mod verification_page;
 mod workspace_page;
 
 pub use design_report::{
@@ -40,4 +41,9 @@ pub use plot::{LinePlot, LineStyle, PanelPlot, RefLine, Rgb, Series, PALETTE};
 pub use simulation_page::{render_simulation_figure, simulation_section, write_simulation};
 pub use table::{format_significant, Cell, Table, DEFAULT_DIGITS};
 pub use table_files::{table_slug, write_section_tables};
+pub use verification_page::{
+    counterexample_table, is_baseline, margin_heat_map, margin_map_name, property_label,
+    property_tags, verdict_table, verification_sections, write_margin_maps, VerificationRun,
+    MARGIN_MAP_SIZE, VERDICT_COLUMNS, VERDICT_TABLE,
+};
 pub use workspace_page::{workspace_caption, write_workspace_map};

@@ -73,4 +73,7 @@ pub use simulation::{
     simulate_arm, simulate_decentralized, simulate_elastic, simulate_stiff, FigureSpec, SeriesSpec,
     Simulation, Timeseries,
 };
-pub use suite::{lyapunov_along_design_run, verify_model, verify_setup, SuiteOptions, PROPERTIES};
+pub use suite::{
+    lyapunov_along_design_run, verify_model, verify_setup, SuiteOptions, MAP_INNER_DRAWS,
+    PROPERTIES,
+};

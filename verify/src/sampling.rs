@@ -101,7 +101,9 @@ impl Domain {
                 return false;
             }
             if let Some(g) = &b.workspace {
-                match g.workspace_margin(xs) {
+                // The rig's position (x, y) leads the block; an elastic rig's motor
+                // angles follow it and are not cut by the polygon.
+                match g.workspace_margin(&xs[..xs.len().min(2)]) {
                     Ok(m) if m > self.workspace_inset => {}
                     _ => return false,
                 }

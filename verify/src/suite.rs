@@ -30,6 +30,10 @@ pub const PROPERTIES: &[&str] = &[
     "observer-certificate",
 ];
 
+/// Draws of the other coordinates per grid point of a margin map, by default: the
+/// minimum over them is the map's value at the point.
+pub const MAP_INNER_DRAWS: u64 = 64;
+
 /// A progress callback: called with the number of points drawn since its last call.
 pub type Progress = std::sync::Arc<dyn Fn(u64) + Send + Sync>;
 
@@ -53,8 +57,12 @@ pub struct SuiteOptions {
     /// states, 0.25 s each or the design's duration if shorter; default 4).
     pub lyapunov_runs: u64,
     /// Also compute each sampled property's margin map on this `nx x ny` grid (the
-    /// minimum over 64 draws of the other coordinates per grid point).
+    /// minimum over [`SuiteOptions::map_inner`] draws of the other coordinates per grid
+    /// point).
     pub map: Option<(usize, usize)>,
+    /// Draws of the other coordinates per grid point of a margin map (default
+    /// [`MAP_INNER_DRAWS`], what `agon verify --heatmaps` uses).
+    pub map_inner: u64,
     /// `observer-certificate` with the LMI gain: designed at this decay rate (1/s, one
     /// LMI solve) instead of the largest rate the LMIs certify (a bisection, about 20
     /// solves). `None`: the largest.
@@ -70,6 +78,7 @@ impl std::fmt::Debug for SuiteOptions {
             .field("qd_max", &self.qd_max)
             .field("progress", &self.progress.is_some())
             .field("map", &self.map)
+            .field("map_inner", &self.map_inner)
             .field("lyapunov_runs", &self.lyapunov_runs)
             .field("observer_decay", &self.observer_decay)
             .finish()
@@ -85,6 +94,7 @@ impl Default for SuiteOptions {
             qd_max: 0.5,
             progress: None,
             map: None,
+            map_inner: MAP_INNER_DRAWS,
             lyapunov_runs: 4,
             observer_decay: None,
         }
@@ -98,7 +108,7 @@ impl SuiteOptions {
             None => check(p, &self.sample),
         }?;
         if let Some((nx, ny)) = self.map {
-            r.map = crate::property::margin_map(p, nx, ny, 64, self.sample.seed);
+            r.map = crate::property::margin_map(p, nx, ny, self.map_inner, self.sample.seed);
         }
         Ok(r)
     }
@@ -199,6 +209,12 @@ pub fn configuration_block(plant: &PlantModel, region: Option<&[f64]>) -> Result
     };
     if let Some(g) = plant.tendon_geometry() {
         let mut b = Block::tendon_workspace("q", g, 1e-6);
+        // An elastic rig's configuration is (x, y, theta_1..theta_nt): its motor angles
+        // over one turn each (docs/models.md 2.2; M is constant and C = 0 there, so the
+        // model properties do not depend on them), after the position the polygon cuts.
+        let pi = std::f64::consts::PI;
+        b.lo.resize(n, -pi);
+        b.hi.resize(n, pi);
         if let Some(r) = region {
             if r.len() != 4 {
                 return Err(bad(format!(
@@ -206,8 +222,10 @@ pub fn configuration_block(plant: &PlantModel, region: Option<&[f64]>) -> Result
                     r.len()
                 )));
             }
-            b.lo = vec![r[0].max(b.lo[0]), r[2].max(b.lo[1])];
-            b.hi = vec![r[1].min(b.hi[0]), r[3].min(b.hi[1])];
+            b.lo[0] = r[0].max(b.lo[0]);
+            b.lo[1] = r[2].max(b.lo[1]);
+            b.hi[0] = r[1].min(b.hi[0]);
+            b.hi[1] = r[3].min(b.hi[1]);
         }
         check_box(&b)?;
         return Ok(b);

@@ -9,6 +9,7 @@ pub mod lmi;
 pub mod observer;
 pub mod plant_eval;
 pub mod report;
+pub mod report_verify;
 pub mod reproduce;
 pub mod simulate;
 pub mod verify;

@@ -2,13 +2,16 @@
 //!
 //! The report is a list of stages, each producing sections of the index or an error:
 //! `plant` (the design's parameters), `simulation` (the closed-loop runs, their
-//! figures and checked properties), `workspace` (the wrench-feasible map, tendon rigs
-//! with a `[workspace]` request) and `reproduction` (the papers' rows for the design).
-//! Synthesis (gain tables, pole maps) and verification (verdicts with margin maps) get
-//! their own stages between `plant` and `simulation` when they are written; a stage
-//! that does not apply to a plan is not run. A stage that fails becomes a section
-//! "<stage>: failed" with its error; the other stages stay, the folder is still written
-//! (replaced whole) and the command exits 3. The title block (first section) and
+//! figures and checked properties), `verification` (every property's verdict as
+//! `agon verify DESIGN` gives it, margin maps, counterexamples: report_verify.rs),
+//! `workspace` (the wrench-feasible map, tendon rigs with a `[workspace]` request) and
+//! `reproduction` (the papers' rows for the design). A stage that does not apply to a
+//! plan is not run. A stage that fails becomes a section "<stage>: failed" with its
+//! error; the other stages stay, the folder is still written (replaced whole) and the
+//! command exits 3. Otherwise it exits 1 when a checked property of the design's own
+//! run fails, else 0: the verification verdicts are stated, not gated on (the default
+//! design's static bounds fail over the whole workspace by design of that check, and
+//! `agon verify DESIGN`, which gives the same verdicts, is the CI gate). The title block (first section) and
 //! `run-info.json` say which design (path and SHA-256 of its text), toolkit version,
 //! date, seed and each stage's wall time; nothing else in the folder depends on the
 //! clock, so two runs of one design give byte-identical tables and figures.
@@ -49,6 +52,8 @@ enum Stage {
     Plant,
     /// The closed-loop runs: figures, data files, checked properties.
     Simulation,
+    /// `agon verify`'s verdicts, margin maps and counterexamples.
+    Verification,
     /// The wrench-feasible workspace map.
     Workspace,
     /// The papers' claims against our runs.
@@ -60,6 +65,7 @@ impl Stage {
         match self {
             Stage::Plant => "plant",
             Stage::Simulation => "simulation",
+            Stage::Verification => "verification",
             Stage::Workspace => "workspace",
             Stage::Reproduction => "reproduction",
         }
@@ -69,16 +75,22 @@ impl Stage {
     /// are known, so every plan gets a reproduction stage).
     fn for_design(design: &agon_design::Design, rows: bool) -> Vec<Stage> {
         if rows && !matches!(design.plan, agon_design::Plan::Stiff) {
-            vec![Stage::Plant, Stage::Simulation, Stage::Reproduction]
+            vec![
+                Stage::Plant,
+                Stage::Simulation,
+                Stage::Verification,
+                Stage::Reproduction,
+            ]
         } else if matches!(design.plan, agon_design::Plan::Stiff) {
             vec![
                 Stage::Plant,
                 Stage::Simulation,
+                Stage::Verification,
                 Stage::Workspace,
                 Stage::Reproduction,
             ]
         } else {
-            vec![Stage::Plant, Stage::Simulation]
+            vec![Stage::Plant, Stage::Simulation, Stage::Verification]
         }
     }
 }
@@ -442,6 +454,7 @@ fn run_stage(stage: Stage, cx: &mut Shared<'_>) -> anyhow::Result<Vec<Section>> 
                 &sim,
             )?])
         }
+        Stage::Verification => super::report_verify::stage(cx.dir, design, &mut cx.text),
         Stage::Workspace => match super::workspace_map(design)? {
             Some(map) => Ok(vec![agon_reports::workspace_map_section(
                 cx.dir,

@@ -170,29 +170,32 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<Outcome> {
         anyhow::bail!("--observer-decay: only with --property observer-certificate (or a design whose [verify] properties list it)");
     }
     let bar = progress_bar();
-    let opts = agon_verify::SuiteOptions {
-        sample: agon_verify::SampleOptions {
-            samples: args.samples.or(dv.samples).unwrap_or(10_000),
-            seed: args.seed.or(dv.seed).unwrap_or(1),
-            sampler: sampler
-                .or(dv.sampler)
-                .unwrap_or(agon_verify::Sampler::Sobol),
-            shard,
-            ..agon_verify::SampleOptions::default()
-        },
-        only: match &args.property {
-            Some(p) => vec![p.clone()],
-            None => dv.properties.clone(),
-        },
-        region: args.region.clone().or(dv.region.clone()),
-        qd_max: args.qd_max.or(dv.qd_max).unwrap_or(0.5),
-        map: args.heatmaps.as_ref().map(|_| (61, 61)),
-        lyapunov_runs: 4,
-        observer_decay: args.observer_decay,
-        progress: bar
-            .clone()
-            .map(|b| std::sync::Arc::new(move |k: u64| b.inc(k)) as agon_verify::suite::Progress),
-    };
+    // The design's (or a model's default) options, then the flags over them.
+    let mut opts = dv.suite_options();
+    if let Some(n) = args.samples {
+        opts.sample.samples = n;
+    }
+    if let Some(k) = args.seed {
+        opts.sample.seed = k;
+    }
+    if let Some(k) = sampler {
+        opts.sample.sampler = k;
+    }
+    opts.sample.shard = shard;
+    if let Some(p) = &args.property {
+        opts.only = vec![p.clone()];
+    }
+    if let Some(r) = &args.region {
+        opts.region = Some(r.clone());
+    }
+    if let Some(q) = args.qd_max {
+        opts.qd_max = q;
+    }
+    opts.map = args.heatmaps.as_ref().map(|_| HEATMAP_GRID);
+    opts.observer_decay = args.observer_decay;
+    opts.progress = bar
+        .clone()
+        .map(|b| std::sync::Arc::new(move |k: u64| b.inc(k)) as agon_verify::suite::Progress);
     let reports = match &subject {
         Subject::Model(plant) => agon_verify::verify_model(plant, &opts).context("--model")?,
         Subject::Design(design) => {
@@ -208,6 +211,10 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<Outcome> {
     }
     print(&reports, args.json)
 }
+
+/// The grid of `--heatmaps` (each cell the smallest margin over
+/// [`agon_verify::MAP_INNER_DRAWS`] draws of the other coordinates).
+const HEATMAP_GRID: (usize, usize) = (61, 61);
 
 /// A spinner counting the sampled points, on a terminal's stderr only (never in a
 /// pipe or a CI log).
