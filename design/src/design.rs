@@ -184,6 +184,7 @@ fn build(raw: DesignFile, ctx: &Ctx<'_>, base_dir: &Path) -> Result<Design, Desi
             crate::plan::build_plan(&raw.controller, &setup, raw.plant.pretension.is_some(), ctx)?
         }
     };
+    crate::setup::check_verify_applies(&verify, &plan, &setup.plant, ctx)?;
     Ok(Design {
         plan,
         source: ctx.file.to_string(),

@@ -41,6 +41,6 @@ pub use schema::{
     TrajectorySpec, VerifySpec, WorkspaceSpec,
 };
 pub use setup::{
-    VerifyDesign, WorkspaceDesign, DEFAULT_VERIFY_QD_MAX, MAX_SIM_SAMPLES, MAX_SIM_STEPS,
-    MAX_VERIFY_SAMPLES,
+    verify_properties_for, VerifyDesign, WorkspaceDesign, DEFAULT_VERIFY_QD_MAX, MAX_SIM_SAMPLES,
+    MAX_SIM_STEPS, MAX_VERIFY_SAMPLES,
 };

@@ -546,6 +546,46 @@ impl VerifyDesign {
     }
 }
 
+/// The properties `agon verify` checks for a design of `plan` on `plant` (what
+/// [`crate::verify`] accepts): a stiff rig's design all of
+/// [`agon_verify::suite::applicable`]'s, the other plans the model's and `lyapunov`
+/// along their own run.
+pub fn verify_properties_for(plan: &crate::plan::Plan, plant: &PlantModel) -> Vec<&'static str> {
+    if matches!(plan, crate::plan::Plan::Stiff) {
+        agon_verify::suite::applicable(plant, true)
+    } else {
+        let mut out = agon_verify::suite::applicable(plant, false);
+        out.push("lyapunov");
+        out
+    }
+}
+
+/// Every property `[verify] properties` lists applies to the design's plan: one that
+/// does not is bad input, found at load (exit 2 naming `verify.properties[i]` and its
+/// line), not when the check runs.
+pub(crate) fn check_verify_applies(
+    v: &VerifyDesign,
+    plan: &crate::plan::Plan,
+    plant: &PlantModel,
+    ctx: &Ctx<'_>,
+) -> Result<(), DesignError> {
+    let ok = verify_properties_for(plan, plant);
+    for (i, p) in v.properties.iter().enumerate() {
+        if !ok.contains(&p.as_str()) {
+            return Err(ctx.err(
+                "verify",
+                &format!("properties[{i}]"),
+                format!(
+                    "\"{p}\" does not apply to {} designs: expected one of {}",
+                    plan.name(),
+                    ok.join(", ")
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Largest sampled speed per coordinate when neither `[verify] qd_max` nor `--qd-max`
 /// says (m/s or rad/s).
 pub const DEFAULT_VERIFY_QD_MAX: f64 = 0.5;

@@ -276,3 +276,51 @@ fn observer_columns() {
         assert!((a - b).abs() < 1e-12, "{a} vs {b}");
     }
 }
+
+/// The model properties of the elastic rig sample its whole configuration
+/// `(x, y, theta_1..theta_4)` (docs/models.md 2.2): the configuration block has
+/// `nq = 6` coordinates, the position cut by the workspace polygon, the motor angles
+/// over one turn; each property is evaluated (it used to index past the 2-coordinate
+/// block and panic) and holds, as `M = diag(m, m, J..J)` is constant, `C = 0`.
+#[test]
+fn the_elastic_rigs_model_properties_sample_its_whole_configuration() {
+    let plant =
+        agon_plant::PlantModel::TendonElastic(agon_plant::ElasticTendonPositioner::thesis_rig());
+    let b = agon_verify::suite::configuration_block(&plant, None).unwrap();
+    assert_eq!(b.lo.len(), 6);
+    assert_eq!(b.hi.len(), 6);
+    let pi = std::f64::consts::PI;
+    assert_eq!(
+        (b.lo[2..].to_vec(), b.hi[2..].to_vec()),
+        (vec![-pi; 4], vec![pi; 4])
+    );
+    let o = agon_verify::SuiteOptions {
+        sample: agon_verify::SampleOptions {
+            samples: 200,
+            ..agon_verify::SampleOptions::default()
+        },
+        map: Some((5, 5)),
+        map_inner: 4,
+        ..agon_verify::SuiteOptions::default()
+    };
+    let reports = agon_verify::verify_model(&plant, &o).unwrap();
+    let names: Vec<&str> = reports.iter().map(|r| r.property.as_str()).collect();
+    assert_eq!(names, ["mass-matrix", "skew", "identities"]);
+    for r in &reports {
+        assert_eq!(
+            r.status,
+            agon_verify::Status::Holds,
+            "{}: {:?}",
+            r.property,
+            r.reason
+        );
+        assert!(
+            r.samples > 50,
+            "{}: {} samples inside the workspace",
+            r.property,
+            r.samples
+        );
+        let m = r.map.as_ref().unwrap();
+        assert_eq!((m.x.len(), m.y.len(), m.inner), (5, 5, 4));
+    }
+}

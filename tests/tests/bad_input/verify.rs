@@ -173,6 +173,20 @@ pub fn cases() -> Vec<Case> {
             .says("d.toml:4")
             .says("verify.properties[1]")
             .says("unknown property \"stiffness\""),
+        // A property the plan cannot check is bad input at load (before any stage of
+        // agon report runs), naming the entry: decentralized control gets the model's
+        // properties and lyapunov along its run, not the stiff rig's static bounds.
+        Case::new("verify-table-property-not-for-plan", "report --design {dir}/d.toml --out {dir}/r", 2)
+            .file(
+                "d.toml",
+                format!(
+                    "{}\n[verify]\nproperties = [\"skew\", \"torque-bounds\"]\n",
+                    agon_tests::cli::shipped_design("y8-decentralized.toml")
+                ),
+            )
+            .says("verify.properties[1]")
+            .says("\"torque-bounds\" does not apply to decentralized control designs")
+            .leaves_no("r"),
         Case::new("verify-table-zero-samples", "verify {dir}/d.toml", 2)
             .file("d.toml", "[plant]\npreset = \"thesis-rig\"\n[verify]\nsamples = 0\n")
             .says("d.toml:4")
