@@ -137,7 +137,16 @@ fn two_reports_of_one_design_are_byte_identical_but_for_the_clock() {
             s["stage"].as_str().unwrap()
         })
         .collect();
-    assert_eq!(stages, ["plant", "simulation", "workspace", "reproduction"]);
+    assert_eq!(
+        stages,
+        [
+            "plant",
+            "simulation",
+            "verification",
+            "workspace",
+            "reproduction"
+        ]
+    );
 
     // Every table of the index has its CSV and JSON file, and the index names them.
     let tables: Vec<&String> = fa.keys().filter(|n| n.starts_with("tables/")).collect();
