@@ -335,3 +335,82 @@ pub fn verification_sections(
     }
     Ok(out)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A report as `agon verify` gives one for a static bound that fails at a force
+    /// the torques cannot produce (the shape of verify/src/suite.rs's reports).
+    fn failing() -> PropertyReport {
+        let mut point = serde_json::Map::new();
+        point.insert("force".into(), serde_json::json!([-5.0, 5.0]));
+        point.insert("q".into(), serde_json::json!([0.01, -0.02]));
+        let mut details = serde_json::Map::new();
+        details.insert("mode".into(), "static".into());
+        details.insert("allocation".into(), "bias".into());
+        details.insert("baseline".into(), true.into());
+        PropertyReport {
+            property: "torque-bounds".into(),
+            statement: String::new(),
+            status: Status::Fails,
+            samples: 5001,
+            skipped: 0,
+            worst_value: -0.053,
+            margin: -0.058,
+            counterexample: Some(agon_verify::property::Counterexample {
+                point,
+                margin: -0.058,
+                value: -0.053,
+                index: Some(2),
+                component: Some("motor 3".into()),
+                rechecked: true,
+            }),
+            bounds: serde_json::Map::new(),
+            seed: 1,
+            sampler: agon_verify::Sampler::Sobol,
+            throughput_states_per_s: f64::NAN,
+            worst_index: None,
+            sample_margin: None,
+            drawn: 10_000,
+            shard: (0, 1),
+            reason: None,
+            details,
+            map: None,
+        }
+    }
+
+    #[test]
+    fn the_verdict_row_carries_the_reports_fields() {
+        let r = failing();
+        assert_eq!(
+            property_label(&r),
+            "torque-bounds [bias, static, baseline, not gating]"
+        );
+        assert_eq!(margin_map_name(&r), "torque-bounds-bias-static.png");
+        let t = verdict_table(std::slice::from_ref(&r), &[None]).unwrap();
+        assert_eq!(
+            t.to_csv(),
+            "property,allocation,mode,baseline,status,samples,worst_value,margin,bounds,reason,margin_map\r\n\
+             torque-bounds,bias,static,yes,fails,5001,-0.053,-0.058,,,\r\n"
+        );
+        // One map entry per report, or an error (not a silent misalignment).
+        assert!(verdict_table(std::slice::from_ref(&r), &[]).is_err());
+        // No map on the report: nothing to draw.
+        assert!(margin_heat_map(&r).is_none());
+    }
+
+    #[test]
+    fn the_counterexample_lists_the_point_component_and_value() {
+        let r = failing();
+        let t = counterexample_table(&r).unwrap().unwrap();
+        assert_eq!(
+            t.to_csv(),
+            "name,value\r\nforce[1],-5\r\nforce[2],5\r\nq[1],0.01\r\nq[2],-0.02\r\n\
+             component,motor 3\r\nindex,3\r\nworst value,-0.053\r\nmargin,-0.058\r\nrechecked,yes\r\n"
+        );
+        let mut holds = r;
+        holds.status = Status::Holds;
+        assert!(counterexample_table(&holds).unwrap().is_none());
+    }
+}
