@@ -523,6 +523,73 @@ pub struct VerifyDesign {
     pub region: Option<Vec<f64>>,
 }
 
+impl VerifyDesign {
+    /// The options `agon verify DESIGN` runs with no flag given: this table's samples
+    /// (else 10 000), seed (else 1), sampler (else scrambled Sobol), region (else the
+    /// plant's whole configuration box) and `qd_max` (else 0.5), its properties (else
+    /// every one that applies), no margin maps. `agon report`'s verification stage
+    /// starts from the same options, so its verdicts are `agon verify`'s.
+    pub fn suite_options(&self) -> agon_verify::SuiteOptions {
+        let d = agon_verify::SampleOptions::default();
+        agon_verify::SuiteOptions {
+            sample: agon_verify::SampleOptions {
+                samples: self.samples.unwrap_or(d.samples),
+                seed: self.seed.unwrap_or(d.seed),
+                sampler: self.sampler.unwrap_or(d.sampler),
+                ..d
+            },
+            only: self.properties.clone(),
+            region: self.region.clone(),
+            qd_max: self.qd_max.unwrap_or(DEFAULT_VERIFY_QD_MAX),
+            ..agon_verify::SuiteOptions::default()
+        }
+    }
+}
+
+/// The properties `agon verify` checks for a design of `plan` on `plant` (what
+/// [`crate::verify`] accepts): a stiff rig's design all of
+/// [`agon_verify::suite::applicable`]'s, the other plans the model's and `lyapunov`
+/// along their own run.
+pub fn verify_properties_for(plan: &crate::plan::Plan, plant: &PlantModel) -> Vec<&'static str> {
+    if matches!(plan, crate::plan::Plan::Stiff) {
+        agon_verify::suite::applicable(plant, true)
+    } else {
+        let mut out = agon_verify::suite::applicable(plant, false);
+        out.push("lyapunov");
+        out
+    }
+}
+
+/// Every property `[verify] properties` lists applies to the design's plan: one that
+/// does not is bad input, found at load (exit 2 naming `verify.properties[i]` and its
+/// line), not when the check runs.
+pub(crate) fn check_verify_applies(
+    v: &VerifyDesign,
+    plan: &crate::plan::Plan,
+    plant: &PlantModel,
+    ctx: &Ctx<'_>,
+) -> Result<(), DesignError> {
+    let ok = verify_properties_for(plan, plant);
+    for (i, p) in v.properties.iter().enumerate() {
+        if !ok.contains(&p.as_str()) {
+            return Err(ctx.err(
+                "verify",
+                &format!("properties[{i}]"),
+                format!(
+                    "\"{p}\" does not apply to {} designs: expected one of {}",
+                    plan.name(),
+                    ok.join(", ")
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Largest sampled speed per coordinate when neither `[verify] qd_max` nor `--qd-max`
+/// says (m/s or rad/s).
+pub const DEFAULT_VERIFY_QD_MAX: f64 = 0.5;
+
 /// Most points per property a design may ask for (about an hour for the slowest
 /// property, the static Clarabel allocation, on one core).
 pub const MAX_VERIFY_SAMPLES: u64 = 100_000_000;

@@ -26,6 +26,7 @@ mod simulation_page;
 mod synthesis_page;
 mod table;
 mod table_files;
+mod verification_page;
 mod workspace_page;
 
 pub use design_report::{
@@ -42,4 +43,9 @@ pub use simulation_page::{render_simulation_figure, simulation_section, write_si
 pub use synthesis_page::{synthesis_section, POLES_TABLE};
 pub use table::{format_significant, Cell, Table, DEFAULT_DIGITS};
 pub use table_files::{table_slug, write_section_tables};
+pub use verification_page::{
+    counterexample_table, is_baseline, margin_heat_map, margin_map_name, property_label,
+    property_tags, verdict_table, verification_sections, write_margin_maps, VerificationRun,
+    MARGIN_MAP_SIZE, VERDICT_COLUMNS, VERDICT_TABLE,
+};
 pub use workspace_page::{workspace_caption, write_workspace_map};

@@ -143,6 +143,7 @@ fn two_reports_of_one_design_are_byte_identical_but_for_the_clock() {
             "plant",
             "synthesis",
             "simulation",
+            "verification",
             "workspace",
             "reproduction"
         ]
