@@ -68,23 +68,38 @@ pub fn margin_heat_map(r: &PropertyReport) -> Option<HeatMap> {
         return None;
     }
     let (w, h) = MARGIN_MAP_SIZE;
-    Some(
-        HeatMap::new(
-            format!("{}: margin (> 0 holds)", property_label(r)),
-            m.x.clone(),
-            m.y.clone(),
-            m.margin.clone(),
-        )
-        .x_label(m.axes[0].clone())
-        .y_label(m.axes[1].clone())
-        .colorbar_label(format!(
-            "margin: the smallest over {} draws of the other coordinates",
-            m.inner
-        ))
-        .colormap(ColorMap::Diverging)
-        .contour_zero("margin 0")
-        .size(w, h),
+    // The counterexample's position in the map's plane (the first two coordinates of
+    // its block `q`), marked: a coarse grid can miss a narrow failing band.
+    let at = r
+        .counterexample
+        .as_ref()
+        .filter(|_| r.fails())
+        .and_then(|c| c.point.get("q"))
+        .and_then(|q| q.as_array())
+        .and_then(|q| Some((q.first()?.as_f64()?, q.get(1)?.as_f64()?)));
+    let heat = HeatMap::new(
+        format!(
+            "{}: margin (> 0 holds), verdict {}",
+            property_label(r),
+            r.status.key()
+        ),
+        m.x.clone(),
+        m.y.clone(),
+        m.margin.clone(),
     )
+    .x_label(m.axes[0].clone())
+    .y_label(m.axes[1].clone())
+    .colorbar_label(format!(
+        "margin: the smallest over {} draws of the other coordinates",
+        m.inner
+    ))
+    .colormap(ColorMap::Diverging)
+    .contour_zero("margin 0")
+    .size(w, h);
+    Some(match at {
+        Some((x, y)) => heat.marker(x, y, "counterexample"),
+        None => heat,
+    })
 }
 
 /// Writes every report's margin map ([`margin_heat_map`]) into `dir` under `prefix`
@@ -309,7 +324,7 @@ pub fn verification_sections(
         figures = figures.figure(
             file.clone(),
             format!(
-                "{}: its margin (> 0 holds) on a {} x {} grid over ({}, {}), each cell the smallest over {} seeded draws of the other coordinates; the contour line (legend \"margin 0\") is where it crosses 0. The map is coarser than the verdict's sample: a counterexample the verdict found need not show on it.",
+                "{}: its margin (> 0 holds) on a {} x {} grid over ({}, {}), each cell the smallest over {} seeded draws of the other coordinates; the contour line (legend \"margin 0\") is where it crosses 0. The map is coarser than the verdict's sample, so a failing band can fall between its cells: the counterexample the verdict found is marked with a cross.",
                 property_label(r),
                 m.x.len(),
                 m.y.len(),

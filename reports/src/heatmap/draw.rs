@@ -108,6 +108,25 @@ impl Figure for HeatMap {
                 )?;
             }
         }
+        for m in &self.markers {
+            let inside = (xr.0..=xr.1).contains(&m.x) && (yr.0..=yr.1).contains(&m.y);
+            if !(m.x.is_finite() && m.y.is_finite() && inside) {
+                continue;
+            }
+            let style = BLACK.stroke_width(3);
+            chart
+                .draw_series(std::iter::once(Cross::new((m.x, m.y), 9, style)))
+                .map_err(|e| ReportError::plot(what, e))?;
+            if !m.label.is_empty() {
+                labelled = true;
+                legend_entry(
+                    &mut chart,
+                    &m.label,
+                    move |(x, y)| Cross::new((x + 9, y), 6, style),
+                    what,
+                )?;
+            }
+        }
         if labelled {
             draw_legend(&mut chart, what)?;
         }

@@ -54,11 +54,20 @@ pub struct HeatMap {
     y: Vec<f64>,
     z: Vec<f64>,
     contours: Vec<Contour>,
+    markers: Vec<Marker>,
     colormap: ColorMap,
     z_range: Option<(f64, f64)>,
     equal_aspect: bool,
     width: u32,
     height: u32,
+}
+
+/// A marked point of a [`HeatMap`].
+#[derive(Debug, Clone, PartialEq)]
+struct Marker {
+    x: f64,
+    y: f64,
+    label: String,
 }
 
 /// The checked grid: cell edges, the colour scale's range, whether cells lack a value.
@@ -81,6 +90,7 @@ impl HeatMap {
             y,
             z,
             contours: Vec::new(),
+            markers: Vec::new(),
             colormap: ColorMap::Viridis,
             z_range: None,
             equal_aspect: false,
@@ -113,6 +123,19 @@ impl HeatMap {
     #[must_use]
     pub fn contour(mut self, contour: Contour) -> Self {
         self.contours.push(contour);
+        self
+    }
+
+    /// Marks the point `(x, y)` with a cross and its legend entry (e.g. a
+    /// counterexample, which a coarse grid can miss); a point outside the axes is not
+    /// drawn.
+    #[must_use]
+    pub fn marker(mut self, x: f64, y: f64, label: impl Into<String>) -> Self {
+        self.markers.push(Marker {
+            x,
+            y,
+            label: label.into(),
+        });
         self
     }
 
