@@ -13,7 +13,14 @@ use crate::plan::Plan;
 pub fn simulate(design: &Design) -> Result<Simulation, VerifyError> {
     match &design.plan {
         Plan::Stiff => agon_verify::simulate_stiff(&design.setup),
-        Plan::Decentralized(s) => agon_verify::simulate_decentralized(s),
+        // The design's torque bounds: decentralized control neither allocates to them
+        // nor clips, the figure shows where its torques go against them.
+        Plan::Decentralized(s) => agon_verify::simulate_decentralized(s).map(|sim| {
+            sim.with_torque_bounds(
+                design.setup.controller.torque_bounds,
+                "design bound, not enforced",
+            )
+        }),
         Plan::Elastic(s) => agon_verify::simulate_elastic(s),
         Plan::Arm(p) => agon_verify::simulate_arm(&p.setup()?),
     }

@@ -140,7 +140,7 @@ pub fn simulation_section(
     for f in &sim.figures {
         let plot = draw(sim, f)?;
         dir.write_png_with(&f.file, |p| plot.write_png(p))?;
-        section = section.figure(f.file.clone(), f.title.clone());
+        section = section.figure(f.file.clone(), f.caption_text().to_string());
     }
     Ok(section)
 }

@@ -25,8 +25,8 @@ fn fnv1a(bytes: &[u8]) -> u64 {
 
 /// (file, FNV-1a digest, length in bytes) of the default report's CSV tables.
 const PINNED_CSV: &[(&str, u64, usize)] = &[
-    ("samples.csv", 0x3665_4c5f_18be_043d, 514_581),
-    ("step-start-samples.csv", 0x618e_fc32_3033_5859, 514_474),
+    ("samples.csv", 0x9c88_d202_4423_0a52, 541_635),
+    ("step-start-samples.csv", 0x7563_2b28_5d8a_dc29, 541_427),
     ("workspace.csv", 0x236e_a408_10d7_aa23, 302_986),
 ];
 

@@ -22,6 +22,9 @@ fn design_path(name: &str) -> String {
 
 /// The columns every elastic run writes (an interface: unchanged by the observer's).
 const TENDON_COLUMNS: &str = "t,x,y,xd,yd,T1,T2,T3,T4,f1,f2,f3,f4,V1,V2,V3,V4";
+/// The columns `agon_verify::simulate_elastic` appends after the run's own (issue 12:
+/// new columns go last, the old ones keep their names and order).
+const ELASTIC_EXTRA: &str = "radial_error,lyapunov,lyapunov_slow,lyapunov_fast";
 
 /// `observer = "lmi"` in a design file designs the LMI gain when the file is read (a
 /// given gain in the plan, 12 x 6, with what certifies it), and `agon simulate` and
@@ -62,7 +65,9 @@ fn lmi_design_writes_the_estimates_and_their_figure() {
         let csv = std::fs::read_to_string(dir.join("timeseries.csv")).unwrap();
         assert_eq!(
             csv.lines().next().unwrap(),
-            format!("{TENDON_COLUMNS},vx,vy,vx_hat,vy_hat,f1_hat,f2_hat,f3_hat,f4_hat")
+            format!(
+                "{TENDON_COLUMNS},vx,vy,vx_hat,vy_hat,f1_hat,f2_hat,f3_hat,f4_hat,{ELASTIC_EXTRA}"
+            )
         );
         let png = std::fs::read(dir.join("observer-estimates.png")).unwrap();
         // Four stacked panels of 220 px under a 40 px title, 800 px wide.
@@ -105,7 +110,7 @@ fn observer_figure_is_drawn_and_absent_without_an_observer() {
     let sim = agon_design::simulate(&design).unwrap();
     let cols = sim.timeseries.columns().join(",");
     assert!(
-        cols.starts_with(TENDON_COLUMNS) && cols.ends_with("f4_hat"),
+        cols.starts_with(TENDON_COLUMNS) && cols.ends_with(&format!("f4_hat,{ELASTIC_EXTRA}")),
         "{cols}"
     );
     let (w, h, rgb) = render_simulation_figure(&sim, "observer-estimates.png").unwrap();
@@ -122,11 +127,21 @@ fn observer_figure_is_drawn_and_absent_without_an_observer() {
     let text = shipped_design("y6-sliding-mode.toml").replace("duration = 3.0", "duration = 0.1");
     let y6 = Design::from_toml_str(&text, "y6.toml", Path::new(".")).unwrap();
     let sim = agon_design::simulate(&y6).unwrap();
-    assert_eq!(sim.timeseries.columns().join(","), TENDON_COLUMNS);
+    assert_eq!(
+        sim.timeseries.columns().join(","),
+        format!("{TENDON_COLUMNS},{ELASTIC_EXTRA}")
+    );
     let files: Vec<&str> = sim.figures.iter().map(|f| f.file.as_str()).collect();
     assert_eq!(
         files,
-        ["path.png", "torques.png", "tensions.png", "voltages.png"]
+        [
+            "path.png",
+            "radial-error.png",
+            "torques.png",
+            "tensions.png",
+            "voltages.png",
+            "lyapunov.png"
+        ]
     );
     assert!(sim.summary["estimation_error"].is_null());
 }

@@ -70,7 +70,8 @@ pub use run::{run_closed_loop, run_closed_loop_filtered, ClosedLoopRun, LoopSamp
 pub use sampling::{Block, Domain, Sampler};
 pub use setup::{IntegratorKind, Setup, SimulationDesign, DEFAULT_CONTROL_PERIOD};
 pub use simulation::{
-    simulate_arm, simulate_decentralized, simulate_elastic, simulate_stiff, FigureSpec, SeriesSpec,
-    Simulation, Timeseries,
+    lyapunov_figure, lyapunov_series, lyapunov_unit, simulate_arm, simulate_decentralized,
+    simulate_elastic, simulate_stiff, spans_decades, FigureSpec, LyapunovSeries, SeriesSpec,
+    Simulation, Timeseries, LOG_SPAN,
 };
 pub use suite::{lyapunov_along_design_run, verify_model, verify_setup, SuiteOptions, PROPERTIES};

@@ -23,6 +23,9 @@ pub struct Scenario {
     pub run: ClosedLoopRun,
     /// Its checks.
     pub check: LoopCheck,
+    /// The law's Lyapunov function along the run ([`crate::lyapunov_series`]).
+    #[serde(skip)]
+    pub lyapunov: crate::LyapunovSeries,
 }
 
 /// The runs of a setup and what they show.
@@ -62,6 +65,7 @@ pub fn review(setup: &Setup) -> Result<Review> {
             setup.q0[0], setup.q0[1], setup.qd0[0], setup.qd0[1]
         ),
         check: check_run(&main_run, Y1_SETTLE_BAND),
+        lyapunov: crate::lyapunov_series(setup, &main_run)?,
         run: main_run,
     };
     let mut extra = Vec::new();
@@ -77,6 +81,7 @@ pub fn review(setup: &Setup) -> Result<Review> {
                 title: "Start at rest at the circle's centre (a radial step)".into(),
                 note: "The thesis does not say where the workpiece starts; from the centre the first instant is a step of one radius, which is what its 60 ms convergence suggests. Shown to compare the transient and what the allocation does to the torques.".into(),
                 check: check_run(&r, Y1_SETTLE_BAND),
+                lyapunov: crate::lyapunov_series(&step, &r)?,
                 run: r,
             });
         }

@@ -47,6 +47,36 @@ impl Timeseries {
         Ok(())
     }
 
+    /// Appends a column after the existing ones (a table's columns are an interface:
+    /// new ones go last), one value per row.
+    ///
+    /// # Errors
+    /// [`VerifyError::InvalidOption`] for a name the table has, or a length that is
+    /// not the number of rows.
+    pub fn push_column(&mut self, name: &str, values: &[f64]) -> Result<()> {
+        if self.columns.iter().any(|c| c == name) {
+            return Err(VerifyError::InvalidOption {
+                what: "timeseries column".into(),
+                reason: format!("the table already has a column \"{name}\""),
+            });
+        }
+        if values.len() != self.rows.len() {
+            return Err(VerifyError::InvalidOption {
+                what: "timeseries column".into(),
+                reason: format!(
+                    "column \"{name}\": expected {} values (one per row), got {}",
+                    self.rows.len(),
+                    values.len()
+                ),
+            });
+        }
+        self.columns.push(name.into());
+        for (r, v) in self.rows.iter_mut().zip(values) {
+            r.push(*v);
+        }
+        Ok(())
+    }
+
     /// The column names.
     pub fn columns(&self) -> &[String] {
         &self.columns
@@ -149,6 +179,8 @@ pub struct FigureSpec {
     pub equal_aspect: bool,
     /// Plot `log10 |y|` (an error that spans decades).
     pub log_abs: bool,
+    /// The caption under the figure in the report (`None`: its title).
+    pub caption: Option<String>,
     /// Non-empty: the figure is these panels stacked over one time axis, each drawn as
     /// a figure of its own (title, y label, lines, reference lines; their `file` unused),
     /// under this figure's title; this figure's own `series` and `hlines` are then empty.
@@ -170,6 +202,7 @@ impl FigureSpec {
             hlines: Vec::new(),
             equal_aspect: false,
             log_abs: false,
+            caption: None,
             panels: Vec::new(),
         }
     }
@@ -197,10 +230,116 @@ impl FigureSpec {
         f
     }
 
+    /// With the caption `text` under it in the report.
+    #[must_use]
+    pub fn caption(mut self, text: &str) -> Self {
+        self.caption = Some(text.into());
+        self
+    }
+
+    /// The caption under it in the report: [`FigureSpec::caption`], else the title.
+    pub fn caption_text(&self) -> &str {
+        self.caption.as_deref().unwrap_or(&self.title)
+    }
+
     /// With a horizontal line.
     pub fn hline(mut self, y: f64, label: &str) -> Self {
         self.hlines.push((y, label.into()));
         self
+    }
+
+    /// The values this figure's lines draw from `ts` (`y`, or `y - minus`), all series
+    /// together; `None` when a column is missing.
+    fn drawn_values(&self, ts: &Timeseries) -> Option<Vec<f64>> {
+        let mut out = Vec::new();
+        for sp in &self.series {
+            let mut y = ts.column(&sp.y)?;
+            if let Some(m) = &sp.minus {
+                let m = ts.column(m)?;
+                y.iter_mut().zip(m).for_each(|(a, b)| *a -= b);
+            }
+            out.extend(y);
+        }
+        Some(out)
+    }
+
+    /// Decides log or linear scale from the data by [`spans_decades`] (the one rule):
+    /// when the lines' `|y|` spans more than [`LOG_SPAN`], the figure draws
+    /// `log10 |y|`, `(log scale)` is added to its title and its y label becomes
+    /// `log10 |quantity| [unit]` (`label` is `quantity [unit]`); else it stays linear
+    /// with `label`.
+    #[must_use]
+    pub fn scaled_by(mut self, ts: &Timeseries, quantity: &str, unit: &str) -> Self {
+        let log = self
+            .drawn_values(ts)
+            .is_some_and(|v| spans_decades(v.iter().copied()));
+        self.log_abs = log;
+        if log {
+            self.title.push_str(" (log scale)");
+            self.y_label = format!("log10 |{quantity}| [{unit}]");
+            // A line at zero has no logarithm.
+            self.hlines.retain(|(y, _)| *y != 0.0);
+        } else {
+            self.y_label = format!("{quantity} [{unit}]");
+        }
+        self
+    }
+}
+
+/// The span of `|y|` (largest over smallest positive finite value) above which a
+/// figure is drawn on a log scale: two decades.
+pub const LOG_SPAN: f64 = 100.0;
+
+/// Whether the positive finite values of `|y|` span more than [`LOG_SPAN`] (largest
+/// over smallest): the one rule every simulation figure of an error or a Lyapunov
+/// function uses to pick a log scale. Fewer than two positive values: `false`.
+pub fn spans_decades(values: impl IntoIterator<Item = f64>) -> bool {
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0_f64);
+    for v in values {
+        let a = v.abs();
+        if a.is_finite() && a > 0.0 {
+            lo = lo.min(a);
+            hi = hi.max(a);
+        }
+    }
+    lo.is_finite() && hi / lo > LOG_SPAN
+}
+
+/// The figure `lyapunov.png`: `V` along the run from the columns `(column, legend)`,
+/// log or linear by [`FigureSpec::scaled_by`], `V` in `unit`, its caption the function
+/// with its equation reference (`function`).
+pub fn lyapunov_figure(
+    ts: &Timeseries,
+    function: &str,
+    unit: &str,
+    columns: &[(&str, &str)],
+) -> FigureSpec {
+    let f = FigureSpec::over_time(
+        "lyapunov.png",
+        "Lyapunov function V along the run",
+        "",
+        columns,
+    )
+    .scaled_by(ts, "V", unit);
+    let scale = if f.log_abs {
+        "log10 V (V spans more than two decades)"
+    } else {
+        "V on a linear scale"
+    };
+    let columns: Vec<&str> = columns.iter().map(|c| c.0).collect();
+    f.caption(&format!(
+        "The Lyapunov function along the run, {scale}: {function}. timeseries.csv column(s) {}.",
+        columns.join(", ")
+    ))
+}
+
+/// The unit of a law's Lyapunov function: an energy (J) when it is weighted by the
+/// mass matrix `M(q)`, else the squared rate of the coordinates, `(coord/s)^2`.
+pub fn lyapunov_unit(function: &str, coord: &str) -> String {
+    if function.contains("M(q)") {
+        "J".into()
+    } else {
+        format!("({coord}/s)^2")
     }
 }
 
@@ -215,6 +354,23 @@ pub struct Simulation {
     pub summary: Map<String, Value>,
     /// What to draw.
     pub figures: Vec<FigureSpec>,
+}
+
+impl Simulation {
+    /// Draws the bounds `[T_min, T_max]` (N m) on the figure `torques.png`, labelled
+    /// with `what` (e.g. "design bound, not enforced"), for a runner whose own setup
+    /// has no bounds (decentralized control) while the design states them.
+    #[must_use]
+    pub fn with_torque_bounds(mut self, bounds: [f64; 2], what: &str) -> Self {
+        if let Some(f) = self.figures.iter_mut().find(|f| f.file == "torques.png") {
+            for (y, name) in [(bounds[0], "T_min"), (bounds[1], "T_max")] {
+                if y.is_finite() {
+                    f.hlines.push((y, format!("{name} ({what})")));
+                }
+            }
+        }
+        self
+    }
 }
 
 fn num(v: f64) -> Value {
@@ -353,8 +509,15 @@ pub fn stiff_timeseries(run: &ClosedLoopRun) -> Result<Timeseries> {
     Ok(ts)
 }
 
-/// The figures of a tendon-rig run: path, radial error, torques, tensions, voltages.
-pub fn tendon_figures(n: usize, torque_bounds: [f64; 2], voltage_limit: f64) -> Vec<FigureSpec> {
+/// The figures of a tendon-rig run: path, radial error (log or linear by
+/// [`FigureSpec::scaled_by`] on `ts`'s `radial_error` column), torques with their
+/// bounds, tensions, voltages with the supply limit.
+pub fn tendon_figures(
+    ts: &Timeseries,
+    n: usize,
+    torque_bounds: [f64; 2],
+    voltage_limit: f64,
+) -> Vec<FigureSpec> {
     let mut path = FigureSpec::over_time(
         "path.png",
         "Workpiece path against the reference",
@@ -367,13 +530,13 @@ pub fn tendon_figures(n: usize, torque_bounds: [f64; 2], voltage_limit: f64) -> 
         SeriesSpec::new("x", "y", "workpiece"),
         SeriesSpec::new("xd", "yd", "reference"),
     ];
-    let mut radial = FigureSpec::over_time(
+    let radial = FigureSpec::over_time(
         "radial-error.png",
-        "Radial error |q - c| - R (log scale)",
-        "log10 |radial error| [m]",
+        "Radial error |q - c| - R",
+        "",
         &[("radial_error", "radial error")],
-    );
-    radial.log_abs = true;
+    )
+    .scaled_by(ts, "radial error", "m");
     vec![
         path,
         radial,
@@ -383,8 +546,8 @@ pub fn tendon_figures(n: usize, torque_bounds: [f64; 2], voltage_limit: f64) -> 
         FigureSpec::per_component("tensions.png", "Tendon tensions", "f [N]", "f", "tendon", n)
             .hline(0.0, "slack"),
         FigureSpec::per_component("voltages.png", "Motor voltages", "u [V]", "V", "motor", n)
-            .hline(voltage_limit, "+limit")
-            .hline(-voltage_limit, "-limit"),
+            .hline(voltage_limit, &format!("+{voltage_limit} V limit"))
+            .hline(-voltage_limit, &format!("-{voltage_limit} V limit")),
     ]
 }
 
@@ -399,7 +562,9 @@ pub fn simulate_stiff(setup: &Setup) -> Result<Simulation> {
     let run = run_closed_loop(setup)?;
     let check = check_run(&run, Y1_SETTLE_BAND);
     let s = &check.summary;
-    let ts = stiff_timeseries(&run)?;
+    let mut ts = stiff_timeseries(&run)?;
+    let lyap = lyapunov_series(setup, &run)?;
+    ts.push_column("lyapunov", &lyap.values)?;
     let t: Vec<f64> = run.samples.iter().map(|x| x.t).collect();
     let mut m = Map::new();
     m.insert("plant".into(), "tendon-stiff".into());
@@ -442,7 +607,7 @@ pub fn simulate_stiff(setup: &Setup) -> Result<Simulation> {
     m.insert("slack_events".into(), excursion_json(slack, "tendon"));
     // A stiff rig has no constraint to drift from.
     m.insert("constraint_drift".into(), Value::Null);
-    m.insert("lyapunov".into(), lyapunov_along(setup, &run)?);
+    m.insert("lyapunov".into(), lyapunov_summary(&lyap));
     m.insert("positivity".into(), positivity(setup, &run, &t)?);
     m.insert("allocation_calls".into(), run.allocation_calls.into());
     m.insert(
@@ -450,11 +615,18 @@ pub fn simulate_stiff(setup: &Setup) -> Result<Simulation> {
         run.allocation_violations.into(),
     );
     let n = setup.n_motors();
+    let mut figures = tendon_figures(&ts, n, run.torque_bounds, run.voltage_limit);
+    figures.push(lyapunov_figure(
+        &ts,
+        &lyap.function,
+        &lyapunov_unit(&lyap.function, "m"),
+        &[("lyapunov", "V")],
+    ));
     Ok(Simulation {
         kind: "tendon-stiff",
         timeseries: ts,
         summary: m,
-        figures: tendon_figures(n, run.torque_bounds, run.voltage_limit),
+        figures,
     })
 }
 
@@ -466,16 +638,30 @@ fn allocation_key(a: agon_synth::AllocationKind) -> &'static str {
     }
 }
 
-/// The law's Lyapunov function along the run: its range, and the largest rise
-/// between consecutive samples (zero or below for a decreasing `V`).
-fn lyapunov_along(setup: &Setup, run: &ClosedLoopRun) -> Result<Value> {
+/// A law's Lyapunov function along a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LyapunovSeries {
+    /// The law's name ([`agon_synth::ControlLaw::name`]).
+    pub law: String,
+    /// The function with its equation reference
+    /// ([`agon_synth::ControlLaw::lyapunov_function`]).
+    pub function: String,
+    /// `V` at every sample.
+    pub values: Vec<f64>,
+}
+
+/// The stiff-rig law's Lyapunov function `V` at every sample of `run` (the law's
+/// [`agon_synth::ControlLaw::lyapunov`] at the sample's state and reference point).
+///
+/// # Errors
+/// The law's build or evaluation errors.
+pub fn lyapunov_series(setup: &Setup, run: &ClosedLoopRun) -> Result<LyapunovSeries> {
     let sys = setup.plant.system();
     let c = &setup.controller;
     let law = c.law.build(sys, &c.gains, &setup.reference)?;
     let mut ws = agon_synth::LawWorkspace::for_system(sys);
     let mut point = agon_synth::ReferencePoint::zeros(sys.nq());
-    let (mut lo, mut hi, mut rise) = (f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
-    let mut prev: Option<f64> = None;
+    let mut out = Vec::with_capacity(run.samples.len());
     for s in &run.samples {
         setup.reference.at_into(s.t, &mut point);
         let at = agon_synth::LawInput {
@@ -484,19 +670,35 @@ fn lyapunov_along(setup: &Setup, run: &ClosedLoopRun) -> Result<Value> {
             qd: &s.qd,
             r: &point,
         };
-        let v = law.lyapunov(&at, &mut ws)?.v;
-        lo = lo.min(v);
-        hi = hi.max(v);
-        if let Some(p) = prev {
-            rise = rise.max(v - p);
-        }
-        prev = Some(v);
+        out.push(law.lyapunov(&at, &mut ws)?.v);
     }
+    Ok(LyapunovSeries {
+        law: law.name().into(),
+        function: law.lyapunov_function().into(),
+        values: out,
+    })
+}
+
+/// A Lyapunov function along a run as JSON: the law's name (`function`), the
+/// function's formula, its range, and the largest rise between consecutive samples
+/// (zero or below for a decreasing `V`).
+fn lyapunov_summary(l: &LyapunovSeries) -> Value {
+    let v = &l.values;
+    let (lo, hi) = v
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        });
+    let rise = v
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .fold(f64::NEG_INFINITY, f64::max);
     let mut m = Map::new();
-    m.insert("function".into(), law.name().into());
+    m.insert("function".into(), l.law.clone().into());
     m.insert("range".into(), Value::Array(vec![num(lo), num(hi)]));
     m.insert("max_rise".into(), num(rise));
-    Ok(Value::Object(m))
+    m.insert("formula".into(), l.function.clone().into());
+    Value::Object(m)
 }
 
 /// Where the run's torques go below `T = 0` (a tendon can only pull): for the design's
@@ -565,7 +767,9 @@ fn as_object<T: serde::Serialize>(v: &T) -> Map<String, Value> {
 }
 
 /// Simulates decentralized control of a stiff rig (docs/models.md 4.5): the tendon
-/// columns, then the disturbance estimates `dfhat1..n` (N), and its summary.
+/// columns, then the disturbance estimates `dfhat1..n` (N); after them the true
+/// tension variations `df1..n` (N, `f_i - T_base,i / r`) and each motor's Lyapunov
+/// function `lyapunov1..n` (`V_i = z_i^T P z_i`, [Y97 (3.37)-(3.39)]); and its summary.
 ///
 /// # Errors
 /// The run's errors.
@@ -583,6 +787,24 @@ pub fn simulate_decentralized(setup: &crate::DecentralizedSetup) -> Result<Simul
             per_motor: [&s.torques, &s.tensions, &s.voltages, &s.disturbance],
         };
         ts.push(row.values(n))?;
+    }
+    let per_motor = |f: &dyn Fn(&crate::DecentralizedSample) -> &Vec<f64>, i: usize| -> Vec<f64> {
+        run.samples
+            .iter()
+            .map(|s| f(s).get(i).copied().unwrap_or(f64::NAN))
+            .collect()
+    };
+    for i in 0..n {
+        ts.push_column(
+            &format!("df{}", i + 1),
+            &per_motor(&|s| &s.disturbance_true, i),
+        )?;
+    }
+    for i in 0..n {
+        ts.push_column(
+            &format!("lyapunov{}", i + 1),
+            &per_motor(&|s| &s.lyapunov, i),
+        )?;
     }
     let mut m = as_object(&run.summary);
     m.insert("plant".into(), "tendon-stiff".into());
@@ -611,17 +833,36 @@ pub fn simulate_decentralized(setup: &crate::DecentralizedSetup) -> Result<Simul
     );
     lyap.insert("max_rise".into(), num(run.summary.lyapunov_max_rise));
     m.insert("lyapunov".into(), Value::Object(lyap));
-    let mut figures = tendon_figures(n, [f64::NAN, f64::NAN], setup.motor.voltage_limit);
+    let mut figures = tendon_figures(&ts, n, [f64::NAN, f64::NAN], setup.motor.voltage_limit);
     for f in &mut figures {
         f.hlines.retain(|(y, _)| y.is_finite());
     }
-    figures.push(FigureSpec::per_component(
+    let mut dist = FigureSpec::over_time(
         "disturbance.png",
-        "Tension variation estimates (disturbance observers)",
-        "delta f hat [N]",
-        "dfhat",
-        "motor",
-        n,
+        "Tension variations: observer estimates (solid) against the truth (dashed)",
+        "delta f [N]",
+        &[],
+    );
+    for i in 1..=n {
+        dist.series.push(
+            SeriesSpec::new("t", &format!("dfhat{i}"), &format!("delta f hat {i}")).color(i - 1),
+        );
+        dist.series.push(
+            SeriesSpec::new("t", &format!("df{i}"), &format!("delta f {i} (true)"))
+                .dashed()
+                .color(i - 1),
+        );
+    }
+    figures.push(dist);
+    let cols: Vec<(String, String)> = (1..=n)
+        .map(|i| (format!("lyapunov{i}"), format!("V motor {i}")))
+        .collect();
+    let cols: Vec<(&str, &str)> = cols.iter().map(|(a, b)| (a.as_str(), b.as_str())).collect();
+    figures.push(lyapunov_figure(
+        &ts,
+        "per motor V_i = z_i^T P z_i, F^T P + P F = -I [Y97 (3.37)-(3.39)]",
+        "z_i in rad, rad/s, N",
+        &cols,
     ));
     Ok(Simulation {
         kind: "tendon-stiff",
@@ -632,7 +873,10 @@ pub fn simulate_decentralized(setup: &crate::DecentralizedSetup) -> Result<Simul
 }
 
 /// Simulates the composite law on an elastic rig (docs/models.md 4.4): the tendon
-/// columns of [`crate::ElasticRun::columns`] and its summary.
+/// columns of [`crate::ElasticRun::columns`], after them `radial_error` (m, `|q - c| -
+/// R` for a circle, else `|q - q_ref|`) and the composite Lyapunov function
+/// `lyapunov = V_s + V_f`, `lyapunov_slow = V_s`, `lyapunov_fast = V_f`
+/// ([`agon_synth::CompositeLyapunov`], [Y97] 3.1.2); and its summary.
 ///
 /// # Errors
 /// The run's errors.
@@ -645,6 +889,13 @@ pub fn simulate_elastic(setup: &crate::ElasticSetup) -> Result<Simulation> {
             ts.push(r)?;
         }
     }
+    let col = |f: &dyn Fn(&crate::ElasticSample) -> f64| -> Vec<f64> {
+        run.samples.iter().map(f).collect()
+    };
+    ts.push_column("radial_error", &col(&|s| s.radial_error))?;
+    ts.push_column("lyapunov", &col(&|s| s.lyapunov.v))?;
+    ts.push_column("lyapunov_slow", &col(&|s| s.lyapunov.v_slow))?;
+    ts.push_column("lyapunov_fast", &col(&|s| s.lyapunov.v_fast))?;
     let s = &run.summary;
     let mut m = as_object(s);
     m.insert("plant".into(), "tendon-elastic".into());
@@ -672,15 +923,30 @@ pub fn simulate_elastic(setup: &crate::ElasticSetup) -> Result<Simulation> {
         num(s.lyapunov_certified_fraction),
     );
     m.insert("lyapunov".into(), Value::Object(lyap));
-    let mut figures = tendon_figures(n, s.torque_range, s.voltage_limit);
-    // The torque figure shows the run's range, not bounds the composite law has none of.
+    // The slow law's allocation bounds: the bias method never clips to them, the run
+    // counts the calls whose torques leave them (`bound_violations`).
+    let mut figures = tendon_figures(&ts, n, setup.design.slow.torque_bounds, s.voltage_limit);
     if let Some(f) = figures.iter_mut().find(|f| f.file == "torques.png") {
-        f.hlines.clear();
+        f.title =
+            "Motor torques with the slow law's allocation bounds (checked, not enforced)".into();
     }
-    figures.retain(|f| f.file != "radial-error.png");
     if run.has_estimates() {
         figures.push(observer_estimates_figure(n));
     }
+    let mut lyap = lyapunov_figure(
+        &ts,
+        "V = V_s + V_f, V_s = 1/2 |edot|^2 + 1/2 k_p' |e|^2 (in (m/s)^2), V_f = 1/2 eps^2 |etad|^2 + 1/2 eta^T (A(q) + K_1 I) eta (eta in N) ([Y97] 3.1.2; docs/models.md 4.4)",
+        "mixed units, see caption",
+        &[
+            ("lyapunov_slow", "V_s (slow)"),
+            ("lyapunov_fast", "V_f (boundary layer)"),
+            ("lyapunov", "V = V_s + V_f (dashed)"),
+        ],
+    );
+    if let Some(total) = lyap.series.last_mut() {
+        total.dashed = true;
+    }
+    figures.push(lyap);
     Ok(Simulation {
         kind: "tendon-elastic",
         timeseries: ts,
@@ -745,7 +1011,9 @@ pub fn observer_estimates_figure(n: usize) -> FigureSpec {
 }
 
 /// Simulates a law on a serial chain (docs/models.md 4.1-4.2): `t, q1..qn, qd1..qdn,
-/// y1..ym, yd1..ydm, tau1..taun` and the summary.
+/// y1..ym, yd1..ydm, tau1..taun`, after them the task error `task_error = |y - y_d|`
+/// (Euclidean, in the task coordinates' units) and the law's Lyapunov function
+/// `lyapunov` ([`crate::ArmSample::v`]); and the summary.
 ///
 /// # Errors
 /// The run's errors.
@@ -757,6 +1025,20 @@ pub fn simulate_arm(setup: &crate::ArmSetup) -> Result<Simulation> {
             ts.push(r)?;
         }
     }
+    let task_error: Vec<f64> = run
+        .samples
+        .iter()
+        .map(|x| {
+            x.y.iter()
+                .zip(&x.y_d)
+                .map(|(a, b)| (a - b) * (a - b))
+                .sum::<f64>()
+                .sqrt()
+        })
+        .collect();
+    ts.push_column("task_error", &task_error)?;
+    let v: Vec<f64> = run.samples.iter().map(|x| x.v).collect();
+    ts.push_column("lyapunov", &v)?;
     let s = &run.summary;
     let mut m = as_object(s);
     m.insert("plant".into(), "chain".into());
@@ -777,6 +1059,7 @@ pub fn simulate_arm(setup: &crate::ArmSetup) -> Result<Simulation> {
     );
     lyap.insert("max_rise".into(), num(s.v_max_increase));
     lyap.insert("non_increasing".into(), s.v_non_increasing.into());
+    lyap.insert("formula".into(), setup.law.lyapunov_function().into());
     m.insert("lyapunov".into(), Value::Object(lyap));
     let (n, ny) = run
         .samples
@@ -792,6 +1075,21 @@ pub fn simulate_arm(setup: &crate::ArmSetup) -> Result<Simulation> {
     );
     task.series
         .extend((1..=ny).map(|i| SeriesSpec::new("t", &format!("yd{i}"), &format!("y_d {i}"))));
+    let task_err = FigureSpec::over_time(
+        "task-error.png",
+        "Task error |y - y_d|",
+        "",
+        &[("task_error", "|y - y_d|")],
+    )
+    .hline(setup.settle_band, "settling band")
+    .scaled_by(&ts, "task error", "m, rad: the task coordinates'");
+    let function = setup.law.lyapunov_function();
+    let lyap_fig = lyapunov_figure(
+        &ts,
+        function,
+        &lyapunov_unit(function, "y"),
+        &[("lyapunov", "V")],
+    );
     Ok(Simulation {
         kind: "chain",
         timeseries: ts,
@@ -806,14 +1104,35 @@ pub fn simulate_arm(setup: &crate::ArmSetup) -> Result<Simulation> {
                 "joint",
                 n,
             ),
-            FigureSpec::per_component(
-                "torques.png",
-                "Joint torques",
-                "tau [N m or N]",
-                "tau",
-                "joint",
-                n,
-            ),
+            arm_torque_figure(&setup.chain, n),
+            task_err,
+            lyap_fig,
         ],
     })
+}
+
+/// The joint torques of a chain run, with each joint's effort limit `+-effort` of the
+/// model (URDF `<limit effort>`) where it gives one; the title says when it gives none.
+fn arm_torque_figure(chain: &agon_plant::SerialChain, n: usize) -> FigureSpec {
+    let mut f = FigureSpec::per_component(
+        "torques.png",
+        "Joint torques",
+        "tau [N m or N]",
+        "tau",
+        "joint",
+        n,
+    );
+    let mut any = false;
+    for (i, j) in chain.joints().iter().enumerate() {
+        if let Some(e) = j.limits.and_then(|l| l.effort).filter(|e| e.is_finite()) {
+            f = f
+                .hline(e, &format!("joint {} effort limit", i + 1))
+                .hline(-e, &format!("joint {} -effort limit", i + 1));
+            any = true;
+        }
+    }
+    if !any {
+        f.title = "Joint torques (the model gives no effort limits)".into();
+    }
+    f
 }

@@ -168,7 +168,7 @@ pub fn stiff_run_sections(
     })?;
     dir.write("summary.json", text.as_bytes())?;
     sections.push(Section::new("Data").paragraph(
-        "samples.csv (and <scenario>-samples.csv) hold every output sample: time, state, reference, errors, torques, tensions, voltages. summary.json holds the figures of merit and checked properties of every scenario.",
+        "samples.csv (and <scenario>-samples.csv) hold every output sample: time, state, reference, errors, torques, tensions, voltages and the law's Lyapunov function (column lyapunov). summary.json holds the figures of merit and checked properties of every scenario.",
     ));
     Ok(sections)
 }

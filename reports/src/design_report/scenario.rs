@@ -102,23 +102,36 @@ pub(super) fn scenario_section(
     ));
     dir.write_png_with(&file(slug, "path.png"), |p| path.write_png(p))?;
 
-    let err = LinePlot::new(format!("Radial and tracking error: {}", sc.title))
-        .x_label("t [s]")
-        .y_label("error [mm]")
-        .series(Series::new(
-            "radial error |q - c| - R",
-            t.clone(),
-            col(run, |s| 1e3 * s.radial_error),
-        ))
-        .series(
-            Series::new(
-                "tracking error |q - q_d|",
-                t.clone(),
-                col(run, |s| 1e3 * s.tracking_error),
-            )
+    // Log or linear by the one rule of the simulation figures (agon_verify::spans_decades).
+    let (radial, tracking) = (
+        col(run, |s| 1e3 * s.radial_error),
+        col(run, |s| 1e3 * s.tracking_error),
+    );
+    let log = agon_verify::spans_decades(radial.iter().chain(&tracking).copied());
+    let scale = |v: Vec<f64>| if log { log10_abs(&v) } else { v };
+    let mut err = LinePlot::new(format!(
+        "Radial and tracking error: {}{}",
+        sc.title,
+        if log { " (log scale)" } else { "" }
+    ))
+    .x_label("t [s]")
+    .y_label(if log {
+        "log10 |error| [mm]"
+    } else {
+        "error [mm]"
+    })
+    .series(Series::new(
+        "radial error |q - c| - R",
+        t.clone(),
+        scale(radial),
+    ))
+    .series(
+        Series::new("tracking error |q - q_d|", t.clone(), scale(tracking))
             .with_style(LineStyle::Dashed),
-        )
-        .hline(0.0, "zero");
+    );
+    if !log {
+        err = err.hline(0.0, "zero");
+    }
     dir.write_png_with(&file(slug, "radial_error.png"), |p| err.write_png(p))?;
 
     let torques = per(&|s| &s.torques);
@@ -150,6 +163,7 @@ pub(super) fn scenario_section(
                 );
             }
             p.hline(run.torque_bounds[0], "T_min")
+                .hline(run.torque_bounds[1], "T_max")
         })
         .collect();
     let torque_fig = PanelPlot::stacked(format!("Motor torques: {}", sc.title), panels)
@@ -171,13 +185,37 @@ pub(super) fn scenario_section(
         "u [V]",
         &t,
         &per(&|s| &s.voltages),
-        Some((u, "limit")),
+        Some((u, &format!("+{u} V limit"))),
     )
-    .hline(-u, "-limit");
+    .hline(-u, format!("-{u} V limit"));
     dir.write_png_with(&file(slug, "voltages.png"), |p| volts.write_png(p))?;
+    let lyap = &sc.lyapunov;
+    let log_v = agon_verify::spans_decades(lyap.values.iter().copied());
+    let unit = agon_verify::lyapunov_unit(&lyap.function, "m");
+    let v_fig = LinePlot::new(format!(
+        "Lyapunov function along the run: {}{}",
+        sc.title,
+        if log_v { " (log scale)" } else { "" }
+    ))
+    .x_label("t [s]")
+    .y_label(if log_v {
+        format!("log10 V [{unit}]")
+    } else {
+        format!("V [{unit}]")
+    })
+    .series(Series::new(
+        format!("V ({})", lyap.law),
+        t.clone(),
+        if log_v {
+            log10_abs(&lyap.values)
+        } else {
+            lyap.values.clone()
+        },
+    ));
+    dir.write_png_with(&file(slug, "lyapunov.png"), |p| v_fig.write_png(p))?;
     dir.write(
         &file(slug, "samples.csv"),
-        samples_table(run)?.to_csv().as_bytes(),
+        samples_table(run, &lyap.values)?.to_csv().as_bytes(),
     )?;
 
     let verdict = if sc.check.all_hold() {
@@ -203,11 +241,15 @@ pub(super) fn scenario_section(
         )
         .figure(
             file(slug, "radial_error.png"),
-            "Radial error |q - c| - R and tracking error |q - q_d| (mm).",
+            if log {
+                "Radial error |q - c| - R and tracking error |q - q_d|, log10 of their magnitude in mm (they span more than two decades)."
+            } else {
+                "Radial error |q - c| - R and tracking error |q - q_d| (mm)."
+            },
         )
         .figure(
             file(slug, "torques.png"),
-            "Motor torques with the lower bound T_min (tendons only pull).",
+            "Motor torques with the bounds T_min (tendons only pull) and T_max.",
         )
         .figure(
             file(slug, "tensions.png"),
@@ -215,6 +257,20 @@ pub(super) fn scenario_section(
         )
         .figure(
             file(slug, "voltages.png"),
-            "Motor voltages u = (R / k_t) T + k_e thetad against the supply limit.",
+            format!("Motor voltages u = (R / k_t) T + k_e thetad against the supply limit +-{u} V."),
+        )
+        .figure(
+            file(slug, "lyapunov.png"),
+            format!(
+                "The law's Lyapunov function along the run: {} ({}); samples.csv column lyapunov.",
+                lyap.function, lyap.law
+            ),
         ))
+}
+
+/// `log10 |v|` of every value, exact zeros left out (NaN: no finite logarithm).
+fn log10_abs(v: &[f64]) -> Vec<f64> {
+    v.iter()
+        .map(|x| if *x == 0.0 { f64::NAN } else { x.abs().log10() })
+        .collect()
 }

@@ -174,7 +174,19 @@ pub(super) fn comparison_table(rows: &[PaperComparison]) -> Result<Table, Report
     )
 }
 
-pub(super) fn samples_table(run: &ClosedLoopRun) -> Result<Table, ReportError> {
+/// Every sample of `run`: time, state, reference, errors, torques, tensions,
+/// voltages, then the law's Lyapunov function `lyapunov` (`v`, one per sample).
+pub(super) fn samples_table(run: &ClosedLoopRun, v: &[f64]) -> Result<Table, ReportError> {
+    if v.len() != run.samples.len() {
+        return Err(ReportError::invalid(
+            "samples table",
+            format!(
+                "{} Lyapunov values for {} samples",
+                v.len(),
+                run.samples.len()
+            ),
+        ));
+    }
     let n = run.samples.first().map(|s| s.torques.len()).unwrap_or(0);
     let mut cols: Vec<String> = [
         "t",
@@ -195,10 +207,12 @@ pub(super) fn samples_table(run: &ClosedLoopRun) -> Result<Table, ReportError> {
             cols.push(format!("{prefix}_{i}"));
         }
     }
+    cols.push("lyapunov".into());
     let rows = run
         .samples
         .iter()
-        .map(|s| {
+        .zip(v)
+        .map(|(s, &v)| {
             let mut r: Vec<Cell> = [
                 s.t,
                 s.q[0],
@@ -220,6 +234,7 @@ pub(super) fn samples_table(run: &ClosedLoopRun) -> Result<Table, ReportError> {
                     .chain(&s.voltages)
                     .map(|&v| Cell::Number(v)),
             );
+            r.push(Cell::Number(v));
             r
         })
         .collect();

@@ -93,6 +93,10 @@ impl ControlLaw for ComputedTorque {
         "[Y97 (3.3)]"
     }
 
+    fn lyapunov_function(&self) -> &'static str {
+        "V = 1/2 edot^T edot + 1/2 k_p e^T e, Vdot = -k_v edot^T edot ([TA81] sec. 2 energy for M = I)"
+    }
+
     fn gain_rows(&self) -> Vec<(String, String)> {
         vec![pd_gain_row(&self.gains)]
     }

@@ -307,6 +307,10 @@ impl ControlLaw for ExactLinearization {
         "[K87 (23)]"
     }
 
+    fn lyapunov_function(&self) -> &'static str {
+        "V = 1/2 edot^T edot + 1/2 e^T K_p e, Vdot = -edot^T K_v edot (task error of [K87 (23)])"
+    }
+
     fn gain_rows(&self) -> Vec<(String, String)> {
         let d = |k: &DMatrix<f64>| {
             let v: Vec<String> = k.diagonal().iter().map(|x| format!("{x}")).collect();

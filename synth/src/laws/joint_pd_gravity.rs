@@ -81,6 +81,10 @@ impl ControlLaw for JointPdGravity {
         "[TA81 (22)]"
     }
 
+    fn lyapunov_function(&self) -> &'static str {
+        "V = 1/2 qd^T M(q) qd + 1/2 e^T K_p e [TA81 (23)-(24)]"
+    }
+
     fn gain_rows(&self) -> Vec<(String, String)> {
         let d = |k: &DMatrix<f64>| {
             let v: Vec<String> = k.diagonal().iter().map(|x| format!("{x}")).collect();

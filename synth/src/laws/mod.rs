@@ -218,6 +218,11 @@ pub trait ControlLaw: std::fmt::Debug + Send + Sync {
     /// Where its equation comes from, e.g. `"[Y97 (3.3)]"`.
     fn equation(&self) -> &'static str;
 
+    /// Its Lyapunov function [`ControlLaw::lyapunov`] evaluates, as one line with the
+    /// equation it comes from, e.g. `"V = 1/2 edot^T edot + 1/2 k_p e^T e [TA81 sec. 2]"`
+    /// (a report's caption of `V` along a run).
+    fn lyapunov_function(&self) -> &'static str;
+
     /// One line for a report: the name, anything that qualifies it, and the
     /// equation reference.
     fn label(&self) -> String {

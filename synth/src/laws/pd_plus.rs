@@ -127,6 +127,10 @@ impl ControlLaw for PdPlus {
         "[Y97 (3.14), (3.17)]"
     }
 
+    fn lyapunov_function(&self) -> &'static str {
+        "V = 1/2 edot^T M(q) edot + 1/2 e^T K_p e, Vdot = -edot^T K_v edot [PP88]"
+    }
+
     fn label(&self) -> String {
         format!("{} with K = M(q0) k {}", self.name(), self.equation())
     }

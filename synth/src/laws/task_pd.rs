@@ -149,6 +149,10 @@ impl ControlLaw for TaskPd {
         }
     }
 
+    fn lyapunov_function(&self) -> &'static str {
+        "H = 1/2 qd^T M(q) qd + 1/2 e^T K_p e [TA81 (33)-(35)]"
+    }
+
     fn gain_rows(&self) -> Vec<(String, String)> {
         let kd = match &self.damping {
             TaskDamping::Task(k) => diag_row("K_d (task)", k),
