@@ -26,6 +26,21 @@ pub fn simulate(design: &Design) -> Result<Simulation, VerifyError> {
     }
 }
 
+/// The target pose of an arm design ([`agon_verify::arm_target_pose`]): the design is
+/// run once for the final `q` the damped-least-squares iteration starts from. `None`
+/// for a plan that is not a chain's.
+///
+/// # Errors
+/// The run's errors; the iteration's refusal of its inputs.
+pub fn arm_target_pose(design: &Design) -> Result<Option<agon_verify::ArmTargetPose>, VerifyError> {
+    let Plan::Arm(p) = &design.plan else {
+        return Ok(None);
+    };
+    let setup = p.setup()?;
+    let run = agon_verify::run_arm(&setup)?;
+    agon_verify::arm_target_pose(&setup, &run).map(Some)
+}
+
 /// `agon verify` on a design: the stiff rig's properties ([`agon_verify::verify_setup`])
 /// for a stiff design; for the other plans the model's properties and the `lyapunov`
 /// property along the design's own run, from the runner's Lyapunov function

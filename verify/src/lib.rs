@@ -32,6 +32,7 @@ pub mod error;
 pub mod experiments;
 mod filtered;
 pub mod identities;
+pub mod ik;
 pub mod interval;
 pub mod merge;
 pub mod property;
@@ -61,6 +62,9 @@ pub use elastic_run::{
 pub use error::{Result, VerifyError};
 pub use experiments::{y1_comparison, PaperComparison};
 pub use identities::{identity_residuals, IdentityResiduals, IdentityWorkspace};
+pub use ik::{
+    arm_target_pose, damped_least_squares, ArmTargetPose, DlsOptions, DlsPose, IkOutcome,
+};
 pub use merge::merge;
 pub use property::{check, Property, PropertyReport, SampleOptions, Status};
 pub use reach::{reachability, ReachVerdict, Reachability};

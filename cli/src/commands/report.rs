@@ -407,10 +407,15 @@ fn run_stage(stage: Stage, cx: &mut Shared<'_>) -> anyhow::Result<Vec<Section>> 
             } else {
                 super::workspace_map(design).ok().flatten()
             };
+            // An arm's target pose: the reference's final point, by damped least squares
+            // from the final q of a run of the design.
+            let target = agon_design::arm_target_pose(design)
+                .context("the arm's target pose (from the final q of a run of the design)")?;
             Ok(vec![agon_reports::plant_section(
                 cx.dir,
                 design,
                 map.as_ref(),
+                target.as_ref(),
             )?])
         }
         Stage::Simulation if matches!(design.plan, agon_design::Plan::Stiff) => {

@@ -57,7 +57,8 @@ fn scenario_json(sc: &Scenario) -> serde_json::Value {
 /// (plant, law and gains, allocation, bounds, motor, reference, start, integrator; for a
 /// chain also the link table) and the drawing `plant.png`: a tendon rig's passage
 /// points, tendons at the start and, given its workspace `map`, the outline of the
-/// wrench-feasible region; a chain's links at the start with its reach.
+/// wrench-feasible region; a chain's links at the start with its reach and, given its
+/// `target` pose ([`agon_design::arm_target_pose`]), the links at that pose.
 ///
 /// # Errors
 /// [`ReportError::Synth`] when the design's law cannot be built for its plant; drawing
@@ -66,19 +67,17 @@ pub fn plant_section(
     dir: &ReportDir,
     design: &Design,
     map: Option<&agon_synth::WrenchFeasibleMap>,
+    target: Option<&agon_verify::ArmTargetPose>,
 ) -> Result<Section, ReportError> {
     let section = Section::new("Plant")
         .paragraph(design.description.clone())
         .paragraph(format!("Design file: {}.", design.source));
     if let agon_design::Plan::Arm(arm) = &design.plan {
-        plant_drawing::chain_drawing(dir, &arm.chain, &arm.output, &arm.q0)?;
+        let caption = plant_drawing::chain_drawing(dir, &arm.chain, &arm.output, &arm.q0, target)?;
         return Ok(section
             .table(design_table::arm_table(arm)?)
             .table(design_table::link_table(&arm.chain)?)
-            .figure(
-                plant_drawing::PLANT_PNG,
-                "The chain's links at the start q0 (joint origins and the tip of the output map), projected on the plane it spreads most in, with the reach circle about the first joint.",
-            ));
+            .figure(plant_drawing::PLANT_PNG, caption));
     }
     let section = section.table(design_table(design)?);
     let geometry = match &design.setup.plant {
@@ -191,6 +190,7 @@ pub fn write_design_report(
             &dir,
             report.design,
             report.workspace.as_ref().map(|w| &w.0),
+            None,
         )?)
         .section(comparison_section(&report.comparisons)?);
     let mut runs = stiff_run_sections(&dir, report)?;

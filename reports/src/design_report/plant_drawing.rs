@@ -1,5 +1,6 @@
 //! The drawing of the plant: a tendon rig's passage points, its tendons at the start
-//! and the outline of its wrench-feasible region; a chain's links at the start.
+//! and the outline of its wrench-feasible region; a chain's links at the start and at
+//! the target pose.
 
 use agon_plant::{OutputMap, SerialChain};
 
@@ -115,31 +116,54 @@ fn chain_points(
     Ok(out)
 }
 
+/// `v` with at most 4 significant digits per value, comma-separated.
+fn short(v: &[f64]) -> String {
+    v.iter()
+        .map(|x| format!("{x:.4}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// Draws `plant.png` of a chain: its links at the start `q0` (joint origins joined,
-/// ending at the output map's tip), projected on the plane of the two world axes over which the
-/// drawing spreads most, with the reach circle about the first joint (radius the sum of
-/// the distances between consecutive points at `q0`: for revolute joints an upper bound
-/// of the distance the tip can go from the first joint).
+/// ending at the output map's tip) and, given the target pose `target`
+/// ([`agon_verify::arm_target_pose`], computed by the caller), the links at that pose;
+/// projected on the plane of the two world axes over which the drawing spreads most,
+/// with the reach circle about the first joint (radius the sum of the distances
+/// between consecutive points at `q0`: for revolute joints an upper bound of the
+/// distance the tip can go from the first joint). Returns the figure's caption, which
+/// says which pose is which, and when the target's iteration did not converge, says
+/// so and draws no target pose (the target point itself is marked when the output is
+/// a position).
 ///
 /// # Errors
-/// Drawing and I/O failures; a `q0` of the wrong length.
+/// Drawing and I/O failures; a `q0` or pose of the wrong length.
 pub(crate) fn chain_drawing(
     dir: &ReportDir,
     chain: &SerialChain,
     output: &agon_plant::ChainOutput,
     q0: &[f64],
-) -> Result<(), ReportError> {
-    if q0.len() != chain.joints().len() {
+    target: Option<&agon_verify::ArmTargetPose>,
+) -> Result<String, ReportError> {
+    let nq = chain.joints().len();
+    if q0.len() != nq {
         return Err(ReportError::invalid(
             "chain drawing",
-            format!(
-                "q0 has {} values for {} joints",
-                q0.len(),
-                chain.joints().len()
-            ),
+            format!("q0 has {} values for {nq} joints", q0.len()),
         ));
     }
     let pts = chain_points(chain, output, q0)?;
+    let pose = match target.map(|t| &t.outcome) {
+        Some(agon_verify::IkOutcome::Converged(p)) => {
+            if p.q.len() != nq {
+                return Err(ReportError::invalid(
+                    "chain drawing",
+                    format!("the target pose has {} values for {nq} joints", p.q.len()),
+                ));
+            }
+            Some(chain_points(chain, output, &p.q)?)
+        }
+        _ => None,
+    };
     let reach: f64 = pts
         .windows(2)
         .map(|w| {
@@ -149,9 +173,10 @@ pub(crate) fn chain_drawing(
             .sqrt()
         })
         .sum();
-    // The two axes with the largest spread; ties keep (x, z), then (x, y).
+    // The two axes with the largest spread over both poses; ties keep (x, z), then (x, y).
+    let all: Vec<[f64; 3]> = pts.iter().chain(pose.iter().flatten()).copied().collect();
     let spread = |a: usize| {
-        let v = pts.iter().map(|p| p[a]);
+        let v = all.iter().map(|p| p[a]);
         v.clone().fold(f64::NEG_INFINITY, f64::max) - v.fold(f64::INFINITY, f64::min)
     };
     let (a, b) = if spread(1) > spread(2) {
@@ -167,37 +192,79 @@ pub(crate) fn chain_drawing(
             (c[a] + reach * t.cos(), c[b] + reach * t.sin())
         })
         .collect();
-    let plot = LinePlot::new("Chain: links at the start q0 and the reach")
+    let xs = |p: &[[f64; 3]]| p.iter().map(|p| p[a]).collect::<Vec<_>>();
+    let ys = |p: &[[f64; 3]]| p.iter().map(|p| p[b]).collect::<Vec<_>>();
+    let title = if target.is_some() {
+        "Chain: links at the start q0 and at the target pose, and the reach"
+    } else {
+        "Chain: links at the start q0 and the reach"
+    };
+    let mut plot = LinePlot::new(title)
         .x_label(name[a])
         .y_label(name[b])
         .equal_aspect(true)
         .size(800, 800)
+        .series(Series::new("links at q0", xs(&pts), ys(&pts)).with_color(PALETTE[0]))
         .series(
-            Series::new(
-                "links at q0",
-                pts.iter().map(|p| p[a]).collect(),
-                pts.iter().map(|p| p[b]).collect(),
-            )
-            .with_color(PALETTE[0]),
-        )
-        .series(
-            Series::new(
-                "joint origins and tip",
-                pts.iter().map(|p| p[a]).collect(),
-                pts.iter().map(|p| p[b]).collect(),
-            )
-            .with_style(LineStyle::Points)
-            .with_color(PALETTE[1]),
-        )
-        .series(
-            Series::new(
-                format!("reach {reach:.3} m about the first joint"),
-                circle.iter().map(|p| p.0).collect(),
-                circle.iter().map(|p| p.1).collect(),
-            )
-            .with_style(LineStyle::Dashed)
-            .with_color(PALETTE[2]),
+            Series::new("joint origins and tip at q0", xs(&pts), ys(&pts))
+                .with_style(LineStyle::Points)
+                .with_color(PALETTE[1]),
         );
+    if let Some(p) = &pose {
+        plot = plot
+            .series(
+                Series::new("links at the target pose", xs(p), ys(p))
+                    .with_style(LineStyle::Dashed)
+                    .with_color(PALETTE[3]),
+            )
+            .series(
+                Series::new("joint origins and tip at the target pose", xs(p), ys(p))
+                    .with_style(LineStyle::Points)
+                    .with_color(PALETTE[4]),
+            );
+    }
+    // A position output's target point, marked also when it is not reached.
+    let position_target = target.and_then(|t| t.position);
+    if let Some(p) = position_target {
+        plot = plot.series(
+            Series::new("target y_d (position)", vec![p[a]], vec![p[b]])
+                .with_style(LineStyle::Points)
+                .with_color(PALETTE[5]),
+        );
+    }
+    plot = plot.series(
+        Series::new(
+            format!("reach {reach:.3} m about the first joint"),
+            circle.iter().map(|p| p.0).collect(),
+            circle.iter().map(|p| p.1).collect(),
+        )
+        .with_style(LineStyle::Dashed)
+        .with_color(PALETTE[2]),
+    );
     dir.write_png_with(PLANT_PNG, |p| plot.write_png(p))?;
-    Ok(())
+    let base = "The chain's links at the start q0 (solid, joint origins and the tip of the output map), projected on the plane it spreads most in, with the reach circle about the first joint.";
+    let caption = match target {
+        None => base.to_string(),
+        Some(t) => match &t.outcome {
+            agon_verify::IkOutcome::Converged(p) if t.joint_space => format!(
+                "{base} Dashed: the links at the target pose, the joint-space reference's final q_d = ({})",
+                short(&p.q)
+            ) + ".",
+            agon_verify::IkOutcome::Converged(p) => format!(
+                "{base} Dashed: the links at the target pose q = ({}), which reaches the reference's final point y_d = ({}) to {:.1e} by damped least squares (Wampler 1986; Nakamura and Hanafusa 1986) from the run's final q in {} iterations.",
+                short(&p.q),
+                short(&t.target),
+                p.residual,
+                p.iterations
+            ),
+            agon_verify::IkOutcome::NotConverged { residual, iterations } => format!(
+                "{base} No target pose is drawn: the reference's final point y_d = ({}) is outside the chain's reach (or at a singularity): damped least squares from the run's final q came no closer than {:.3e} to it in {} iterations{}.",
+                short(&t.target),
+                residual,
+                iterations,
+                if position_target.is_some() { "; the target point is marked" } else { "" }
+            ),
+        },
+    };
+    Ok(caption)
 }

@@ -262,8 +262,14 @@ pub(super) fn scenario_section(
         .figure(
             file(slug, "lyapunov.png"),
             format!(
-                "The law's Lyapunov function along the run: {} ({}); samples.csv column lyapunov.",
-                lyap.function, lyap.law
+                "The law's Lyapunov function along the run, {}: {} ({}); samples.csv column lyapunov.",
+                if log_v {
+                    "log10 V (V spans more than two decades)"
+                } else {
+                    "V on a linear scale"
+                },
+                lyap.function,
+                lyap.law
             ),
         ))
 }
