@@ -107,7 +107,17 @@ fn figure(sim: &Simulation, f: &FigureSpec) -> Result<LinePlot, ReportError> {
         plot = plot.series(line);
     }
     for (y, label) in &f.hlines {
-        plot = plot.hline(*y, label.clone());
+        // On a log figure a reference line is drawn at log10 |y| like the data (a line
+        // at zero has no logarithm and is left out).
+        let y = if f.log_abs {
+            if *y == 0.0 {
+                continue;
+            }
+            y.abs().log10()
+        } else {
+            *y
+        };
+        plot = plot.hline(y, label.clone());
     }
     Ok(plot)
 }

@@ -1082,7 +1082,7 @@ pub fn simulate_arm(setup: &crate::ArmSetup) -> Result<Simulation> {
         &[("task_error", "|y - y_d|")],
     )
     .hline(setup.settle_band, "settling band")
-    .scaled_by(&ts, "task error", "m, rad: the task coordinates'");
+    .scaled_by(&ts, "task error", "m and rad of y");
     let function = setup.law.lyapunov_function();
     let lyap_fig = lyapunov_figure(
         &ts,
@@ -1135,4 +1135,38 @@ fn arm_torque_figure(chain: &agon_plant::SerialChain, n: usize) -> FigureSpec {
         f.title = "Joint torques (the model gives no effort limits)".into();
     }
     f
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The log rule: more than two decades of `|y|` among the positive finite values;
+    /// zeros, NaN and infinities do not count, signs do not matter.
+    #[test]
+    fn the_log_rule_counts_decades_of_the_magnitude() {
+        assert!(spans_decades([1e-3, -0.5, 0.0, f64::NAN]));
+        assert!(!spans_decades([1.0, -100.0, 0.0, f64::INFINITY]));
+        assert!(!spans_decades([2e-9]));
+        assert!(!spans_decades([0.0, f64::NAN]));
+    }
+
+    /// A column goes after the others; a duplicate name or a wrong length is refused.
+    #[test]
+    fn a_pushed_column_goes_last_or_is_refused() {
+        let mut ts = Timeseries::new(vec!["t".into(), "x".into()]);
+        ts.push(vec![0.0, 1.0]).unwrap();
+        ts.push(vec![1.0, 2.0]).unwrap();
+        ts.push_column("v", &[3.0, 4.0]).unwrap();
+        assert_eq!(ts.columns(), ["t", "x", "v"]);
+        assert_eq!(ts.to_csv(), "t,x,v\n0,1,3\n1,2,4\n");
+        assert!(ts.push_column("x", &[0.0, 0.0]).is_err());
+        assert!(ts.push_column("w", &[0.0]).is_err());
+        // A figure whose line spans three decades is drawn on a log scale.
+        let f = FigureSpec::over_time("e.png", "E", "", &[("v", "v")]).scaled_by(&ts, "e", "m");
+        assert!(!f.log_abs && f.y_label == "e [m]");
+        ts.push_column("w", &[1e-3, 1.0]).unwrap();
+        let f = FigureSpec::over_time("e.png", "E", "", &[("w", "w")]).scaled_by(&ts, "e", "m");
+        assert!(f.log_abs && f.y_label == "log10 |e| [m]" && f.title == "E (log scale)");
+    }
 }
