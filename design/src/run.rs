@@ -13,10 +13,32 @@ use crate::plan::Plan;
 pub fn simulate(design: &Design) -> Result<Simulation, VerifyError> {
     match &design.plan {
         Plan::Stiff => agon_verify::simulate_stiff(&design.setup),
-        Plan::Decentralized(s) => agon_verify::simulate_decentralized(s),
+        // The design's torque bounds: decentralized control neither allocates to them
+        // nor clips, the figure shows where its torques go against them.
+        Plan::Decentralized(s) => agon_verify::simulate_decentralized(s).map(|sim| {
+            sim.with_torque_bounds(
+                design.setup.controller.torque_bounds,
+                "design bound, not enforced",
+            )
+        }),
         Plan::Elastic(s) => agon_verify::simulate_elastic(s),
         Plan::Arm(p) => agon_verify::simulate_arm(&p.setup()?),
     }
+}
+
+/// The target pose of an arm design ([`agon_verify::arm_target_pose`]): the design is
+/// run once for the final `q` the damped-least-squares iteration starts from. `None`
+/// for a plan that is not a chain's.
+///
+/// # Errors
+/// The run's errors; the iteration's refusal of its inputs.
+pub fn arm_target_pose(design: &Design) -> Result<Option<agon_verify::ArmTargetPose>, VerifyError> {
+    let Plan::Arm(p) = &design.plan else {
+        return Ok(None);
+    };
+    let setup = p.setup()?;
+    let run = agon_verify::run_arm(&setup)?;
+    agon_verify::arm_target_pose(&setup, &run).map(Some)
 }
 
 /// `agon verify` on a design: the stiff rig's properties ([`agon_verify::verify_setup`])

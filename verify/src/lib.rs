@@ -32,6 +32,7 @@ pub mod error;
 pub mod experiments;
 mod filtered;
 pub mod identities;
+pub mod ik;
 pub mod interval;
 pub mod merge;
 pub mod property;
@@ -61,6 +62,9 @@ pub use elastic_run::{
 pub use error::{Result, VerifyError};
 pub use experiments::{y1_comparison, PaperComparison};
 pub use identities::{identity_residuals, IdentityResiduals, IdentityWorkspace};
+pub use ik::{
+    arm_target_pose, damped_least_squares, ArmTargetPose, DlsOptions, DlsPose, IkOutcome,
+};
 pub use merge::merge;
 pub use property::{check, Property, PropertyReport, SampleOptions, Status};
 pub use reach::{reachability, ReachVerdict, Reachability};
@@ -70,8 +74,9 @@ pub use run::{run_closed_loop, run_closed_loop_filtered, ClosedLoopRun, LoopSamp
 pub use sampling::{Block, Domain, Sampler};
 pub use setup::{IntegratorKind, Setup, SimulationDesign, DEFAULT_CONTROL_PERIOD};
 pub use simulation::{
-    simulate_arm, simulate_decentralized, simulate_elastic, simulate_stiff, FigureSpec, SeriesSpec,
-    Simulation, Timeseries,
+    lyapunov_figure, lyapunov_series, lyapunov_unit, simulate_arm, simulate_decentralized,
+    simulate_elastic, simulate_stiff, spans_decades, FigureSpec, LyapunovSeries, SeriesSpec,
+    Simulation, Timeseries, LOG_SPAN,
 };
 pub use suite::{
     lyapunov_along_design_run, verify_model, verify_setup, SuiteOptions, MAP_INNER_DRAWS,
