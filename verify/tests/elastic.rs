@@ -322,6 +322,7 @@ fn the_elastic_rigs_model_properties_sample_its_whole_configuration() {
             r.samples
         );
         let m = r.map.as_ref().unwrap();
-        assert_eq!((m.x.len(), m.y.len(), m.inner), (5, 5, 4));
+        // 4 Sobol draws and the 2^4 corners of the four motor angles' box.
+        assert_eq!((m.x.len(), m.y.len(), m.inner), (5, 5, 4 + 16));
     }
 }
