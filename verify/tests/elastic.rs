@@ -322,7 +322,15 @@ fn the_elastic_rigs_model_properties_sample_its_whole_configuration() {
             r.samples
         );
         let m = r.map.as_ref().unwrap();
-        // 4 Sobol draws and the 2^4 corners of the four motor angles' box.
-        assert_eq!((m.x.len(), m.y.len(), m.inner), (5, 5, 4 + 16));
+        // 4 Sobol draws, and for mass-matrix (a function of q alone) the 2^4 corners
+        // of the four motor angles' box; skew and identities also draw qd (and more),
+        // above MAX_CORNER_DIMS other coordinates, so no corners.
+        let corners = if r.property == "mass-matrix" { 16 } else { 0 };
+        assert_eq!(
+            (m.x.len(), m.y.len(), m.inner),
+            (5, 5, 4 + corners),
+            "{}",
+            r.property
+        );
     }
 }
