@@ -698,6 +698,31 @@ pub fn copy_dir(from: &Path, to: &Path) {
     }
 }
 
+/// A file of the agon repository, by its path from the workspace root.
+pub fn workspace_file(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(rel)
+}
+
+/// Runs `agon report --out out args...` in a fresh scratch folder `tag/name` and returns
+/// the report folder.
+///
+/// # Panics
+/// When the exit code is not one of `codes` (the message carries agon's stderr).
+pub fn run_report(tag: &str, name: &str, args: &[&str], codes: &[i32]) -> PathBuf {
+    let cwd = crate::cli::scratch(tag, name);
+    let mut all = vec!["report".to_string(), "--out".into(), "out".into()];
+    all.extend(args.iter().map(|s| (*s).to_string()));
+    let run = crate::cli::run_in(&cwd, &all, None);
+    assert!(
+        run.status.code().is_some_and(|c| codes.contains(&c)),
+        "agon {} exited {:?} (expected one of {codes:?}): {}",
+        all.join(" "),
+        run.status.code(),
+        String::from_utf8_lossy(&run.stderr)
+    );
+    cwd.join("out")
+}
+
 #[cfg(test)]
 mod tests {
     #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]

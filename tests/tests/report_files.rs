@@ -15,31 +15,15 @@
 
 use std::path::{Path, PathBuf};
 
-use agon_tests::cli::{run_in, scratch};
 use agon_tests::report_check::{
     check_figures, check_tables, copy_dir, img_tags, md_images, percent_decode, read_json,
-    table_file, CheckedFigure, Csv,
+    run_report, table_file, workspace_file, CheckedFigure, Csv,
 };
 use serde_json::Value;
 
-fn workspace_file(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(rel)
-}
-
-/// `agon report args...` in a fresh folder; returns the report folder.
+/// `agon report args...` in a fresh folder (exit 0); returns the report folder.
 fn report(name: &str, extra: &[&str]) -> PathBuf {
-    let cwd = scratch("report-files", name);
-    let mut args = vec!["report".to_string(), "--out".into(), "out".into()];
-    args.extend(extra.iter().map(|s| (*s).to_string()));
-    let run = run_in(&cwd, &args, None);
-    assert_eq!(
-        run.status.code(),
-        Some(0),
-        "agon {}: {}",
-        args.join(" "),
-        String::from_utf8_lossy(&run.stderr)
-    );
-    cwd.join("out")
+    run_report("report-files", name, extra, &[0])
 }
 
 /// The folder-level checks every report must pass, whatever its design.

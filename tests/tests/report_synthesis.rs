@@ -15,33 +15,21 @@ use std::path::{Path, PathBuf};
 
 use agon_design::synthesis::{GainTable, PoleMap};
 use agon_design::{Design, Synthesis};
-use agon_tests::cli::{run_in, scratch};
-use agon_tests::report_check::{check_figures, table_file, Csv};
-
-fn workspace_file(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("..").join(rel)
-}
+use agon_tests::report_check::{check_figures, run_report, table_file, workspace_file, Csv};
 
 /// `agon report --design designs/<name>.toml` in a fresh folder, with the library's
 /// synthesis of the same design.
 fn report(name: &str) -> (PathBuf, Synthesis) {
-    let cwd = scratch("report-synthesis", name);
     let file = workspace_file(&format!("designs/{name}.toml"));
-    let args: Vec<String> = ["report", "--out", "out", "--design"]
-        .iter()
-        .map(|s| (*s).to_string())
-        .chain([file.display().to_string()])
-        .collect();
-    let run = run_in(&cwd, &args, None);
-    assert!(
-        matches!(run.status.code(), Some(0 | 1)),
-        "agon {}: {}",
-        args.join(" "),
-        String::from_utf8_lossy(&run.stderr)
+    let dir = run_report(
+        "report-synthesis",
+        name,
+        &["--design", &file.display().to_string()],
+        &[0, 1],
     );
     let design = Design::from_file(&file).unwrap();
     let s = agon_design::synthesis(&design).unwrap();
-    (cwd.join("out"), s)
+    (dir, s)
 }
 
 fn slug(title: &str) -> String {
