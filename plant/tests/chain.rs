@@ -695,12 +695,20 @@ fn urdf_minimal_two_link_loads() {
     assert_eq!(c.joints()[1].kind, JointKind::Prismatic);
 }
 
+/// Issue 13: a tree loads; two leaves with as many moving joints are a tie without a tip.
 #[test]
-fn urdf_rejects_branching() {
+fn urdf_branches_tie_without_a_tip() {
     let text = urdf(&format!(
         r#"{J1}<joint name="j2" type="revolute"><parent link="base"/><child link="b"/></joint>"#
     ));
-    invalid_mentioning(SerialChain::from_urdf_str(&text), "child joints");
+    match SerialChain::from_urdf_str(&text) {
+        Err(PlantError::InvalidOptions { what, reason }) => {
+            assert_eq!(what, "tip_link");
+            assert!(reason.contains("\"a\", \"b\" tie"), "{reason}");
+            assert!(reason.contains("--tip"), "{reason}");
+        }
+        other => panic!("expected a tie, got {other:?}"),
+    }
 }
 
 #[test]
@@ -793,20 +801,14 @@ fn urdf_rejects_structural_errors() {
 fn urdf_rejects_inverted_limits_and_mimic_joints_at_their_line() {
     let limited = "<robot name=\"t\">\n<link name=\"base\"/>\n<link name=\"a\"><inertial><mass value=\"1\"/><inertia ixx=\"0.1\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" iyz=\"0\" izz=\"0.1\"/></inertial></link>\n<joint name=\"j1\" type=\"revolute\"><parent link=\"base\"/><child link=\"a\"/><axis xyz=\"0 0 1\"/>\n<limit lower=\"1\" upper=\"-1\" effort=\"1\" velocity=\"1\"/></joint>\n</robot>";
     let e = SerialChain::from_urdf_str(limited).unwrap_err().to_string();
-    assert!(
-        e.starts_with("<URDF text>:5: URDF joint 'j1' <limit>:"),
-        "{e}"
-    );
+    assert!(e.starts_with("<URDF text>:5: joint \"j1\" <limit>:"), "{e}");
     assert!(e.contains("lower = 1 is above upper = -1"), "{e}");
     let mimic = limited.replace(
         "<limit lower=\"1\" upper=\"-1\" effort=\"1\" velocity=\"1\"/>",
         "<mimic joint=\"j0\"/>",
     );
     let e = SerialChain::from_urdf_str(&mimic).unwrap_err().to_string();
-    assert!(
-        e.starts_with("<URDF text>:5: URDF joint 'j1' <mimic>:"),
-        "{e}"
-    );
+    assert!(e.starts_with("<URDF text>:5: joint \"j1\" <mimic>:"), "{e}");
     assert!(e.contains("not supported"), "{e}");
 }
 

@@ -38,8 +38,9 @@ mod rnea;
 mod urdf;
 
 pub use dynamics::ChainData;
-pub use model::{Joint, JointKind, JointLimits, Link, SerialChain, DEFAULT_GRAVITY};
+pub use model::{Joint, JointKind, JointLimits, Link, SerialChain, DEFAULT_GRAVITY, INERTIA_TOL};
 pub use output::{FramePointMap, Ta81TaskMap};
 pub use presets::{
     planar_2link, planar_2link_with_tip, ta81_arm, ta81_arm_with_task_map, ChainWithOutput,
 };
+pub use urdf::{UrdfModel, UrdfOptions, UrdfWarning};

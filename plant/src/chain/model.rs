@@ -160,8 +160,21 @@ pub struct SerialChain {
     pub(crate) gravity: Vector3<f64>,
 }
 
-/// Relative tolerance for inertia checks.
-const INERTIA_TOL: f64 = 1e-9;
+/// Relative tolerance of the inertia checks (positive semidefiniteness, triangle
+/// inequality), a fraction of the largest principal moment.
+///
+/// Fit for inertias written as text: a URDF writes each entry to about 5 significant
+/// digits, which rounds each principal moment by up to `5e-6` of itself (half a unit in
+/// the fifth digit); the triangle test `I_a + I_b >= I_c` sums three such roundings, about
+/// `1e-5` of the largest moment (the thin disc `0.00083333, 0.00083333, 0.00166667` misses
+/// it by `6e-6`). `1e-4` leaves a factor of about 10 over that and still rejects physical
+/// nonsense (a moment 1 % above the sum of the others). Violations within it are reported
+/// as warnings by the URDF loader and accepted by [`SerialChain::with_gravity`].
+pub const INERTIA_TOL: f64 = 1e-4;
+
+/// Violations below this fraction of the largest moment are floating-point roundoff of
+/// the parallel-axis sums, not worth a warning.
+const INERTIA_ROUNDOFF: f64 = 1e-12;
 
 impl SerialChain {
     /// A chain from its joints and links (`links[k]` is carried by `joints[k]`) under
@@ -275,7 +288,8 @@ fn validate(j: &Joint, l: &Link) -> Result<JointData> {
     };
     check_nonnegative(&ln("mass"), l.mass)?;
     check_finite(&ln("com"), l.com.as_slice())?;
-    check_inertia(&ln("inertia"), &l.inertia)?;
+    // Violations within INERTIA_TOL are accepted here; the URDF loader warns of them.
+    let _within_tolerance = check_inertia(&ln("inertia"), &l.inertia)?;
     let coord_axis = (0..3).find_map(|a| {
         let others_zero = (0..3).all(|b| b == a || axis[b] == 0.0);
         (others_zero && axis[a].abs() == 1.0).then_some((a, axis[a]))
@@ -297,12 +311,19 @@ fn validate(j: &Joint, l: &Link) -> Result<JointData> {
 }
 
 /// Checks a rotational inertia: finite, symmetric, positive semidefinite, triangle
-/// inequality on its principal moments (tolerance relative to its largest entry).
-pub(crate) fn check_inertia(what: &str, i: &Matrix3<f64>) -> Result<()> {
+/// inequality on its principal moments `I_a + I_b >= I_c`, both within [`INERTIA_TOL`]
+/// of the largest principal moment.
+///
+/// Returns `Some(note)` describing a violation inside the tolerance (larger than
+/// roundoff), `None` for an inertia that passes exactly.
+///
+/// # Errors
+/// [`PlantError::NonFinite`], [`PlantError::InvalidModel`] (asymmetric),
+/// [`PlantError::NotPositiveDefinite`] and [`PlantError::TriangleInequality`] for
+/// violations beyond the tolerance.
+pub(crate) fn check_inertia(what: &str, i: &Matrix3<f64>) -> Result<Option<String>> {
     check_finite(what, i.as_slice())?;
-    let scale = i.amax();
-    let tol = INERTIA_TOL * scale;
-    if (i - i.transpose()).amax() > tol {
+    if (i - i.transpose()).amax() > 1e-9 * i.amax() {
         return Err(PlantError::InvalidModel {
             what: what.to_string(),
             reason: "inertia tensor must be symmetric".into(),
@@ -311,19 +332,38 @@ pub(crate) fn check_inertia(what: &str, i: &Matrix3<f64>) -> Result<()> {
     let e = SymmetricEigen::new(*i).eigenvalues;
     let mut m = [e[0], e[1], e[2]];
     m.sort_by(f64::total_cmp);
+    let scale = m[0].abs().max(m[2].abs());
+    let tol = INERTIA_TOL * scale;
+    let noise = INERTIA_ROUNDOFF * scale;
     if m[0] < -tol {
         return Err(PlantError::NotPositiveDefinite {
             what: what.to_string(),
             min_eigenvalue: m[0],
         });
     }
-    if m[0] + m[1] < m[2] - tol {
+    let gap = m[2] - m[0] - m[1];
+    if gap > tol {
         return Err(PlantError::TriangleInequality {
             what: what.to_string(),
             moments: m,
         });
     }
-    Ok(())
+    if m[0] < -noise {
+        return Ok(Some(format!(
+            "smallest principal moment {:e} is negative by {:.1e} of the largest moment {:e}, within the tolerance {INERTIA_TOL:e} for rounded text: accepted",
+            m[0],
+            -m[0] / scale,
+            m[2]
+        )));
+    }
+    if gap > noise {
+        return Ok(Some(format!(
+            "principal moments {:?} miss the triangle inequality I1 + I2 >= I3 by {:.1e} of the largest moment, within the tolerance {INERTIA_TOL:e} for rounded text: accepted",
+            m,
+            gap / scale
+        )));
+    }
+    Ok(None)
 }
 
 /// `I = iso 1 + sum_k w_k u_k u_k^T` with `iso` the middle principal moment: one term

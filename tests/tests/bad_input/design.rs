@@ -391,7 +391,7 @@ pub fn cases() -> Vec<Case> {
             .file("arm.urdf", URDF.replace(LIMIT, "<mimic joint=\"j0\"/>"))
             .file("d.toml", "[plant]\nurdf = \"arm.urdf\"\n")
             .says("arm.urdf:5:")
-            .says("joint 'j1' <mimic>")
+            .says("joint \"j1\" <mimic>")
             .says("not supported"),
         Case::new("urdf-bad-inertia-once", "plant eval --model {dir}/arm.urdf --q 0", 2)
             .file("arm.urdf", URDF.replace("ixx=\"0.001\"", "ixx=\"1\""))
