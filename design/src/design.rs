@@ -40,6 +40,9 @@ pub struct Design {
     pub raw: DesignFile,
     /// Directory that relative paths in the file are resolved against.
     pub base_dir: PathBuf,
+    /// What the URDF loader accepted with a caveat (locked joints, inertias within
+    /// tolerance); the CLI prints them as `agon: warning: FILE:LINE: ...`.
+    pub warnings: Vec<agon_plant::chain::UrdfWarning>,
 }
 
 /// The built-in default design: `designs/thesis-rig.toml`, compiled in.
@@ -93,7 +96,7 @@ impl Design {
 }
 
 fn build(raw: DesignFile, ctx: &Ctx<'_>, base_dir: &Path) -> Result<Design, DesignError> {
-    let plant = build_plant(&raw, ctx, base_dir)?;
+    let (plant, warnings) = build_plant(&raw, ctx, base_dir)?;
     let motor = build_motor(&raw.motor, ctx)?;
     let controller =
         build_controller(&crate::plan::stiff_spec(&raw.controller, &plant, ctx)?, ctx)?;
@@ -195,6 +198,7 @@ fn build(raw: DesignFile, ctx: &Ctx<'_>, base_dir: &Path) -> Result<Design, Desi
         verify,
         raw,
         base_dir: base_dir.to_path_buf(),
+        warnings,
     })
 }
 

@@ -80,16 +80,24 @@ pub enum DesignError {
         #[source]
         source: Box<SynthError>,
     },
-    /// A URDF file the design names: located in that file ([`PlantError::Urdf`]).
-    #[error(transparent)]
-    Urdf(Box<PlantError>),
+    /// A URDF file: located in that file ([`PlantError::Urdf`]: file, line, element),
+    /// then, when a design file named it, that file and key:
+    /// `arm.urdf:17: joint "elbow" <limit>: ... (from d.toml:5 plant.urdf)`.
+    #[error("{source}{}", from.as_ref().map(from_suffix).unwrap_or_default())]
+    Urdf {
+        /// The URDF error.
+        #[source]
+        source: Box<PlantError>,
+        /// The design file's `urdf` key that named the file, if any.
+        from: Option<Location>,
+    },
 }
 
 impl DesignError {
     /// Where the error is, in the design file or in the URDF file it names.
     pub fn file(&self) -> &str {
         match self {
-            Self::Urdf(e) => match e.as_ref() {
+            Self::Urdf { source, .. } => match source.as_ref() {
                 PlantError::Urdf { file, .. } => file,
                 _ => "",
             },
@@ -100,7 +108,7 @@ impl DesignError {
     /// 1-based line of the offending key or element, when known.
     pub fn line(&self) -> Option<usize> {
         match self {
-            Self::Urdf(e) => match e.as_ref() {
+            Self::Urdf { source, .. } => match source.as_ref() {
                 PlantError::Urdf { line, .. } => *line,
                 _ => None,
             },
@@ -111,7 +119,7 @@ impl DesignError {
     /// The dotted key (or, for a URDF file, the element) the error is about.
     pub fn key(&self) -> &str {
         match self {
-            Self::Urdf(e) => match e.as_ref() {
+            Self::Urdf { source, .. } => match source.as_ref() {
                 PlantError::Urdf { what, .. } => what,
                 _ => "",
             },
@@ -127,7 +135,7 @@ impl DesignError {
             | Self::Value { at, .. }
             | Self::Plant { at, .. }
             | Self::Synth { at, .. } => Some(at),
-            Self::Urdf(_) => None,
+            Self::Urdf { .. } => None,
         }
     }
 
@@ -148,11 +156,22 @@ impl DesignError {
     ///
     /// # Errors
     /// The error itself when it carries no URDF location.
-    pub(crate) fn at_urdf_line(e: PlantError) -> Result<Self, PlantError> {
+    pub(crate) fn at_urdf_line(e: PlantError, from: Option<Location>) -> Result<Self, PlantError> {
         match e {
-            e @ PlantError::Urdf { .. } => Ok(Self::Urdf(Box::new(e))),
+            e @ PlantError::Urdf { .. } => Ok(Self::Urdf {
+                source: Box::new(e),
+                from,
+            }),
             other => Err(other),
         }
+    }
+}
+
+/// ` (from d.toml:5 plant.urdf)`: the design file and key that named a URDF file.
+fn from_suffix(at: &Location) -> String {
+    match at.line {
+        Some(l) => format!(" (from {}:{l} {})", at.file, at.key),
+        None => format!(" (from {} {})", at.file, at.key),
     }
 }
 

@@ -32,7 +32,9 @@ pub mod synthesis;
 
 pub use design::{Design, THESIS_RIG_TOML};
 pub use error::{DesignError, Location};
-pub use models::{load_model, load_plant, LoadedModel, PRESETS};
+pub use models::{
+    load_model, load_model_with, load_plant, load_plant_with, LoadedModel, ModelOptions, PRESETS,
+};
 pub use plan::Plan;
 pub use plant::chain_preset;
 pub use presets::{design_preset, design_preset_names, DESIGN_PRESETS};

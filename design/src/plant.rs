@@ -3,7 +3,7 @@
 use agon_plant::error::Num;
 use std::path::{Path, PathBuf};
 
-use agon_plant::chain::{self, FramePointMap, Joint, Link};
+use agon_plant::chain::{self, FramePointMap, Joint, Link, UrdfOptions, UrdfWarning};
 use agon_plant::{
     ElasticTendonPositioner, SerialChain, StiffTendonPositioner, TendonGeometry, TendonParams,
 };
@@ -47,10 +47,22 @@ pub fn chain_preset(
     }
 }
 
+/// The plant of a design, with the URDF loader's warnings (none for other plants).
 pub(crate) fn build_plant(
     raw: &DesignFile,
     ctx: &Ctx<'_>,
     base_dir: &Path,
+) -> Result<(PlantModel, Vec<UrdfWarning>), DesignError> {
+    let mut warnings = Vec::new();
+    let plant = plant_model(raw, ctx, base_dir, &mut warnings)?;
+    Ok((plant, warnings))
+}
+
+fn plant_model(
+    raw: &DesignFile,
+    ctx: &Ctx<'_>,
+    base_dir: &Path,
+    warnings: &mut Vec<UrdfWarning>,
 ) -> Result<PlantModel, DesignError> {
     let p = &raw.plant;
     let preset_kind = match p.preset.as_deref() {
@@ -92,12 +104,14 @@ pub(crate) fn build_plant(
         }
     };
     if kind == "chain" {
-        return build_chain(p, ctx, base_dir);
+        return build_chain(p, ctx, base_dir, warnings);
     }
     for (key, present) in [
         ("urdf", p.urdf.is_some()),
         ("gravity", p.gravity.is_some()),
         ("tip", p.tip.is_some()),
+        ("tip_link", p.tip_link.is_some()),
+        ("locked", p.locked.is_some()),
         ("links", p.links.is_some()),
     ] {
         if present {
@@ -214,7 +228,12 @@ pub(crate) fn build_plant(
     }
 }
 
-fn build_chain(p: &PlantSpec, ctx: &Ctx<'_>, base_dir: &Path) -> Result<PlantModel, DesignError> {
+fn build_chain(
+    p: &PlantSpec,
+    ctx: &Ctx<'_>,
+    base_dir: &Path,
+    warnings: &mut Vec<UrdfWarning>,
+) -> Result<PlantModel, DesignError> {
     for (key, present) in [
         ("passage_points", p.passage_points.is_some()),
         ("mass", p.mass.is_some()),
@@ -248,6 +267,20 @@ fn build_chain(p: &PlantSpec, ctx: &Ctx<'_>, base_dir: &Path) -> Result<PlantMod
                 .map_err(|e| ctx.plant_err(key, e)),
         }
     };
+    if p.urdf.is_none() {
+        for (key, present) in [
+            ("tip_link", p.tip_link.is_some()),
+            ("locked", p.locked.is_some()),
+        ] {
+            if present {
+                return Err(ctx.err(
+                    "plant",
+                    key,
+                    "only for a chain loaded from urdf = \"file.urdf\" (presets and [[plant.links]] end at their last link)",
+                ));
+            }
+        }
+    }
     if let Some(name) = p.preset.as_deref() {
         if p.tip.is_some() {
             return Err(ctx.err(
@@ -270,17 +303,33 @@ fn build_chain(p: &PlantSpec, ctx: &Ctx<'_>, base_dir: &Path) -> Result<PlantMod
         });
     }
     let tip = Vector3::from(opt_arr::<3>(ctx, "plant", "tip", p.tip.as_ref(), [0.0; 3])?);
-    let chain = if let Some(file) = &p.urdf {
+    let (chain, point) = if let Some(file) = &p.urdf {
         let path = if base_dir == Path::new(".") || Path::new(file).is_absolute() {
             PathBuf::from(file)
         } else {
             base_dir.join(file)
         };
-        // The URDF's own file and line, not the design file's.
-        let c = SerialChain::from_urdf_file(&path).map_err(|e| {
-            DesignError::at_urdf_line(e).unwrap_or_else(|other| ctx.plant_err("urdf", other))
+        let options = UrdfOptions {
+            tip_link: p.tip_link.clone(),
+            locked: p
+                .locked
+                .iter()
+                .flatten()
+                .map(|(k, v)| (k.clone(), *v))
+                .collect(),
+        };
+        // The URDF's own file and line, then the design file's key.
+        let m = SerialChain::from_urdf_file_with(&path, &options).map_err(|e| match e {
+            agon_plant::PlantError::InvalidOptions { ref what, .. } if what == "locked" => {
+                ctx.plant_err("locked", e)
+            }
+            agon_plant::PlantError::InvalidOptions { .. } => ctx.plant_err("tip_link", e),
+            e => DesignError::at_urdf_line(e, Some(ctx.at("plant", "urdf")))
+                .unwrap_or_else(|other| ctx.plant_err("urdf", other)),
         })?;
-        with_gravity(c, "urdf")?
+        warnings.extend(m.warnings.iter().cloned());
+        let point = m.tip_point(tip);
+        (with_gravity(m.chain, "urdf")?, point)
     } else {
         let specs = p.links.as_deref().unwrap_or_default();
         let g = gravity.unwrap_or(Vector3::new(0.0, 0.0, -9.8));
@@ -291,9 +340,11 @@ fn build_chain(p: &PlantSpec, ctx: &Ctx<'_>, base_dir: &Path) -> Result<PlantMod
             joints.push(joint);
             links.push(link);
         }
-        SerialChain::with_gravity(joints, links, g).map_err(|e| ctx.plant_err("links", e))?
+        let c =
+            SerialChain::with_gravity(joints, links, g).map_err(|e| ctx.plant_err("links", e))?;
+        (c, tip)
     };
-    let output = FramePointMap::new(&chain, tip).map_err(|e| ctx.plant_err("tip", e))?;
+    let output = FramePointMap::new(&chain, point).map_err(|e| ctx.plant_err("tip", e))?;
     Ok(PlantModel::Chain {
         chain,
         output: ChainOutput::Point(output),

@@ -38,8 +38,15 @@ pub struct PlantSpec {
     pub urdf: Option<String>,
     /// Chains: gravity (m/s^2, world frame), default `(0, 0, -9.8)`.
     pub gravity: Option<Vec<f64>>,
-    /// Chains: the output point on the last link (its frame, m), default its origin.
+    /// Chains: the output point on the last link, or for a URDF on the tip link (its
+    /// frame, m), default its origin.
     pub tip: Option<Vec<f64>>,
+    /// URDF chains: the link whose frame is the output (default: the leaf at the end of
+    /// the path with the most moving joints).
+    pub tip_link: Option<String>,
+    /// URDF chains: values (rad or m) of moving joints off the path to the tip, e.g.
+    /// `locked = { finger_joint1 = 0.02 }` (others are locked at 0 within their limits).
+    pub locked: Option<std::collections::BTreeMap<String, f64>>,
     /// Chains: explicit joints and links, base first.
     pub links: Option<Vec<LinkSpec>>,
     /// Passage points `[[x, y], ...]` (m), at least 3, enclosing the workspace.

@@ -28,6 +28,9 @@ pub struct PdArgs {
     /// The model for M(q0): a preset, URDF or design file (default thesis-rig).
     #[arg(long, default_value = "thesis-rig")]
     model: String,
+    /// Tip link and locked joints of a .urdf model.
+    #[command(flatten)]
+    urdf: super::UrdfArgs,
     /// Output format.
     #[arg(long, value_enum, default_value_t = TableFormat::Markdown)]
     format: TableFormat,
@@ -50,7 +53,8 @@ pub fn run(cmd: &GainsCommand) -> anyhow::Result<Outcome> {
     let mut value = json!({ "wn": g.wn, "zeta": g.zeta, "kp": g.kp, "kv": g.kv });
     if let Some(q) = &args.mass_matrix_at {
         let q0 = parse_list("--mass-matrix-at", q)?;
-        let model = agon_design::load_model(&args.model)?;
+        let model = agon_design::load_model_with(&args.model, &args.urdf.options()?)?;
+        super::print_warnings(&model.warnings);
         let m = agon_synth::mass_matrix_at(model.system.as_ref(), &q0)
             .map_err(|e| anyhow::anyhow!("--mass-matrix-at: model {}: {e}", model.name))?;
         let k = agon_synth::scale_gains(&g, &m);

@@ -17,6 +17,57 @@ pub mod verify_certify;
 pub mod verify_maps;
 pub mod workspace;
 
+/// `--tip LINK` and `--lock JOINT=VALUE` for a `.urdf` model (`--model`).
+#[derive(Debug, Default, clap::Args)]
+pub struct UrdfArgs {
+    /// For a .urdf model: the link whose frame origin is the output point (default: the
+    /// leaf at the end of the path with the most moving joints).
+    #[arg(long, value_name = "LINK")]
+    pub tip: Option<String>,
+    /// For a .urdf model: lock a moving joint off the path to the tip at VALUE (rad or
+    /// m); repeatable. Unlisted side joints are locked at 0 within their limits.
+    #[arg(long, value_name = "JOINT=VALUE", allow_hyphen_values = true)]
+    pub lock: Vec<String>,
+}
+
+impl UrdfArgs {
+    /// The model options these flags give.
+    ///
+    /// # Errors
+    /// A `--lock` that is not `JOINT=VALUE` with a finite number.
+    pub fn options(&self) -> anyhow::Result<agon_design::ModelOptions> {
+        let mut locked = Vec::with_capacity(self.lock.len());
+        for l in &self.lock {
+            let Some((joint, value)) = l.split_once('=') else {
+                anyhow::bail!("--lock {l}: expected JOINT=VALUE, e.g. --lock finger_joint1=0.02");
+            };
+            let v = match value.trim().parse::<f64>() {
+                Ok(v) if v.is_finite() => v,
+                _ => {
+                    anyhow::bail!("--lock {l}: expected a finite number after '=', got \"{value}\"")
+                }
+            };
+            locked.push((joint.trim().to_string(), v));
+        }
+        Ok(agon_design::ModelOptions {
+            tip_link: self.tip.clone(),
+            locked,
+        })
+    }
+
+    /// Whether any flag was given.
+    pub fn given(&self) -> bool {
+        self.tip.is_some() || !self.lock.is_empty()
+    }
+}
+
+/// Prints the URDF loader's warnings on stderr, one `agon: warning: FILE:LINE: ...` each.
+pub fn print_warnings(warnings: &[agon_plant::chain::UrdfWarning]) {
+    for w in warnings {
+        eprintln!("agon: warning: {w}");
+    }
+}
+
 /// Writes `text` to stdout; a closed pipe (`agon ... | head`) ends output quietly.
 pub fn out(text: &str) -> anyhow::Result<()> {
     use std::io::Write;
@@ -113,7 +164,11 @@ pub fn emit(
 /// The file's [`agon_design::DesignError`] (file, key, line).
 pub(crate) fn read_design(path: Option<&std::path::Path>) -> anyhow::Result<agon_design::Design> {
     Ok(match path {
-        Some(p) => agon_design::Design::from_file(p)?,
+        Some(p) => {
+            let d = agon_design::Design::from_file(p)?;
+            print_warnings(&d.warnings);
+            d
+        }
         None => agon_design::Design::thesis_rig()?,
     })
 }

@@ -14,6 +14,9 @@ pub struct EvalArgs {
     /// A preset (thesis-rig, thesis-rig-elastic, ta81-arm, planar-2link), a URDF file or a design file.
     #[arg(long)]
     model: String,
+    /// Tip link and locked joints of a .urdf model.
+    #[command(flatten)]
+    urdf: super::UrdfArgs,
     /// Configuration q, comma-separated.
     #[arg(long, allow_hyphen_values = true)]
     q: String,
@@ -47,7 +50,8 @@ fn fmt_vec(name: &str, v: &DVector<f64>) -> String {
 
 /// Runs the command.
 pub fn run(args: &EvalArgs) -> anyhow::Result<Outcome> {
-    let model = agon_design::load_model(&args.model)?;
+    let model = agon_design::load_model_with(&args.model, &args.urdf.options()?)?;
+    super::print_warnings(&model.warnings);
     let q = parse_list("--q", &args.q)?;
     let nq = model.system.nq();
     let qd = match &args.qd {

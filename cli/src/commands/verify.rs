@@ -19,6 +19,9 @@ pub struct VerifyArgs {
     /// Check a model instead of a design: a preset, a .urdf or a .toml file.
     #[arg(long)]
     model: Option<String>,
+    /// Tip link and locked joints of a .urdf model (with --model).
+    #[command(flatten)]
+    urdf: super::UrdfArgs,
     /// Only this property: mass-matrix, skew, identities, lyapunov, torque-bounds,
     /// tension-positivity, voltage, feasibility.
     #[arg(long)]
@@ -154,7 +157,10 @@ pub fn run(args: &VerifyArgs) -> anyhow::Result<Outcome> {
             "--model {m}: checks a model, not the design {} (give one or the other)",
             d.display()
         ),
-        (Some(m), None) => Subject::Model(Box::new(agon_design::load_plant(m)?)),
+        (Some(m), None) => Subject::Model(Box::new(load_model_plant(m, &args.urdf)?)),
+        (None, _) if args.urdf.given() => anyhow::bail!(
+            "--tip/--lock: apply to a .urdf model given with --model (a design file sets tip_link and locked under [plant])"
+        ),
         (None, d) => Subject::Design(Box::new(super::read_design(d.map(PathBuf::as_path))?)),
     };
     let dv = match &subject {
@@ -258,9 +264,12 @@ fn certify(args: &VerifyArgs) -> anyhow::Result<Outcome> {
                     d.display()
                 );
             }
-            let plant = agon_design::load_plant(model)?;
+            let plant = load_model_plant(model, &args.urdf)?;
             super::verify_certify::run(&plant, None, p, region, m, c, args.json)
         }
+        None if args.urdf.given() => anyhow::bail!(
+            "--tip/--lock: apply to a .urdf model given with --model (a design file sets tip_link and locked under [plant])"
+        ),
         None => {
             let design = super::read_design(args.targets.first().map(PathBuf::as_path))?;
             let ctl = &design.setup.controller;
@@ -321,6 +330,13 @@ fn merge(files: &[PathBuf], json: bool) -> anyhow::Result<Outcome> {
     }
     let merged = agon_verify::merge(&shards).context("verify merge")?;
     print(&merged, json)
+}
+
+/// The plant of `--model`, with `--tip`/`--lock`, its warnings printed.
+fn load_model_plant(model: &str, urdf: &super::UrdfArgs) -> anyhow::Result<agon_plant::PlantModel> {
+    let (plant, warnings) = agon_design::load_plant_with(model, &urdf.options()?)?;
+    super::print_warnings(&warnings);
+    Ok(plant)
 }
 
 /// What is checked: a model (`--model`) or a design (the built-in one by default).
