@@ -18,7 +18,7 @@
 //! joint on that path is a joint of the chain. Every other link is rigidly attached to
 //! the nearest link on the path above it and its inertial merged into that body by the
 //! parallel-axis theorem, `I_O = sum_k R_k I_k R_k^T + m_k (|c_k|^2 1 - c_k c_k^T)`
-//! (Featherstone 2008, eq. 2.63): through fixed joints silently (a massless frame adds
+//! (Featherstone 2008, sec. 2.13): through fixed joints silently (a massless frame adds
 //! nothing), through moving joints off the path locked at a configuration
 //! ([`UrdfOptions::locked`], default 0 clamped to the joint's limits), each named in a
 //! warning. A `<mimic>` joint off the path is locked at `multiplier * q_leader + offset`
@@ -179,7 +179,7 @@ struct Body {
     ibar: Matrix3<f64>,
 }
 
-/// `m (|c|^2 1 - c c^T)`: the parallel-axis term (Featherstone 2008, eq. 2.63).
+/// `m (|c|^2 1 - c c^T)`: the parallel-axis term (Featherstone 2008, sec. 2.13).
 fn shift(m: f64, c: &Vector3<f64>) -> Matrix3<f64> {
     (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * m
 }
