@@ -323,6 +323,11 @@ fn build_chain(
             agon_plant::PlantError::InvalidOptions { ref what, .. } if what == "locked" => {
                 ctx.plant_err("locked", e)
             }
+            // Leaves that tie for the default tip: blamed on the urdf key when
+            // tip_link is not written.
+            agon_plant::PlantError::InvalidOptions { .. } if p.tip_link.is_none() => {
+                ctx.plant_ctx("plant", "urdf", "no tip_link: ", e)
+            }
             agon_plant::PlantError::InvalidOptions { .. } => ctx.plant_err("tip_link", e),
             e => DesignError::at_urdf_line(e, Some(ctx.at("plant", "urdf")))
                 .unwrap_or_else(|other| ctx.plant_err("urdf", other)),

@@ -69,6 +69,28 @@ const URDF: &str = "<robot name=\"arm\">
 </robot>
 ";
 
+/// A tree: j1, j2 to `b`, a fixed `tool` on `b` and a prismatic finger `f1` on `b`;
+/// lines: `j1` 6, `j2` 7, `f1` 9.
+const TREE: &str = "<robot name=\"tree\">
+  <link name=\"base\"/>
+  <link name=\"a\"><inertial><origin xyz=\"0.5 0 0\"/><mass value=\"1\"/><inertia ixx=\"0.001\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" iyz=\"0\" izz=\"0.1\"/></inertial></link>
+  <link name=\"b\"><inertial><origin xyz=\"0.5 0 0\"/><mass value=\"1\"/><inertia ixx=\"0.001\" ixy=\"0\" ixz=\"0\" iyy=\"0.1\" iyz=\"0\" izz=\"0.1\"/></inertial></link>
+  <link name=\"tool\"/><link name=\"finger\"><inertial><mass value=\"0.1\"/><inertia ixx=\"0.0001\" ixy=\"0\" ixz=\"0\" iyy=\"0.0001\" iyz=\"0\" izz=\"0.0001\"/></inertial></link>
+  <joint name=\"j1\" type=\"revolute\"><parent link=\"base\"/><child link=\"a\"/><axis xyz=\"0 0 1\"/></joint>
+  <joint name=\"j2\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/><origin xyz=\"1 0 0\"/><axis xyz=\"0 0 1\"/></joint>
+  <joint name=\"tl\" type=\"fixed\"><parent link=\"b\"/><child link=\"tool\"/><origin xyz=\"1 0 0\"/></joint>
+  <joint name=\"f1\" type=\"prismatic\"><parent link=\"b\"/><child link=\"finger\"/><axis xyz=\"0 1 0\"/><limit lower=\"0\" upper=\"0.04\" effort=\"1\" velocity=\"1\"/></joint>
+</robot>
+";
+
+/// [`TREE`] with a second finger `f2` beside `f1`: two leaves with 3 moving joints each.
+fn two_fingers() -> String {
+    TREE.replace(
+        "</robot>",
+        "  <link name=\"finger2\"/>\n  <joint name=\"f2\" type=\"prismatic\"><parent link=\"b\"/><child link=\"finger2\"/><axis xyz=\"0 -1 0\"/><limit lower=\"0\" upper=\"0.04\" effort=\"1\" velocity=\"1\"/></joint>\n</robot>",
+    )
+}
+
 const LIMIT: &str = "<limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/>";
 
 /// The table.
@@ -405,6 +427,76 @@ pub fn cases() -> Vec<Case> {
         Case::new("urdf-works", "plant eval --model {dir}/arm.urdf --q 0", 0)
             .file("arm.urdf", URDF)
             .says("nq = 1"),
+        // ---- URDF trees (issue 13): the tip link by name, locked side joints
+        Case::new("urdf-tree-default-tip-works", "plant eval --model {dir}/tree.urdf --q 0,0,0", 0)
+            .file("tree.urdf", TREE)
+            .says("nq = 3"),
+        Case::new("urdf-tree-tip-locks-finger", "plant eval --model {dir}/tree.urdf --tip tool --q 0,0", 0)
+            .file("tree.urdf", TREE)
+            .says("agon: warning: ")
+            .says("tree.urdf:9: joint \"f1\" (prismatic) is not on the path to tip \"tool\": locked at 0.0 m")
+            .says("h = [2.000000e0, 0.000000e0, 0.000000e0]"),
+        Case::new("urdf-tree-tip-unknown", "plant eval --model {dir}/tree.urdf --tip nowhere --q 0,0", 2)
+            .file("tree.urdf", TREE)
+            .says("--tip")
+            .says("no link named \"nowhere\"")
+            .says("finger, tool"),
+        Case::new("urdf-tree-tie", "plant eval --model {dir}/tree.urdf --q 0,0,0", 2)
+            .file("tree.urdf", two_fingers())
+            .says("\"finger\", \"finger2\" tie with 3 moving joints")
+            .says("--tip LINK"),
+        Case::new("urdf-tree-tie-in-design", "plant eval --model {dir}/d.toml --q 0,0,0", 2)
+            .file("tree.urdf", two_fingers())
+            .file("d.toml", "[plant]\nurdf = \"tree.urdf\"\n")
+            .says("d.toml:2:")
+            .says("tie"),
+        Case::new("urdf-tip-on-preset", "plant eval --model ta81-arm --tip a --q 0,0,0,0", 2)
+            .says("--tip: ta81-arm: applies to a .urdf model only"),
+        Case::new("urdf-lock-on-design-file", "plant eval --model {dir}/d.toml --lock f1=0 --q 0,0", 2)
+            .file("tree.urdf", TREE)
+            .file("d.toml", "[plant]\nurdf = \"tree.urdf\"\n")
+            .says("--lock")
+            .says("set tip_link and locked under [plant]"),
+        Case::new("urdf-lock-no-value", "plant eval --model {dir}/tree.urdf --tip tool --lock f1 --q 0,0", 2)
+            .file("tree.urdf", TREE)
+            .says("--lock f1: expected JOINT=VALUE"),
+        Case::new("urdf-lock-on-path", "plant eval --model {dir}/tree.urdf --tip tool --lock j2=0 --q 0,0", 2)
+            .file("tree.urdf", TREE)
+            .says("--lock")
+            .says("joint \"j2\" is on the path to the tip link \"tool\""),
+        Case::new("urdf-design-tip-and-lock-work", "plant eval --model {dir}/d.toml --q 0,0", 0)
+            .file("tree.urdf", TREE)
+            .file("d.toml", "[plant]\nurdf = \"tree.urdf\"\ntip_link = \"tool\"\nlocked = { f1 = 0.02 }\n")
+            .says("locked at 0.02 m")
+            .says("nq = 2"),
+        Case::new("urdf-design-tip-unknown", "plant eval --model {dir}/d.toml --q 0,0", 2)
+            .file("tree.urdf", TREE)
+            .file("d.toml", "[plant]\nurdf = \"tree.urdf\"\ntip_link = \"nowhere\"\n")
+            .says("d.toml:3:")
+            .says("plant.tip_link")
+            .says("no link named \"nowhere\""),
+        Case::new("urdf-design-lock-unknown", "plant eval --model {dir}/d.toml --q 0,0", 2)
+            .file("tree.urdf", TREE)
+            .file("d.toml", "[plant]\nurdf = \"tree.urdf\"\ntip_link = \"tool\"\nlocked = { nope = 0.0 }\n")
+            .says("d.toml:4:")
+            .says("plant.locked")
+            .says("no joint named \"nope\""),
+        eval("tip-link-on-links-chain", &CHAIN.replace("kind = \"chain\"\n", "kind = \"chain\"\ntip_link = \"b\"\n"), 2)
+            .says("d.toml:3:")
+            .says("plant.tip_link")
+            .says("only for a chain loaded from urdf"),
+        eval("tip-link-on-tendon-rig", "[plant]\npreset = \"thesis-rig\"\ntip_link = \"b\"\n", 2)
+            .says("d.toml:3:")
+            .says("plant.tip_link"),
+        Case::new("urdf-error-names-design-key", "plant eval --model {dir}/d.toml --q 0", 2)
+            .file("arm.urdf", URDF.replace(LIMIT, "<limit lower=\"1\" upper=\"-1\" effort=\"1\" velocity=\"1\"/>"))
+            .file("d.toml", "[plant]\nurdf = \"arm.urdf\"\n")
+            .says("arm.urdf:5: joint \"j1\" <limit>: lower = 1 is above upper = -1")
+            .says("(from ")
+            .says("d.toml:2 plant.urdf)"),
+        Case::new("urdf-floating-joint", "plant eval --model {dir}/arm.urdf --q 0", 2)
+            .file("arm.urdf", URDF.replace("type=\"revolute\"", "type=\"floating\""))
+            .says("arm.urdf:4: joint \"j1\" attribute 'type': floating joints"),
         // ---- the elastic preset works on its own; a bad override is blamed on its key
         Case::new("elastic-preset-alone", "plant eval --model {dir}/d.toml --q 0.04,0,0,0,0,0", 0)
             .file("d.toml", "[plant]\npreset = \"thesis-rig-elastic\"\n")
