@@ -326,7 +326,7 @@ fn build_chain(
             // Leaves that tie for the default tip: blamed on the urdf key when
             // tip_link is not written.
             agon_plant::PlantError::InvalidOptions { .. } if p.tip_link.is_none() => {
-                ctx.plant_ctx("plant", "urdf", "no tip_link: ", e)
+                ctx.plant_ctx("plant", "urdf", "", e)
             }
             agon_plant::PlantError::InvalidOptions { .. } => ctx.plant_err("tip_link", e),
             e => DesignError::at_urdf_line(e, Some(ctx.at("plant", "urdf")))
