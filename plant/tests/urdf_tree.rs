@@ -241,6 +241,15 @@ fn floating_and_planar_joints_are_refused_naming_joint_and_line() {
 
 #[test]
 fn several_roots_and_unknown_or_on_path_locks_are_errors() {
+    // c and d are each other's parent: no root among them, unreachable from base.
+    let cycle = arm(r#"<link name="c"/><link name="d"/>
+  <joint name="cd" type="fixed"><parent link="c"/><child link="d"/></joint>
+  <joint name="dc" type="fixed"><parent link="d"/><child link="c"/></joint>"#);
+    let e = SerialChain::from_urdf_str(&cycle).unwrap_err().to_string();
+    assert!(
+        e.contains("form a cycle") && e.contains("\"c\", \"d\""),
+        "{e}"
+    );
     let two_roots = arm(r#"<link name="stray"/>"#);
     let e = SerialChain::from_urdf_str(&two_roots)
         .unwrap_err()
