@@ -382,3 +382,35 @@ fn the_tip_link_chooses_the_output_point() {
     assert_eq!(m.chain.nq(), 1);
     assert!((m.tip_translation - Vector3::new(0.0, 0.1, 0.2)).amax() < 1e-15);
 }
+
+/// A UR-like end: two fixed frames (`tool0` and `ft_frame`, as the stock UR description
+/// has) on the last moving link tie as leaves on the same moving joints, so the default
+/// tip is their deepest common link, the last link itself; a `--tip` still picks either.
+#[test]
+fn leaves_that_differ_by_fixed_frames_default_to_their_common_link() {
+    let ur = arm(r#"<link name="tool0"/><link name="ft_frame"/>
+  <joint name="t0" type="fixed"><parent link="l3"/><child link="tool0"/><origin xyz="0 0.08 0"/></joint>
+  <joint name="ft" type="fixed"><parent link="l3"/><child link="ft_frame"/><origin xyz="0 0.09 0.01"/></joint>"#);
+    let m = SerialChain::from_urdf_str_with(&ur, &UrdfOptions::default()).unwrap();
+    assert_eq!(m.tip_link, "l3");
+    assert!(m.tip_translation.amax() < 1e-15, "{}", m.tip_translation);
+    assert!(m.warnings.is_empty(), "{:?}", m.warnings);
+    let opts = UrdfOptions {
+        tip_link: Some("ft_frame".into()),
+        locked: Vec::new(),
+    };
+    let m = SerialChain::from_urdf_str_with(&ur, &opts).unwrap();
+    assert!((m.tip_translation - Vector3::new(0.0, 0.09, 0.01)).amax() < 1e-15);
+}
+
+/// A gripper whose second finger mimics the first (as franka_description's does): the
+/// leading finger's path would couple its follower, so the default tip is the hand, and
+/// both fingers are locked with a warning each.
+#[test]
+fn the_default_tip_avoids_a_mimic_leader() {
+    let g = gripper(r#"<mimic joint="f1"/>"#);
+    let m = SerialChain::from_urdf_str_with(&g, &UrdfOptions::default()).unwrap();
+    assert_eq!(m.tip_link, "hand");
+    assert_eq!(m.chain.nq(), 3);
+    assert_eq!(m.warnings.len(), 2, "{:?}", m.warnings);
+}

@@ -14,7 +14,10 @@
 //! The links and joints form a tree (one root, every other link the child of exactly
 //! one joint; several roots and cycles are errors). The chain runs from the root to the
 //! tip link ([`UrdfOptions::tip_link`]; by default the leaf whose path from the root has
-//! the most moving joints, an error listing them if several leaves tie). Every moving
+//! the most moving joints, where a path through a coupled joint (a mimic or its leader)
+//! stands for the link before it, leaves that tie on the same moving joints give their
+//! deepest common link, and leaves that tie on different joints are an error listing
+//! them). Every moving
 //! joint on that path is a joint of the chain. Every other link is rigidly attached to
 //! the nearest link on the path above it and its inertial merged into that body by the
 //! parallel-axis theorem, `I_O = sum_k R_k I_k R_k^T + m_k (|c_k|^2 1 - c_k c_k^T)`
@@ -713,17 +716,39 @@ impl SerialChain {
                 // Leaves ranked by the moving joints on their paths, first among those
                 // whose path has no unlocked mimic and no user-locked joint; if there is
                 // none such, among all (the path check below then says why).
+                // A joint that another joint mimics (a gripper's leading finger) makes
+                // its path unusable too, unless locked: its follower would be coupled.
+                let leaders: std::collections::HashSet<&str> = joints
+                    .iter()
+                    .filter_map(|j| j.mimic.as_ref().map(|m| m.leader.as_str()))
+                    .collect();
+                // A coupled joint: a mimic (unless locked) or the leader of one.
+                let coupled = |k: usize| match joints[k].mimic {
+                    Some(_) => !user_lock.contains_key(&k),
+                    None => leaders.contains(joints[k].name.as_str()),
+                };
+                // With `only_usable`, a leaf whose path crosses a coupled joint stands
+                // for the link just before the first such joint (a gripper's fingers
+                // stand for the hand).
                 let rank = |only_usable: bool| -> (Vec<usize>, usize) {
                     let mut best: Vec<usize> = Vec::new();
                     let mut best_n = 0usize;
-                    for l in (0..n_links).filter(|&l| children[l].is_empty()) {
-                        let p = path_of(l);
-                        let usable = p.iter().all(|&k| match joints[k].mimic {
-                            Some(_) => user_lock.contains_key(&k),
-                            None => !user_lock.contains_key(&k),
-                        });
-                        if only_usable && !usable {
-                            continue;
+                    for leaf in (0..n_links).filter(|&l| children[l].is_empty()) {
+                        let mut p = path_of(leaf);
+                        let mut l = leaf;
+                        if only_usable {
+                            // A user-locked joint of the chain is refused below: such a
+                            // path is no default.
+                            let locked_on = p
+                                .iter()
+                                .any(|&k| joints[k].mimic.is_none() && user_lock.contains_key(&k));
+                            if locked_on {
+                                continue;
+                            }
+                            if let Some(cut) = p.iter().position(|&k| coupled(k)) {
+                                l = joints[p[cut]].parent;
+                                p.truncate(cut);
+                            }
                         }
                         let n = p
                             .iter()
@@ -733,7 +758,7 @@ impl SerialChain {
                             best_n = n;
                             best.clear();
                         }
-                        if n == best_n && n > 0 {
+                        if n == best_n && n > 0 && !best.contains(&l) {
                             best.push(l);
                         }
                     }
@@ -743,10 +768,46 @@ impl SerialChain {
                 if best.is_empty() {
                     (best, best_n) = rank(false);
                 }
-                match best.as_slice() {
-                    [one] => *one,
-                    [] => return Err(invalid("URDF", "no revolute, continuous or prismatic joint on a path from the root to a leaf link")),
-                    many => {
+                // Leaves that tie on the same moving joints (a UR's `tool0` and
+                // `ft_frame` on the last link) differ by fixed frames only: the tip is
+                // then their deepest common link, the end of the moving chain's frames.
+                let moving_of = |l: usize| -> Vec<usize> {
+                    path_of(l)
+                        .into_iter()
+                        .filter(|&k| joints[k].moving() && !user_lock.contains_key(&k))
+                        .collect()
+                };
+                let common = match best.as_slice() {
+                    [first, rest @ ..]
+                        if !rest.is_empty()
+                            && rest.iter().all(|&l| moving_of(l) == moving_of(*first)) =>
+                    {
+                        // Walk up from the first leaf to the deepest link above all.
+                        let above = |anc: usize, mut l: usize| loop {
+                            if l == anc {
+                                break true;
+                            }
+                            match parent_joint[l] {
+                                Some(k) => l = joints[k].parent,
+                                None => break false,
+                            }
+                        };
+                        let mut a = *first;
+                        while !best.iter().all(|&l| above(a, l)) {
+                            match parent_joint[a] {
+                                Some(k) => a = joints[k].parent,
+                                None => break,
+                            }
+                        }
+                        Some(a)
+                    }
+                    _ => None,
+                };
+                match (common, best.as_slice()) {
+                    (Some(a), _) => a,
+                    (None, [one]) => *one,
+                    (None, []) => return Err(invalid("URDF", "no revolute, continuous or prismatic joint on a path from the root to a leaf link")),
+                    (None, many) => {
                         let list: Vec<String> =
                             many.iter().map(|&l| format!("\"{}\"", names[l])).collect();
                         return Err(bad_option(
