@@ -27,6 +27,8 @@ continuous joint) and qd uniform in [-2, 2] rad/s (or m/s):
   against a central difference of crba along qd (step 1e-6, agreement ~1e-8);
 - "tip_p", "tip_R": world position and rotation of the variant's tip frame
   (pinocchio.updateFramePlacements, oMf);
+- "tip_in_last_p", "tip_in_last_R" (per variant): the tip frame's constant placement in
+  the last moving joint's frame (Pinocchio's Frame.placement);
 - "last_p": world position of the origin of the last moving joint's child link (oMi of
   the last joint): the output point of agon's loader before the `--tip` option.
 
@@ -212,10 +214,15 @@ def main():
             ("chain", strip_side_branches(text, spec["side_branches"]), spec["chain_tip"], {}),
         ):
             model = build(src, locked)
+            frame = model.frames[model.getFrameId(tip)]
+            assert frame.parentJoint == model.njoints - 1, f"{tip} is not on the last joint"
             variants[variant] = {
                 "nq": model.nv,
                 "joints": [model.names[i] for i in range(1, model.njoints)],
                 "tip": tip,
+                # The tip frame's placement in the last moving joint's frame (constant).
+                "tip_in_last_p": frame.placement.translation.tolist(),
+                "tip_in_last_R": frame.placement.rotation.tolist(),
                 "states": evaluate(model, tip, rng),
             }
         out["models"][key] = {
