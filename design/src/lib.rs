@@ -35,7 +35,7 @@ pub use error::{DesignError, Location};
 pub use models::{load_model, load_plant, LoadedModel, PRESETS};
 pub use plan::Plan;
 pub use plant::chain_preset;
-pub use presets::{design_preset, design_preset_names, DESIGN_PRESETS};
+pub use presets::{design_preset, design_preset_names, DESIGN_PRESETS, SHIPPED_DESIGNS_DIR};
 pub use run::{arm_target_pose, simulate, verify};
 pub use schema::{
     ControllerSpec, DesignFile, InitialSpec, LinkSpec, MotorSpec, PlantSpec, SimulationSpec,

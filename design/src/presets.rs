@@ -61,7 +61,17 @@ pub const DESIGN_PRESETS: &[(&str, &str)] = &[
         include_str!("../../designs/t2-task-path.toml"),
     ),
     ("t3-crank", include_str!("../../designs/t3-crank.toml")),
+    (
+        "zoo-ta81-task-pd",
+        include_str!("../../designs/zoo-ta81-task-pd.toml"),
+    ),
 ];
+
+/// The folder the shipped designs come from (`designs/` of the source tree). A shipped
+/// design that names a file (`zoo-ta81-task-pd`'s `urdf = "../models/ta81.urdf"`)
+/// resolves it from here, as it would when read from `designs/`; a binary run away
+/// from its source tree reports that file missing.
+pub const SHIPPED_DESIGNS_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../designs");
 
 /// The text of the shipped design `name`, if there is one.
 pub fn design_preset(name: &str) -> Option<&'static str> {
@@ -87,7 +97,7 @@ mod tests {
     #[test]
     fn every_shipped_design_is_valid_and_compiled_in() {
         for (name, text) in DESIGN_PRESETS {
-            crate::Design::from_toml_str(text, name, std::path::Path::new("."))
+            crate::Design::from_toml_str(text, name, std::path::Path::new(SHIPPED_DESIGNS_DIR))
                 .unwrap_or_else(|e| panic!("{name}: {e}"));
         }
         // Every file under designs/ is a preset (and so is checked here).

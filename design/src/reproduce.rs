@@ -48,7 +48,8 @@ pub enum ReproduceError {
 /// [`ReproduceError::Design`] if it is missing or does not load.
 pub fn shipped(name: &str) -> Result<Design, ReproduceError> {
     let text = design_preset(name).ok_or_else(|| ReproduceError::Missing(name.into()))?;
-    Design::from_toml_str(text, &format!("designs/{name}.toml"), Path::new(".")).map_err(|e| {
+    let dir = Path::new(crate::presets::SHIPPED_DESIGNS_DIR);
+    Design::from_toml_str(text, &format!("designs/{name}.toml"), dir).map_err(|e| {
         ReproduceError::Design {
             name: name.into(),
             source: Box::new(e),
