@@ -184,8 +184,14 @@ impl Sampler {
                 }
             }
             Self::Sobol => {
-                // 32-bit indices and seeds; points past 2^32 wrap onto a new seed.
-                let (idx, hi) = ((i & 0xffff_ffff) as u32, (i >> 32) as u32);
+                // sobol_burley::sample takes indices below 2^16 (past that it panics
+                // with debug assertions and returns unspecified points without), so
+                // every block of 2^16 points is its own Owen-scrambled Sobol net on a
+                // new seed: still a randomized quasi-Monte Carlo sample (Burley, "Practical
+                // Hash-based Owen Scrambling", JCGT 2020: differently seeded sequences are
+                // statistically independent).
+                // The first 2^16 points are those of the seed itself.
+                let (idx, hi) = ((i & 0xffff) as u32, (i >> 16) as u32);
                 let s = (seed as u32) ^ (seed >> 32) as u32 ^ hi.wrapping_mul(0x85eb_ca6b);
                 // The crate gives 24-bit coordinates (f32): spacing 6e-8 of a box's
                 // width, far finer than any sample count here resolves.
@@ -285,5 +291,25 @@ mod tests {
             counts[usize::from(u[0] >= 0.5) + 2 * usize::from(u[1] >= 0.5)] += 1;
         }
         assert_eq!(counts, [256; 4]);
+    }
+
+    #[test]
+    fn sobol_points_past_two_to_the_sixteen_are_a_new_net() {
+        // sobol_burley takes indices below 2^16; `agon verify --samples 100000` used to
+        // panic there. The second block of 2^16 points is a net of its own (the same
+        // quarter counts as its first 1024 points show) and not a copy of the first.
+        let base = 1u64 << 16;
+        let mut counts = [0usize; 4];
+        let (mut u, mut w) = ([0.0; 2], [0.0; 2]);
+        let mut same = 0;
+        for i in 0..1024 {
+            Sampler::Sobol.unit_point(base + i, 2 * base, 7, &mut u);
+            Sampler::Sobol.unit_point(i, 2 * base, 7, &mut w);
+            assert!(u.iter().all(|v| (0.0..1.0).contains(v)), "{u:?}");
+            counts[usize::from(u[0] >= 0.5) + 2 * usize::from(u[1] >= 0.5)] += 1;
+            same += usize::from(u == w);
+        }
+        assert_eq!(counts, [256; 4]);
+        assert!(same < 4, "{same} of 1024 points repeat the first block");
     }
 }
