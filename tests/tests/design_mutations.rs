@@ -1,8 +1,8 @@
 //! Issue 7: mutate the shipped design files (deleted keys, wrong types, extreme
 //! numbers) and run `agon report` on each. Whatever the mutation, agon must not panic,
-//! must exit with a code of the README's contract (0, 1 or 2), must print bad input as
-//! one `agon: error:` line, and must never exit 0 with a non-finite number in what it
-//! printed or in the report's summary.
+//! must exit with a code of the README's contract (0, 1, 2, or 3 for a failed report
+//! stage), must print bad input as one `agon: error:` line, and must never exit 0 with
+//! a non-finite number in what it printed or in the report's summary.
 
 use proptest::prelude::*;
 
@@ -128,7 +128,12 @@ proptest! {
         let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
         let code = out.status.code();
         prop_assert!(!stderr.contains("panicked"), "panic on\n{mutated}\n{stderr}");
-        prop_assert!(matches!(code, Some(0..=2)), "exit {code:?} on\n{mutated}\n{stderr}");
+        // README: 0 ok, 1 a checked property fails, 2 bad input, and for `agon report`
+        // 3 when one of its stages failed (each said on its own `agon: stage` line).
+        prop_assert!(matches!(code, Some(0..=3)), "exit {code:?} on\n{mutated}\n{stderr}");
+        if code == Some(3) {
+            prop_assert!(stderr.lines().any(|l| l.starts_with("agon: stage ")), "{}", stderr);
+        }
         if code == Some(2) {
             prop_assert_eq!(stderr.lines().count(), 1, "{}", stderr);
             prop_assert!(stderr.starts_with("agon: error: "), "{}", stderr);
