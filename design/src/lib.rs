@@ -37,7 +37,7 @@ pub use models::{
 };
 pub use plan::Plan;
 pub use plant::chain_preset;
-pub use presets::{design_preset, design_preset_names, DESIGN_PRESETS};
+pub use presets::{design_preset, design_preset_names, DESIGN_PRESETS, SHIPPED_DESIGNS_DIR};
 pub use run::{arm_target_pose, simulate, verify};
 pub use schema::{
     ControllerSpec, DesignFile, InitialSpec, LinkSpec, MotorSpec, PlantSpec, SimulationSpec,
