@@ -9,17 +9,14 @@
 //! inertia rotation, a dropped mass of 15 g, a 1e-4 m offset) is far above it.
 //!
 //! Each file has a "full" variant (the whole file, side branches folded or locked) and a
-//! "chain" variant (the side branches removed: [`SIDE_BRANCHES`]). Today's loader takes
-//! unbranched chains only, so the chain variants are checked for every model and the full
-//! files for those in [`FULL_FILE_LOADS`]; the others must still be refused
-//! ([`full_files_not_yet_loadable_are_refused_for_their_branches`]) until kinematic trees
-//! land, when they move into [`FULL_FILE_LOADS`].
+//! "chain" variant (the side branches removed: [`SIDE_BRANCHES`]); both are checked for
+//! every model, the full file with the reference's tip link and locks.
 
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use std::path::{Path, PathBuf};
 
-use agon_plant::chain::{ta81_arm, FramePointMap};
+use agon_plant::chain::{ta81_arm, FramePointMap, UrdfOptions};
 use agon_plant::{NaturalSystem, OutputMap, SerialChain};
 use nalgebra::{DMatrix, DVector, Vector3};
 use serde_json::Value;
@@ -43,8 +40,9 @@ const SIDE_BRANCHES: &[(&str, &[&str], &[&str])] = &[
     ("ta81", &[], &[]),
 ];
 
-/// Models whose whole file today's loader takes (no side branches).
-const FULL_FILE_LOADS: &[&str] = &["ta81"];
+/// Models whose whole file the loader takes: every zoo file (the tree loader folds the
+/// UR5's side frames and locks the gripper's fingers).
+const FULL_FILE_LOADS: &[&str] = &["ur5", "arm7-gripper", "ta81"];
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
@@ -184,27 +182,55 @@ fn zoo_chain_variants_match_pinocchio() {
 
 #[test]
 fn zoo_full_files_match_pinocchio() {
+    let r = reference();
     for key in FULL_FILE_LOADS {
-        let chain = SerialChain::from_urdf_str(&model_text(key))
+        let m = &r["models"][*key];
+        let full = &m["variants"]["full"];
+        let tip = full["tip"].as_str().unwrap().to_string();
+        // The reference's locks (the gripper's fingers at 0.02 m), the leader only: its
+        // mimic follows it by its relation (multiplier 1, offset 0 in the file).
+        let locked: Vec<(String, f64)> = m["locked"]
+            .as_object()
+            .unwrap()
+            .iter()
+            .filter(|(name, _)| name.as_str() != "panda_finger_joint2")
+            .map(|(name, v)| (name.clone(), v.as_f64().unwrap()))
+            .collect();
+        let opts = UrdfOptions {
+            tip_link: Some(tip.clone()),
+            locked,
+        };
+        let loaded = SerialChain::from_urdf_str_with(&model_text(key), &opts)
             .unwrap_or_else(|e| panic!("{key} loads: {e}"));
-        check_against_reference(key, "full", &chain);
+        assert_eq!(loaded.tip_link, tip);
+        check_against_reference(key, "full", &loaded.chain);
+        // The loader's own output point at the tip link equals Pinocchio's tip frame.
+        let out = loaded.output_map(Vector3::zeros()).unwrap();
+        let mut h = DVector::zeros(3);
+        for (i, st) in full["states"].as_array().unwrap().iter().enumerate() {
+            let q: Vec<f64> = serde_json::from_value(st["q"].clone()).unwrap();
+            out.output(&q, &mut h).unwrap();
+            assert_close(
+                &format!("{key}/full state {i}: tip frame {tip} (loader's own)"),
+                &col(&h),
+                &col(&vector(&st["tip_p"])),
+            );
+        }
     }
 }
 
+/// Without `--tip` the stock files load too: the UR5's tie of `tool0` and `ft_frame`
+/// gives their common link, the Panda-like hand's mimic fingers give the hand's TCP.
 #[test]
-fn full_files_not_yet_loadable_are_refused_for_their_branches() {
-    // Until kinematic trees land (issue 13), the UR5's two massless side frames and the
-    // gripper's fingers make these files branch; the loader must say so, not load a
-    // wrong chain. When trees land, move the model into FULL_FILE_LOADS.
-    for (key, needle) in [
-        ("ur5", "has 2 child joints"),
-        ("arm7-gripper", "mimic joints are not supported yet"),
+fn zoo_files_load_with_the_default_tip() {
+    for (key, tip) in [
+        ("ur5", "wrist_3_link"),
+        ("arm7-gripper", "panda_hand_tcp"),
+        ("ta81", "tool"),
     ] {
-        assert!(!FULL_FILE_LOADS.contains(&key));
-        let e = SerialChain::from_urdf_str(&model_text(key))
-            .expect_err("branching file refused today")
-            .to_string();
-        assert!(e.contains(needle), "{key}: {e}");
+        let m = SerialChain::from_urdf_str_with(&model_text(key), &UrdfOptions::default())
+            .unwrap_or_else(|e| panic!("{key} loads: {e}"));
+        assert_eq!(m.tip_link, tip, "{key}");
     }
 }
 

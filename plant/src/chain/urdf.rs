@@ -730,9 +730,11 @@ impl SerialChain {
                 // With `only_usable`, a leaf whose path crosses a coupled joint stands
                 // for the link just before the first such joint (a gripper's fingers
                 // stand for the hand).
+                // At equal moving joints a leaf beats a stand-in (a Panda-like hand's
+                // `panda_hand_tcp` beats the hand its fingers stand for).
                 let rank = |only_usable: bool| -> (Vec<usize>, usize) {
                     let mut best: Vec<usize> = Vec::new();
-                    let mut best_n = 0usize;
+                    let mut best_key = (0usize, false);
                     for leaf in (0..n_links).filter(|&l| children[l].is_empty()) {
                         let mut p = path_of(leaf);
                         let mut l = leaf;
@@ -754,15 +756,16 @@ impl SerialChain {
                             .iter()
                             .filter(|&&k| joints[k].moving() && !user_lock.contains_key(&k))
                             .count();
-                        if n > best_n {
-                            best_n = n;
+                        let key = (n, l == leaf);
+                        if key > best_key {
+                            best_key = key;
                             best.clear();
                         }
-                        if n == best_n && n > 0 && !best.contains(&l) {
+                        if key == best_key && n > 0 && !best.contains(&l) {
                             best.push(l);
                         }
                     }
-                    (best, best_n)
+                    (best, best_key.0)
                 };
                 let (mut best, mut best_n) = rank(true);
                 if best.is_empty() {
