@@ -65,6 +65,10 @@ pub const DESIGN_PRESETS: &[(&str, &str)] = &[
         "zoo-ta81-task-pd",
         include_str!("../../designs/zoo-ta81-task-pd.toml"),
     ),
+    (
+        "ur5-task-pd",
+        include_str!("../../designs/ur5-task-pd.toml"),
+    ),
 ];
 
 /// The folder the shipped designs come from (`designs/` of the source tree). A shipped
