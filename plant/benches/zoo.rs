@@ -3,44 +3,31 @@
 //!
 //! Run: `cargo bench -p agon-plant --bench zoo -- --warm-up-time 1 --measurement-time 3`.
 //!
-//! Until the loader takes kinematic trees, the bench loads the file's main chain: the
-//! two finger joints and links removed (they are a side branch on the hand; 2 x 15 g,
-//! locking them into the hand does not change the per-state work of a 7-joint chain).
-//! The state is an arbitrary one inside the file's joint limits (the cost does not
-//! depend on it).
+//! The whole file is loaded as a user would (`agon plant eval --model
+//! models/arm7-gripper.urdf`): the tree's chain to `panda_hand_tcp`, the fingers locked at
+//! 0.02 m and folded into the hand. The state is an arbitrary one inside the file's joint
+//! limits (the cost does not depend on it). The Pinocchio counterpart,
+//! tests/reference/zoo_pinocchio_timing.py, times the file's main chain (fingers removed):
+//! the same 7-joint work per state.
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use std::hint::black_box;
 
+use agon_plant::chain::UrdfOptions;
 use agon_plant::{NaturalSystem, SerialChain};
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{DMatrix, DVector};
 
-/// `text` without the `<tag name="name" ...>` element (self-closing or with a body).
-fn remove_element(text: &str, tag: &str, name: &str) -> String {
-    let open = format!("<{tag} name=\"{name}\"");
-    let start = text.find(&open).expect("element present");
-    let head_end = start + text[start..].find('>').expect("tag closes");
-    let end = if text[..head_end].ends_with('/') {
-        head_end + 1
-    } else {
-        let close = format!("</{tag}>");
-        head_end + text[head_end..].find(&close).expect("element closes") + close.len()
-    };
-    format!("{}{}", &text[..start], &text[end..])
-}
-
 fn arm7_chain() -> SerialChain {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/arm7-gripper.urdf");
-    let mut text = std::fs::read_to_string(path).unwrap();
-    for j in ["panda_finger_joint1", "panda_finger_joint2"] {
-        text = remove_element(&text, "joint", j);
-    }
-    for l in ["panda_leftfinger", "panda_rightfinger"] {
-        text = remove_element(&text, "link", l);
-    }
-    SerialChain::from_urdf_str(&text).unwrap()
+    let opts = UrdfOptions {
+        tip_link: Some("panda_hand_tcp".into()),
+        locked: vec![("panda_finger_joint1".into(), 0.02)],
+    };
+    SerialChain::from_urdf_file_with(std::path::Path::new(path), &opts)
+        .unwrap()
+        .chain
 }
 
 fn zoo(c: &mut Criterion) {

@@ -204,17 +204,20 @@ fn zoo_full_files_match_pinocchio() {
             .unwrap_or_else(|e| panic!("{key} loads: {e}"));
         assert_eq!(loaded.tip_link, tip);
         check_against_reference(key, "full", &loaded.chain);
-        // The loader's own output point at the tip link equals Pinocchio's tip frame.
+        // The loader's own output point and tip pose at the tip link equal Pinocchio's
+        // tip frame (position and rotation).
         let out = loaded.output_map(Vector3::zeros()).unwrap();
         let mut h = DVector::zeros(3);
         for (i, st) in full["states"].as_array().unwrap().iter().enumerate() {
             let q: Vec<f64> = serde_json::from_value(st["q"].clone()).unwrap();
+            let what = |x: &str| format!("{key}/full state {i}: tip frame {tip} {x}");
             out.output(&q, &mut h).unwrap();
-            assert_close(
-                &format!("{key}/full state {i}: tip frame {tip} (loader's own)"),
-                &col(&h),
-                &col(&vector(&st["tip_p"])),
-            );
+            assert_close(&what("position"), &col(&h), &col(&vector(&st["tip_p"])));
+            let (r, p) = loaded.tip_pose(&q).unwrap();
+            let p = DVector::from_column_slice(p.as_slice());
+            assert_close(&what("pose origin"), &col(&p), &col(&vector(&st["tip_p"])));
+            let r = DMatrix::from_column_slice(3, 3, r.as_slice());
+            assert_close(&what("rotation"), &r, &matrix(&st["tip_R"]));
         }
     }
 }

@@ -110,6 +110,33 @@ impl UrdfModel {
     pub fn output_map(&self, offset: Vector3<f64>) -> Result<FramePointMap> {
         FramePointMap::new(&self.chain, self.tip_point(offset))
     }
+
+    /// The tip link's frame in the world at `q`: its rotation `R_n(q) R_tip` and origin
+    /// `p_n(q) + R_n(q) t_tip`, with `(R_n, p_n)` the last chain link's frame by forward
+    /// kinematics (docs/models.md 3) and `(R_tip, t_tip)` the fixed joints from it to the
+    /// tip link.
+    ///
+    /// # Errors
+    /// A `q` of the wrong length or not finite.
+    pub fn tip_pose(&self, q: &[f64]) -> Result<(Matrix3<f64>, Vector3<f64>)> {
+        let n = self.chain.nq_internal();
+        crate::error::check_vec("q", q, n)?;
+        if n == 0 {
+            return Ok((self.tip_rotation.into_inner(), self.tip_translation));
+        }
+        Ok(super::kinematics::with_scratch(
+            n,
+            super::kinematics::FrameNa::zero(),
+            |fr| {
+                super::kinematics::frames_na(&self.chain, q, fr);
+                let last = &fr[n - 1];
+                (
+                    last.r * self.tip_rotation.matrix(),
+                    last.p + last.r * self.tip_translation,
+                )
+            },
+        ))
+    }
 }
 
 /// A URDF error without its position yet ([`at`] and the file are added on the way up).
