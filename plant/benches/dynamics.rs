@@ -4,6 +4,8 @@
 
 #![allow(clippy::unwrap_used)]
 
+mod common;
+
 use std::hint::black_box;
 
 use agon_plant::chain::ta81_arm;
@@ -43,27 +45,7 @@ fn dynamics(c: &mut Criterion) {
                 .unwrap()
         })
     });
-    grp.bench_function("M + C + g (mcg_with)", |b| {
-        b.iter(|| {
-            arm.mcg_with(
-                &mut data,
-                black_box(&q),
-                black_box(&qd),
-                &mut m,
-                &mut cm,
-                &mut g,
-            )
-            .unwrap()
-        })
-    });
-    grp.bench_function("M + C + g (trait methods)", |b| {
-        b.iter(|| {
-            arm.mass_matrix(black_box(&q), &mut m).unwrap();
-            arm.coriolis_matrix(black_box(&q), black_box(&qd), &mut cm)
-                .unwrap();
-            arm.gravity(black_box(&q), &mut g).unwrap();
-        })
-    });
+    common::mcg(&mut grp, &arm, &q, &qd);
     grp.bench_function("M + C + g + Mdot (terms_with)", |b| {
         b.iter(|| {
             arm.terms_with(&mut data, black_box(&q), black_box(&qd), &mut terms)

@@ -12,12 +12,11 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use std::hint::black_box;
+mod common;
 
 use agon_plant::chain::UrdfOptions;
 use agon_plant::{NaturalSystem, SerialChain};
 use criterion::{criterion_group, criterion_main, Criterion};
-use nalgebra::{DMatrix, DVector};
 
 fn arm7_chain() -> SerialChain {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../models/arm7-gripper.urdf");
@@ -32,37 +31,11 @@ fn arm7_chain() -> SerialChain {
 
 fn zoo(c: &mut Criterion) {
     let arm = arm7_chain();
-    let n = arm.nq();
-    assert_eq!(n, 7);
+    assert_eq!(arm.nq(), 7);
     let q = [0.3, -0.5, 0.8, -1.9, 0.4, 1.6, -0.7];
     let qd = [0.5, -1.2, 0.8, 1.0, -0.6, 0.9, 1.4];
-    let mut m = DMatrix::zeros(n, n);
-    let mut cm = DMatrix::zeros(n, n);
-    let mut g = DVector::zeros(n);
-    let mut data = arm.workspace();
-
     let mut grp = c.benchmark_group("arm7-gripper");
-    grp.bench_function("M + C + g (mcg_with)", |b| {
-        b.iter(|| {
-            arm.mcg_with(
-                &mut data,
-                black_box(&q),
-                black_box(&qd),
-                &mut m,
-                &mut cm,
-                &mut g,
-            )
-            .unwrap()
-        })
-    });
-    grp.bench_function("M + C + g (trait methods)", |b| {
-        b.iter(|| {
-            arm.mass_matrix(black_box(&q), &mut m).unwrap();
-            arm.coriolis_matrix(black_box(&q), black_box(&qd), &mut cm)
-                .unwrap();
-            arm.gravity(black_box(&q), &mut g).unwrap();
-        })
-    });
+    common::mcg(&mut grp, &arm, &q, &qd);
     grp.finish();
 }
 
