@@ -565,7 +565,7 @@ fn decentralized(
                 name: "closed loop".into(),
                 poles: {
                     let mut p = cert.eigenvalues.clone();
-                    p.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+                    agon_synth::linearize::sort_poles(&mut p);
                     p
                 },
             },

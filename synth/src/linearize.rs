@@ -110,8 +110,13 @@ pub fn poles(what: &str, a: &DMatrix<f64>) -> Result<Vec<(f64, f64)>> {
         .iter()
         .map(|z| (z.re, z.im))
         .collect();
-    p.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    sort_poles(&mut p);
     Ok(p)
+}
+
+/// Sorts poles `(re, im)` by real part, then imaginary part: the order [`poles`] returns.
+pub fn sort_poles(p: &mut [(f64, f64)]) {
+    p.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
 }
 
 fn check_point(n: usize, q0: &[f64]) -> Result<()> {
